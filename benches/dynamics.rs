@@ -1,0 +1,70 @@
+//! FK, RNEA, CRBA and ABA on the 7-dof Panda arm (fingers fixed). Run with
+//! `cargo bench --bench dynamics -- --noplot`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use musclesim::dynamics::{aba, crba, forward_kinematics, from_urdf, rnea, Data, UrdfOptions};
+use nalgebra::Vector3;
+use std::hint::black_box;
+
+fn arm(c: &mut Criterion) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/robots/panda/panda_arm7.urdf"
+    );
+    let robot = match urdf_rs::read_file(path) {
+        Ok(r) => r,
+        Err(e) => panic!("{path}: {e}"),
+    };
+    let tree = match from_urdf(&robot, &UrdfOptions::default()) {
+        Ok(t) => t,
+        Err(e) => panic!("{path}: {e:?}"),
+    };
+    assert_eq!(tree.nq(), 7);
+    let mut data = Data::new(&tree);
+    let q = [0.1, -0.4, 0.3, -1.9, 0.2, 1.4, 0.5];
+    let v = [0.3, -0.2, 0.5, 0.1, -0.6, 0.4, 0.2];
+    let a = [1.0, -0.5, 0.2, 0.3, -0.1, 0.8, -0.7];
+    let tau = [2.0, -10.0, 1.0, 5.0, 0.5, 1.5, -0.2];
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    c.bench_function("panda7 forward_kinematics", |b| {
+        b.iter(|| forward_kinematics(&tree, &mut data, black_box(&q)).is_ok())
+    });
+    c.bench_function("panda7 rnea", |b| {
+        b.iter(|| {
+            rnea(
+                &tree,
+                &mut data,
+                black_box(&q),
+                black_box(&v),
+                black_box(&a),
+                &g,
+            )
+            .map(|t| t[0])
+            .ok()
+        })
+    });
+    c.bench_function("panda7 crba", |b| {
+        b.iter(|| {
+            crba(&tree, &mut data, black_box(&q))
+                .map(|m| m[(0, 0)])
+                .ok()
+        })
+    });
+    c.bench_function("panda7 aba", |b| {
+        b.iter(|| {
+            aba(
+                &tree,
+                &mut data,
+                black_box(&q),
+                black_box(&v),
+                black_box(&tau),
+                &g,
+            )
+            .map(|t| t[0])
+            .ok()
+        })
+    });
+}
+
+criterion_group!(benches, arm);
+criterion_main!(benches);

@@ -1,0 +1,555 @@
+//! Files -> [`Model`]: reads a URDF and a muscle file, applies the subject rules, and checks
+//! everything that needs both files (links and joints named by paths, muscles that cross no
+//! joint), collecting every diagnostic with its file, line and column.
+
+use std::path::{Path as FsPath, PathBuf};
+
+use nalgebra::Vector3;
+use sha2::{Digest, Sha256};
+
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex};
+use crate::dynamics::{
+    from_urdf, Tree, TreeElement, TreeError, TreeField, TreeWarning, UrdfOptions,
+};
+use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
+use crate::muscle::{Muscle, MuscleParams, MuscleSettings, PennationModel, TendonModel};
+use crate::path::{Condition, Path, PathPoint, TreeTopology};
+use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
+use crate::spec::params::{
+    parse_override_name, Param, PennationChoice, Setting, SettingValue, TendonChoice,
+};
+use crate::subject::{self, Resolved, SubjectRequest};
+use crate::urdf_text::{self, UrdfIndex};
+use crate::xml;
+
+/// Largest input file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// A source text and the name it is reported under.
+#[derive(Clone, Debug)]
+pub struct TextSource {
+    pub name: String,
+    pub text: String,
+}
+
+/// What to build: which subject, which variant, which overrides.
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    pub subject: SubjectRequest,
+    /// `None` = the file's default variant; `Some("none")` = the file as written.
+    pub variant: Option<String>,
+    pub overrides: Vec<Override>,
+}
+
+impl LoadOptions {
+    /// Parse `name=value` overrides as given on the command line.
+    pub fn with_sets(mut self, sets: &[String]) -> Result<Self, Diagnostics> {
+        let mut d = Diagnostics::new();
+        for s in sets {
+            match parse_set(s) {
+                Ok(o) => self.overrides.push(o),
+                Err(e) => d.push(e),
+            }
+        }
+        if d.has_errors() {
+            Err(d)
+        } else {
+            Ok(self)
+        }
+    }
+}
+
+/// One `--set name=value`.
+pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
+    let Some((name, value)) = s.split_once('=') else {
+        return Err(
+            Diagnostic::error("bad-set", None, format!("`--set {s}` has no `=`")).with_expected(
+                "`name=value`, for example `minimum_activation=0.01` or `soleus.f0=3000`",
+            ),
+        );
+    };
+    let target = parse_override_name(name.trim()).map_err(|m| {
+        let mut names: Vec<&str> = Setting::names().collect();
+        names.extend(Param::names());
+        let last = name.rsplit('.').next().unwrap_or(name);
+        let mut d = Diagnostic::error("unknown-parameter", None, format!("--set: {m}"))
+            .with_expected("a setting, a parameter, or `muscle.parameter`");
+        if let Some(h) = did_you_mean(last, names.iter().copied()) {
+            d = d.with_hint(h);
+        }
+        d
+    })?;
+    muscle_spec::check_override_value(&target, value.trim()).map_err(|what| {
+        Diagnostic::error(
+            "bad-setting",
+            None,
+            format!("--set {name}: `{}` is not valid", value.trim()),
+        )
+        .with_expected(what)
+    })?;
+    Ok(Override {
+        target,
+        value: value.trim().to_string(),
+        span: None,
+        origin: format!("--set {name}"),
+    })
+}
+
+/// Why a load failed: the files could not be read (exit 2) or their content is wrong (exit 1).
+#[derive(Debug)]
+pub enum LoadError {
+    Io(Diagnostic),
+    Invalid(Diagnostics),
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadError::Io(d) => write!(f, "{d}"),
+            LoadError::Invalid(d) => write!(f, "{d}"),
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+impl From<Diagnostics> for LoadError {
+    fn from(d: Diagnostics) -> Self {
+        LoadError::Invalid(d)
+    }
+}
+
+/// Read a text file with the size cap; errors name the file.
+pub fn read_text(path: &FsPath) -> Result<String, Diagnostic> {
+    let shown = path.display().to_string();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}")))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(Diagnostic::error(
+            "file-too-large",
+            None,
+            format!(
+                "`{shown}` is {} bytes, more than the {MAX_FILE_BYTES}-byte limit",
+                meta.len()
+            ),
+        ));
+    }
+    let bytes = std::fs::read(path)
+        .map_err(|e| Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        Diagnostic::error(
+            "not-utf8",
+            None,
+            format!(
+                "`{shown}` is not UTF-8 text (byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
+/// The URDF a muscle file names, relative to the muscle file's folder.
+pub fn urdf_path_of(muscles_path: &FsPath, muscles_text: &str) -> Result<PathBuf, LoadError> {
+    let (spec, _) = muscle_spec::parse(&muscles_path.display().to_string(), muscles_text)?;
+    let dir = muscles_path.parent().unwrap_or(FsPath::new("."));
+    Ok(dir.join(&spec.urdf.value))
+}
+
+/// Load a model from files. `urdf` = `None` takes the URDF the muscle file names.
+pub fn load_files(
+    muscles: &FsPath,
+    urdf: Option<&FsPath>,
+    options: &LoadOptions,
+) -> Result<(Model, Diagnostics), LoadError> {
+    let mtext = read_text(muscles).map_err(LoadError::Io)?;
+    let urdf_path = match urdf {
+        Some(u) => u.to_path_buf(),
+        None => urdf_path_of(muscles, &mtext)?,
+    };
+    let utext = read_text(&urdf_path).map_err(LoadError::Io)?;
+    compile(
+        &TextSource {
+            name: urdf_path.display().to_string(),
+            text: utext,
+        },
+        &TextSource {
+            name: muscles.display().to_string(),
+            text: mtext,
+        },
+        options,
+    )
+    .map_err(LoadError::Invalid)
+}
+
+/// The hex SHA-256 of a text.
+pub fn sha256_hex(text: &str) -> String {
+    let h = Sha256::digest(text.as_bytes());
+    h.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Compile a URDF and a muscle file for one subject. On success returns the model and its
+/// warnings; on failure every diagnostic found (errors and warnings).
+pub fn compile(
+    urdf: &TextSource,
+    muscles: &TextSource,
+    options: &LoadOptions,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    let mut d = Diagnostics::new();
+    // Both files are read before giving up, so one run reports the problems of both.
+    let spec = match muscle_spec::parse(&muscles.name, &muscles.text) {
+        Ok((s, w)) => {
+            d.extend(w);
+            Some(s)
+        }
+        Err(e) => {
+            d.extend(e);
+            None
+        }
+    };
+    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
+    let (uspans, udiags) = urdf_text::scan(&uindex, &xml::Limits::default());
+    d.extend(udiags);
+    let (Some(spec), Some(uspans)) = (spec, uspans) else {
+        return Err(d);
+    };
+    if d.has_errors() {
+        return Err(d);
+    }
+    let robot = match urdf_rs::read_from_string(&urdf.text) {
+        Ok(r) => r,
+        Err(e) => {
+            d.push(Diagnostic::error(
+                "urdf-error",
+                Some(uspans.robot.clone()),
+                format!("the URDF reader failed: {e}"),
+            ));
+            return Err(d);
+        }
+    };
+    let resolved = match subject::resolve(
+        &spec,
+        &options.subject,
+        options.variant.as_deref(),
+        &options.overrides,
+    ) {
+        Ok(r) => r,
+        Err(e) => {
+            d.extend(e);
+            return Err(d);
+        }
+    };
+    let robot = scale_robot(
+        robot,
+        resolved.subject.length_scale,
+        resolved.subject.mass_scale,
+    );
+    let has_limit = |name: &str| uspans.joint(name).map(|j| j.has_limit).unwrap_or(true);
+    let tree = match from_urdf(
+        &robot,
+        &UrdfOptions {
+            has_limit: Some(&has_limit),
+            allow_triangle_violation: false,
+        },
+    ) {
+        Ok(t) => t,
+        Err(errors) => {
+            for e in errors {
+                d.push(tree_diagnostic(&e, &uspans));
+            }
+            return Err(d);
+        }
+    };
+    for w in tree.warnings() {
+        let TreeWarning::MimicIgnored { joint, leader } = w else {
+            continue;
+        };
+        // urdf_text already warns with a position; only add when it did not.
+        if !d.iter().any(|x| x.code == "mimic-joint") {
+            d.push(Diagnostic::warning(
+                "mimic-joint",
+                uspans.joint(joint).map(|j| j.element.clone()),
+                format!("joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"),
+            ));
+        }
+    }
+    let model = build(&spec, &tree, resolved, urdf, muscles, &mut d);
+    match model {
+        Some(m) if !d.has_errors() => {
+            let warnings = d.clone();
+            Ok((
+                Model {
+                    warnings: warnings.clone(),
+                    ..m
+                },
+                warnings,
+            ))
+        }
+        _ => Err(d),
+    }
+}
+
+/// Scale a robot's geometry by `k` and its masses by `ms` (inertia by ms k^2).
+pub fn scale_robot(mut robot: urdf_rs::Robot, k: f64, ms: f64) -> urdf_rs::Robot {
+    if k == 1.0 && ms == 1.0 {
+        return robot;
+    }
+    for j in &mut robot.joints {
+        for x in &mut j.origin.xyz.0 {
+            *x *= k;
+        }
+        if matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
+            j.limit.lower *= k;
+            j.limit.upper *= k;
+        }
+    }
+    for l in &mut robot.links {
+        for x in &mut l.inertial.origin.xyz.0 {
+            *x *= k;
+        }
+        l.inertial.mass.value *= ms;
+        let f = ms * k * k;
+        let i = &mut l.inertial.inertia;
+        for v in [
+            &mut i.ixx, &mut i.ixy, &mut i.ixz, &mut i.iyy, &mut i.iyz, &mut i.izz,
+        ] {
+            *v *= f;
+        }
+    }
+    robot
+}
+
+fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
+    let span = match &e.element {
+        TreeElement::Link(n) => idx.link(n).map(|l| match e.field {
+            TreeField::Mass => l.mass.clone().unwrap_or(l.element.clone()),
+            TreeField::Inertia => l.inertia.clone().unwrap_or(l.element.clone()),
+            TreeField::InertialOrigin => l.inertial_origin.clone().unwrap_or(l.element.clone()),
+            _ => l.name_attr.clone().unwrap_or(l.element.clone()),
+        }),
+        TreeElement::Joint(n) => idx.joint(n).map(|j| {
+            let f = match e.field {
+                TreeField::Parent => j.parent.clone(),
+                TreeField::Child => j.child.clone(),
+                TreeField::Type => j.joint_type.clone(),
+                TreeField::Axis => j.axis.clone(),
+                TreeField::Limit => j.limit.clone(),
+                TreeField::Origin => j.origin.clone(),
+                _ => j.name_attr.clone(),
+            };
+            f.unwrap_or(j.element.clone())
+        }),
+        TreeElement::Robot => Some(idx.robot.clone()),
+    };
+    Diagnostic::error("bad-tree", span.or(Some(idx.robot.clone())), e.to_string())
+}
+
+fn muscle_settings(r: &Resolved) -> MuscleSettings {
+    let num = |s: Setting| match r.settings.get(&s) {
+        Some(SettingValue::Number(v)) => *v,
+        _ => match subject::default_setting(s) {
+            SettingValue::Number(v) => v,
+            _ => f64::NAN,
+        },
+    };
+    MuscleSettings {
+        minimum_activation: num(Setting::MinimumActivation),
+        pennation_model: match r.settings.get(&Setting::PennationModel) {
+            Some(SettingValue::Pennation(PennationChoice::FixedAngle)) => {
+                PennationModel::FixedAngle
+            }
+            _ => PennationModel::ConstantThickness,
+        },
+        tendon_model: match r.settings.get(&Setting::TendonModel) {
+            Some(SettingValue::Tendon(TendonChoice::Rigid)) => TendonModel::Rigid,
+            _ => TendonModel::Compliant,
+        },
+        fv_extrapolation_threshold: num(Setting::FvExtrapolationThreshold),
+        fv_activation_floor: num(Setting::FvActivationFloor),
+        minimum_fiber_length_ratio: num(Setting::MinimumFiberLengthRatio),
+        maximum_pennation: num(Setting::MaximumPennationDeg).to_radians(),
+        ..MuscleSettings::default()
+    }
+}
+
+fn build(
+    spec: &MuscleFile,
+    tree: &Tree,
+    resolved: Resolved,
+    urdf: &TextSource,
+    muscles: &TextSource,
+    d: &mut Diagnostics,
+) -> Option<Model> {
+    let topology = TreeTopology::new(tree);
+    let bodies = tree.bodies();
+    let mut coordinates: Vec<Coordinate> = Vec::with_capacity(tree.nq());
+    let mut order: Vec<(usize, usize)> = bodies
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| b.coordinate.map(|c| (c, i)))
+        .collect();
+    order.sort_unstable();
+    for (_, i) in order {
+        let b = &bodies[i];
+        coordinates.push(Coordinate {
+            name: b.joint_name.clone(),
+            body: i,
+            revolute: matches!(b.joint, crate::dynamics::JointKind::Revolute { .. }),
+            limits: b.limits,
+        });
+    }
+    let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+    let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
+    let settings = muscle_settings(&resolved);
+    let k = resolved.subject.length_scale;
+
+    let mut units = Vec::new();
+    for (ms, rm) in spec.muscles.iter().zip(&resolved.muscles) {
+        let mut points = Vec::new();
+        let mut ok = true;
+        for p in &ms.points {
+            let Some(body) = link_names.iter().position(|n| *n == p.link.value) else {
+                let mut diag = Diagnostic::error(
+                    "unknown-link",
+                    Some(p.link.span.clone()),
+                    format!(
+                        "muscle `{}` has a point on link `{}`, which {} does not have",
+                        ms.name.value, p.link.value, urdf.name
+                    ),
+                )
+                .with_expected(format!("a link of the URDF ({})", link_names.join(", ")));
+                if let Some(h) = did_you_mean(&p.link.value, link_names.iter().copied()) {
+                    diag = diag.with_hint(h);
+                }
+                d.push(diag);
+                ok = false;
+                continue;
+            };
+            let condition = match &p.condition {
+                None => None,
+                Some(c) => match coordinates.iter().position(|x| x.name == c.joint.value) {
+                    Some(ci) => Some(Condition {
+                        coordinate: ci,
+                        min: c.min.value,
+                        max: c.max.value,
+                    }),
+                    None => {
+                        let mut diag = Diagnostic::error(
+                            "unknown-joint",
+                            Some(c.joint.span.clone()),
+                            format!("conditional point names joint `{}`, which is not a moving joint of {}", c.joint.value, urdf.name),
+                        )
+                        .with_expected(format!("a revolute, continuous or prismatic joint ({})", joint_names.join(", ")));
+                        if let Some(h) = did_you_mean(&c.joint.value, joint_names.iter().copied()) {
+                            diag = diag.with_hint(h);
+                        }
+                        d.push(diag);
+                        ok = false;
+                        None
+                    }
+                },
+            };
+            let [x, y, z] = p.xyz.value;
+            points.push(PathPoint {
+                body,
+                local: Vector3::new(x, y, z) * k,
+                condition,
+            });
+        }
+        if !ok {
+            continue;
+        }
+        if points.len() >= 2 && points.iter().all(|p| p.body == points[0].body) {
+            d.push(
+                Diagnostic::error(
+                    "single-link-path",
+                    Some(ms.span.clone()),
+                    format!(
+                        "every point of muscle `{}` is on link `{}`",
+                        ms.name.value, link_names[points[0].body]
+                    ),
+                )
+                .with_expected("points on at least two links, across a joint"),
+            );
+            continue;
+        }
+        let path = Path::new(points, &topology);
+        if path.coordinates.is_empty() && !d.has_errors() {
+            d.push(
+                Diagnostic::error(
+                    "crosses-no-joint",
+                    Some(ms.span.clone()),
+                    format!(
+                        "muscle `{}` crosses no moving joint: its length never changes",
+                        ms.name.value
+                    ),
+                )
+                .with_expected(
+                    "a path across at least one revolute, continuous or prismatic joint",
+                ),
+            );
+            continue;
+        }
+        let params = MuscleParams {
+            f0: rm.get(Param::F0),
+            l0: rm.get(Param::L0),
+            tendon_slack: rm.tendon_slack,
+            pennation: rm.get(Param::PennationDeg).to_radians(),
+            vmax: rm.get(Param::Vmax),
+            tau_act: rm.get(Param::TauAct),
+            tau_deact: rm.get(Param::TauDeact),
+            eps0_muscle: rm.get(Param::Eps0Muscle),
+            flen: rm.get(Param::Flen),
+            k_pe: rm.get(Param::KPe),
+            gamma: rm.get(Param::Gamma),
+            a_f: rm.get(Param::AF),
+            eps0_tendon: rm.get(Param::Eps0Tendon),
+            f_toe: rm.get(Param::FToe),
+            k_toe: rm.get(Param::KToe),
+        };
+        match Muscle::new(ms.name.value.clone(), params, settings.clone()) {
+            Ok(muscle) => units.push(MuscleUnit {
+                muscle,
+                path,
+                acknowledged: ms.acknowledge.clone(),
+            }),
+            Err(e) => d.push(Diagnostic::error(
+                "bad-muscle",
+                Some(ms.span.clone()),
+                format!("{e} (after the subject rules and overrides)"),
+            )),
+        }
+    }
+    for n in &resolved.notes {
+        d.push(Diagnostic::warning("override-replaced", None, n.clone()));
+    }
+    let gravity = spec
+        .gravity
+        .as_ref()
+        .map(|g| Vector3::new(g.value[0], g.value[1], g.value[2]))
+        .unwrap_or(Vector3::new(0.0, 0.0, -9.81));
+    Some(Model {
+        name: spec.name.clone().unwrap_or_else(|| "model".into()),
+        tree: tree.clone(),
+        topology,
+        coordinates,
+        gravity,
+        muscles: units,
+        subject: resolved.subject,
+        variant: resolved.variant,
+        settings: resolved.settings,
+        sources: vec![
+            SourceFile {
+                role: "urdf",
+                path: urdf.name.clone(),
+                sha256: sha256_hex(&urdf.text),
+            },
+            SourceFile {
+                role: "muscles",
+                path: muscles.name.clone(),
+                sha256: sha256_hex(&muscles.text),
+            },
+        ],
+        warnings: Diagnostics::new(),
+        notes: resolved.notes,
+    })
+}

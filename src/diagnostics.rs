@@ -1,0 +1,323 @@
+//! The one diagnostic type every reader and check of musclesim uses.
+//!
+//! A [`Diagnostic`] carries a stable kebab-case `code` (tests and editors match on it), a
+//! severity, the place in a source file (file, 1-based line and column, byte offset), a
+//! one-line message, what was expected, and an optional hint. Readers collect every problem
+//! of a file into a [`Diagnostics`] list instead of stopping at the first one.
+//!
+//! Positions come from byte offsets; [`LineIndex`] turns an offset into line and column
+//! (columns count characters, not bytes, so a marker lines up under non-ASCII text).
+
+use std::fmt;
+use std::sync::Arc;
+
+/// How serious a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The model cannot be built.
+    Error,
+    /// The model builds but something looks wrong.
+    Warning,
+}
+
+impl fmt::Display for Severity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Severity::Error => f.write_str("error"),
+            Severity::Warning => f.write_str("warning"),
+        }
+    }
+}
+
+/// A place in a source file.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Span {
+    /// The file as the user named it.
+    pub file: Arc<str>,
+    /// 1-based line.
+    pub line: u32,
+    /// 1-based column, in characters.
+    pub column: u32,
+    /// Byte offset of the start in the file.
+    pub offset: usize,
+    /// Length in bytes of the marked text (0 when unknown).
+    pub len: usize,
+}
+
+/// One problem found in the input.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Diagnostic {
+    /// Stable kebab-case code, for example `unknown-attribute`.
+    pub code: &'static str,
+    pub severity: Severity,
+    /// Where it is; `None` for problems with no place (an unreadable file).
+    pub span: Option<Span>,
+    /// One line saying what is wrong.
+    pub message: String,
+    /// What was expected instead, when that can be said.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expected: Option<String>,
+    /// A suggestion, for example "did you mean `soleus`?".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hint: Option<String>,
+    /// A warning that the file acknowledges (reported, not repeated as a problem).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub acknowledged: bool,
+}
+
+impl Diagnostic {
+    pub fn error(code: &'static str, span: Option<Span>, message: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            span,
+            message: message.into(),
+            expected: None,
+            hint: None,
+            acknowledged: false,
+        }
+    }
+
+    pub fn warning(code: &'static str, span: Option<Span>, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(code, span, message)
+        }
+    }
+
+    pub fn with_expected(mut self, expected: impl Into<String>) -> Self {
+        self.expected = Some(expected.into());
+        self
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
+        self.hint = Some(hint.into());
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    /// `file:line:column: code: message (expected ...)` for errors and
+    /// `file:line:column: code: warning: message` for warnings; without the place when
+    /// there is none.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(s) = &self.span {
+            write!(f, "{}:{}:{}: ", s.file, s.line, s.column)?;
+        }
+        write!(f, "{}: ", self.code)?;
+        if self.severity == Severity::Warning {
+            f.write_str("warning: ")?;
+        }
+        f.write_str(&self.message)?;
+        if let Some(e) = &self.expected {
+            write!(f, " (expected {e})")?;
+        }
+        if self.acknowledged {
+            f.write_str(" [acknowledged]")?;
+        }
+        Ok(())
+    }
+}
+
+/// Every diagnostic of one run, in the order found.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[serde(transparent)]
+pub struct Diagnostics(pub Vec<Diagnostic>);
+
+impl Diagnostics {
+    pub fn new() -> Self {
+        Diagnostics(Vec::new())
+    }
+    pub fn push(&mut self, d: Diagnostic) {
+        self.0.push(d);
+    }
+    pub fn extend(&mut self, other: Diagnostics) {
+        self.0.extend(other.0);
+    }
+    pub fn has_errors(&self) -> bool {
+        self.0.iter().any(Diagnostic::is_error)
+    }
+    pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.0.iter().filter(|d| d.is_error())
+    }
+    pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.0.iter().filter(|d| !d.is_error())
+    }
+    pub fn iter(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.0.iter()
+    }
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// Sort by file, then position, keeping the order of equal places.
+    pub fn sort(&mut self) {
+        self.0.sort_by(|a, b| {
+            let ka = a.span.as_ref().map(|s| (s.file.clone(), s.offset));
+            let kb = b.span.as_ref().map(|s| (s.file.clone(), s.offset));
+            ka.cmp(&kb)
+        });
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for d in &self.0 {
+            writeln!(f, "{d}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+/// Maps byte offsets of one source text to 1-based line and column.
+#[derive(Clone, Debug)]
+pub struct LineIndex {
+    file: Arc<str>,
+    text: Arc<str>,
+    line_starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub fn new(file: impl Into<Arc<str>>, text: impl Into<Arc<str>>) -> Self {
+        let text: Arc<str> = text.into();
+        let mut line_starts = vec![0];
+        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        LineIndex {
+            file: file.into(),
+            text,
+            line_starts,
+        }
+    }
+
+    pub fn file(&self) -> &Arc<str> {
+        &self.file
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// 1-based (line, column) of a byte offset; offsets past the end point at the end.
+    pub fn line_col(&self, offset: usize) -> (u32, u32) {
+        let offset = offset.min(self.text.len());
+        let line = match self.line_starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        let start = self.line_starts[line];
+        let mut end = offset;
+        while !self.text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let column = self.text[start..end].chars().count() + 1;
+        (line as u32 + 1, column as u32)
+    }
+
+    /// A span for `len` bytes at `offset`.
+    pub fn span(&self, offset: usize, len: usize) -> Span {
+        let (line, column) = self.line_col(offset);
+        Span {
+            file: self.file.clone(),
+            line,
+            column,
+            offset,
+            len,
+        }
+    }
+
+    /// The text of 1-based line `line`, without its line break.
+    pub fn line_text(&self, line: u32) -> &str {
+        let i = (line as usize).saturating_sub(1);
+        if i >= self.line_starts.len() {
+            return "";
+        }
+        let start = self.line_starts[i];
+        let end = self
+            .line_starts
+            .get(i + 1)
+            .map(|e| e - 1)
+            .unwrap_or(self.text.len());
+        self.text[start..end].trim_end_matches('\r')
+    }
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// The closest candidate to `name` within a distance of a third of its length (at least 1),
+/// as a hint "did you mean `x`?".
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
+    let limit = (name.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| format!("did you mean `{c}`?"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_from_one_and_in_chars() {
+        let idx = LineIndex::new("f.xml", "ab\nçd e\n");
+        assert_eq!(idx.line_col(0), (1, 1));
+        assert_eq!(idx.line_col(3), (2, 1));
+        // 'ç' is two bytes: 'd' is at byte 5, column 2.
+        assert_eq!(idx.line_col(5), (2, 2));
+        assert_eq!(idx.line_text(2), "çd e");
+        assert_eq!(idx.line_col(1000), (3, 1));
+    }
+
+    #[test]
+    fn hints_pick_the_nearest_name() {
+        assert_eq!(edit_distance("soleus", "solues"), 2);
+        assert_eq!(
+            did_you_mean("soleos", ["soleus", "gastrocnemius"]).as_deref(),
+            Some("did you mean `soleus`?")
+        );
+        assert_eq!(did_you_mean("xyz", ["soleus"]), None);
+    }
+
+    #[test]
+    fn display_has_file_line_column_code() {
+        let idx = LineIndex::new("m.xml", "<a>\n  <b/>\n");
+        let d = Diagnostic::error(
+            "unknown-element",
+            Some(idx.span(6, 4)),
+            "unknown element `b`",
+        )
+        .with_expected("`muscle`");
+        assert_eq!(
+            d.to_string(),
+            "m.xml:2:3: unknown-element: unknown element `b` (expected `muscle`)"
+        );
+    }
+}

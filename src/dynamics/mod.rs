@@ -1,0 +1,70 @@
+//! Multibody dynamics of a fixed-base kinematic tree (issue #4): forward kinematics, inverse
+//! dynamics (recursive Newton-Euler), the joint-space mass matrix (composite rigid body),
+//! forward and hybrid dynamics (articulated body), and point kinematics for muscle paths.
+//!
+//! This is not in Thelen (2003): the paper's Appendix gives the muscle model only; the skeleton
+//! that muscles drive follows Featherstone, *Rigid Body Dynamics Algorithms* (2008), whose
+//! equation and table numbers the functions cite. Design after Pinocchio: an immutable `Tree`
+//! built once, a `Data` workspace sized from it once, and free functions
+//! `f(&Tree, &mut Data, inputs)` that never allocate.
+//!
+//! # Conventions
+//! - Equations of motion `M(q) q̈ + h(q, v) = τ`, `h` = Coriolis, centrifugal and gravity terms.
+//! - Joint frame = child link frame (URDF); a joint's axis is in that frame. Revolute joints
+//!   rotate by q about the axis (right-handed), prismatic joints translate by q along it.
+//! - Spatial vectors are 3-vector pairs in each body's frame about its origin: motion
+//!   `(ω, v)`, force `(n, f)` (see `spatial`). Gravity enters as a root acceleration `−g`.
+//! - The root body (index 0) is the world frame. Floating bases are not modelled.
+//!
+//! # Symbols
+//! | symbol | Rust | unit |
+//! |---|---|---|
+//! | q, q̇ (v), q̈ (a) | `q`, `v`, `a` / `data.qdd` | rad, rad/s, rad/s² (m, m/s, m/s² prismatic) |
+//! | τ | `tau` | N·m (N prismatic) |
+//! | M(q) | `data.mass_matrix` | kg·m², kg·m, kg |
+//! | g | `gravity` | m/s², world frame |
+//! | world pose of link i | `data.world_pose[i]`, `data.world[i]` | m |
+//! | Sᵢ | joint axis as a motion subspace | - |
+//! | Iᵢ, Iᵃᵢ | `SpatialInertia` | kg, kg·m, kg·m² |
+//!
+//! # Departures from the textbook
+//! - Spatial inertias are kept as 3x3 blocks and transforms as (R, p) pairs instead of 6x6
+//!   Plücker matrices: the same algebra with fewer operations.
+//! - Hybrid dynamics (RBDA §9.2): a non-free joint passes its subtree's articulated inertia to
+//!   its parent unreduced and its known acceleration into the bias force; its holding force is
+//!   `Sᵀ (Iᵃ a + pᵃ)`. This equals solving the free block of the partitioned mass matrix.
+//! - Bodies welded by fixed joints are merged into one segment when the tree is built (as
+//!   Pinocchio does), so the dynamics loop over moving joints only.
+//! - Singular articulated inertia of a free coordinate is an error naming the joint (relative
+//!   threshold 1e-12 of the block trace), not a NaN.
+//! - URDF `<dynamics damping friction>`, `<mimic>` coupling, safety controllers, calibration,
+//!   visual and collision geometry (mesh files are never opened) are ignored; mimic joints
+//!   become independent coordinates with a warning.
+
+mod aba;
+mod crba;
+mod data;
+mod error;
+mod kinematics;
+mod rnea;
+pub mod spatial;
+mod tree;
+mod urdf;
+
+#[cfg(test)]
+mod tests;
+
+pub use aba::{aba, hybrid_dynamics, HybridInput};
+pub use crba::crba;
+pub use data::Data;
+pub use error::DynamicsError;
+pub use kinematics::{
+    accumulate_point_force, center_of_mass, forward_kinematics, kinetic_energy,
+    point_jacobian_into, point_velocity, point_world, potential_energy,
+};
+pub use rnea::{gravity_forces, nonlinear_effects, rnea};
+pub use tree::{
+    Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
+    INERTIA_TOLERANCE,
+};
+pub use urdf::{from_urdf, UrdfOptions};

@@ -1,0 +1,666 @@
+//! The kinematic tree: bodies in parent-first order, each with the joint that connects it to its
+//! parent, its placement and its inertia.
+
+use super::spatial::{Force, Motion, SpatialInertia, Transform};
+use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
+use std::collections::HashMap;
+use std::fmt;
+
+/// The motion a joint allows between its parent link and its child link.
+///
+/// The axis is a unit vector in the joint frame (= the child link frame, URDF convention).
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointKind {
+    /// No motion, no coordinate.
+    Fixed,
+    /// Rotation by `q` (rad) about `axis`, right-handed. URDF `continuous` joints are revolute
+    /// joints without limits.
+    Revolute {
+        /// Rotation axis in the joint frame (unitless, unit length).
+        axis: Unit<Vector3<f64>>,
+    },
+    /// Translation by `q` (m) along `axis`.
+    Prismatic {
+        /// Translation axis in the joint frame (unitless, unit length).
+        axis: Unit<Vector3<f64>>,
+    },
+}
+
+/// One link of the tree and the joint connecting it to its parent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Link name.
+    pub name: String,
+    /// Parent body index (always smaller than this body's index); `None` only for the root.
+    pub parent: Option<usize>,
+    /// Name of the joint from the parent (empty for the root).
+    pub joint_name: String,
+    /// Joint frame in the parent link frame at q = 0 (URDF joint `<origin>`), m and rad.
+    pub placement: Isometry3<f64>,
+    /// Joint type and axis.
+    pub joint: JointKind,
+    /// Coordinate index of the joint; `None` for fixed joints and the root.
+    pub coordinate: Option<usize>,
+    /// Position limits (lower, upper) in rad or m; `None` when unlimited.
+    pub limits: Option<(f64, f64)>,
+    /// Mass, kg (≥ 0).
+    pub mass: f64,
+    /// Centre of mass in the link frame, m.
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass in link axes, kg·m² (symmetric positive semi-definite,
+    /// principal moments obeying the triangle inequality).
+    pub inertia_com: Matrix3<f64>,
+}
+
+/// Which element of the model an error is about.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TreeElement {
+    /// A link, by name.
+    Link(String),
+    /// A joint, by name.
+    Joint(String),
+    /// The model as a whole.
+    Robot,
+}
+
+/// Which field of the element an error is about (URDF element or attribute).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TreeField {
+    /// The `name` attribute.
+    Name,
+    /// `<parent link>` of a joint, or `Body::parent`.
+    Parent,
+    /// `<child link>` of a joint.
+    Child,
+    /// The joint `type` attribute.
+    Type,
+    /// `<axis xyz>`.
+    Axis,
+    /// `<limit lower upper>`.
+    Limit,
+    /// `<origin>` of a joint.
+    Origin,
+    /// `<inertial><mass value>`.
+    Mass,
+    /// `<inertial><origin>`.
+    InertialOrigin,
+    /// `<inertial><inertia>`.
+    Inertia,
+    /// `Body::coordinate` (trees built by hand).
+    Coordinate,
+}
+
+/// What is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TreeErrorKind {
+    /// A second link or joint with the same name.
+    DuplicateName,
+    /// A joint names a link that does not exist.
+    MissingLink {
+        /// The link name the joint gives.
+        link: String,
+    },
+    /// A link is the child of more than one joint (the second joint is reported).
+    SeveralParents {
+        /// The link.
+        link: String,
+    },
+    /// Every link is some joint's child.
+    NoRoot,
+    /// More than one link is no joint's child.
+    SeveralRoots {
+        /// All root links.
+        roots: Vec<String>,
+    },
+    /// The link is not reachable from the root: it sits on a cycle of joints.
+    Cycle,
+    /// Joint types this module does not simulate (floating, planar, spherical).
+    UnsupportedJointType {
+        /// The URDF type name.
+        joint_type: String,
+    },
+    /// Zero-length or non-finite joint axis.
+    InvalidAxis {
+        /// The axis as given.
+        xyz: [f64; 3],
+    },
+    /// Lower limit above upper limit, or a NaN limit.
+    LimitOrder {
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// Negative or non-finite mass.
+    InvalidMass {
+        /// The mass, kg.
+        mass: f64,
+    },
+    /// A non-finite number in a pose or inertia.
+    NonFinite,
+    /// The inertia matrix has a negative principal moment (or is not symmetric).
+    InertiaNotPositiveSemiDefinite {
+        /// Principal moments, kg·m².
+        principal: [f64; 3],
+    },
+    /// One principal moment exceeds the sum of the other two.
+    InertiaTriangleInequality {
+        /// Principal moments, kg·m².
+        principal: [f64; 3],
+    },
+    /// Hand-built tree: the root has a parent or joint, a body's parent index is not smaller than
+    /// its own, a coordinate is missing, repeated or out of range.
+    Structure {
+        /// What rule was broken.
+        rule: &'static str,
+    },
+}
+
+/// A problem found while building a `Tree`, naming the element and field so a caller can point
+/// at the line in the source file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeError {
+    /// The offending element.
+    pub element: TreeElement,
+    /// The offending field of it.
+    pub field: TreeField,
+    /// What is wrong.
+    pub kind: TreeErrorKind,
+}
+
+impl fmt::Display for TreeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.element {
+            TreeElement::Link(n) => write!(f, "link `{n}`")?,
+            TreeElement::Joint(n) => write!(f, "joint `{n}`")?,
+            TreeElement::Robot => write!(f, "robot")?,
+        }
+        write!(f, " ({:?}): ", self.field)?;
+        match &self.kind {
+            TreeErrorKind::DuplicateName => write!(f, "name used twice"),
+            TreeErrorKind::MissingLink { link } => write!(f, "no link named `{link}`"),
+            TreeErrorKind::SeveralParents { link } => {
+                write!(f, "link `{link}` is already the child of another joint")
+            }
+            TreeErrorKind::NoRoot => write!(f, "no root link: every link is a joint's child"),
+            TreeErrorKind::SeveralRoots { roots } => {
+                write!(f, "several root links: {}", roots.join(", "))
+            }
+            TreeErrorKind::Cycle => write!(f, "link is on a cycle, unreachable from the root"),
+            TreeErrorKind::UnsupportedJointType { joint_type } => write!(
+                f,
+                "joint type `{joint_type}` is not supported (revolute, continuous, prismatic, \
+                 fixed are)"
+            ),
+            TreeErrorKind::InvalidAxis { xyz } => {
+                write!(f, "axis {xyz:?} is zero or not finite")
+            }
+            TreeErrorKind::LimitOrder { lower, upper } => {
+                write!(f, "lower limit {lower} is above upper limit {upper}")
+            }
+            TreeErrorKind::InvalidMass { mass } => {
+                write!(f, "mass {mass} kg is negative or not finite")
+            }
+            TreeErrorKind::NonFinite => write!(f, "value is not finite"),
+            TreeErrorKind::InertiaNotPositiveSemiDefinite { principal } => write!(
+                f,
+                "inertia is not positive semi-definite (principal moments {principal:?} kg·m²)"
+            ),
+            TreeErrorKind::InertiaTriangleInequality { principal } => write!(
+                f,
+                "principal moments {principal:?} kg·m² break the triangle inequality"
+            ),
+            TreeErrorKind::Structure { rule } => write!(f, "{rule}"),
+        }
+    }
+}
+
+impl std::error::Error for TreeError {}
+
+/// A non-fatal remark from building a tree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TreeWarning {
+    /// A `<mimic>` joint was made an independent coordinate.
+    MimicIgnored {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it mimics.
+        leader: String,
+    },
+    /// A link's principal moments break the triangle inequality (no rigid body has them);
+    /// accepted because `UrdfOptions::allow_triangle_violation` was set.
+    InertiaTriangleInequality {
+        /// The link.
+        link: String,
+        /// Principal moments, kg·m².
+        principal: [f64; 3],
+    },
+}
+
+/// Relative tolerance of the inertia checks (semi-definiteness and triangle inequality), relative
+/// to the trace. Equality cases such as a flat body (Ixx + Izz = Iyy) pass.
+pub const INERTIA_TOLERANCE: f64 = 1e-9;
+
+/// Checks a body's mass and inertia; returns the problems found. With `triangle == false` the
+/// triangle inequality is not checked.
+pub(crate) fn check_inertia(
+    link: &str,
+    mass: f64,
+    com: &Vector3<f64>,
+    inertia: &Matrix3<f64>,
+    triangle: bool,
+) -> Vec<TreeError> {
+    let mut errors = Vec::new();
+    let err = |field, kind| TreeError {
+        element: TreeElement::Link(link.to_string()),
+        field,
+        kind,
+    };
+    if !(mass.is_finite() && mass >= 0.0) {
+        errors.push(err(TreeField::Mass, TreeErrorKind::InvalidMass { mass }));
+    }
+    if !com.iter().all(|c| c.is_finite()) {
+        errors.push(err(TreeField::InertialOrigin, TreeErrorKind::NonFinite));
+    }
+    if !inertia.iter().all(|c| c.is_finite()) {
+        errors.push(err(TreeField::Inertia, TreeErrorKind::NonFinite));
+        return errors;
+    }
+    let eig = inertia.symmetric_eigenvalues();
+    let mut p = [eig[0], eig[1], eig[2]];
+    p.sort_by(f64::total_cmp);
+    let scale = p.iter().map(|x| x.abs()).sum::<f64>();
+    let tol = INERTIA_TOLERANCE * scale;
+    let asym = (inertia - inertia.transpose()).abs().max();
+    if p[0] < -tol || asym > tol {
+        errors.push(err(
+            TreeField::Inertia,
+            TreeErrorKind::InertiaNotPositiveSemiDefinite { principal: p },
+        ));
+    } else if triangle && p[2] > p[0] + p[1] + tol {
+        errors.push(err(
+            TreeField::Inertia,
+            TreeErrorKind::InertiaTriangleInequality { principal: p },
+        ));
+    }
+    errors
+}
+
+/// The joint's motion, pre-digested for the algorithms.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum JointMotion {
+    Fixed,
+    Revolute(Vector3<f64>),
+    Prismatic(Vector3<f64>),
+}
+
+/// Per-body constants the algorithms use (computed once in `Tree::new`).
+#[derive(Clone, Debug)]
+pub(crate) struct BodyConstants {
+    pub(crate) parent: usize,
+    pub(crate) placement: Transform,
+    pub(crate) inertia: SpatialInertia,
+    pub(crate) motion: JointMotion,
+    pub(crate) coordinate: usize,
+    /// The body this joint moves (for segments: the body at the segment's root).
+    pub(crate) body: usize,
+}
+
+impl BodyConstants {
+    /// Parent-from-child transform at joint position `q` (rad or m; ignored for fixed joints).
+    #[inline]
+    pub(crate) fn joint_transform(&self, q: f64) -> Transform {
+        match self.motion {
+            JointMotion::Fixed => self.placement,
+            JointMotion::Revolute(a) => {
+                let (s, c) = q.sin_cos();
+                let p = &self.placement.rotation;
+                // Axis along a coordinate axis (most URDFs): rotate two columns of the placement.
+                let aligned =
+                    |k: usize| a[k] == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0;
+                let rotation = if let Some(k) = (0..3).find(|&k| aligned(k)) {
+                    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+                    let (ci, cj) = (p.column(i).into_owned(), p.column(j).into_owned());
+                    let mut r = *p;
+                    r.set_column(i, &(ci * c + cj * s));
+                    r.set_column(j, &(cj * c - ci * s));
+                    r
+                } else {
+                    // Rodrigues: R = c 1 + s [a]× + (1 − c) a aᵀ.
+                    let t = 1.0 - c;
+                    let r = Matrix3::new(
+                        c + t * a.x * a.x,
+                        t * a.x * a.y - s * a.z,
+                        t * a.x * a.z + s * a.y,
+                        t * a.x * a.y + s * a.z,
+                        c + t * a.y * a.y,
+                        t * a.y * a.z - s * a.x,
+                        t * a.x * a.z - s * a.y,
+                        t * a.y * a.z + s * a.x,
+                        c + t * a.z * a.z,
+                    );
+                    p * r
+                };
+                Transform {
+                    rotation,
+                    translation: self.placement.translation,
+                }
+            }
+            JointMotion::Prismatic(a) => Transform {
+                rotation: self.placement.rotation,
+                translation: self.placement.translation + self.placement.rotation * (a * q),
+            },
+        }
+    }
+
+    /// `I S`: the inertia applied to the unit motion of this joint (force-like).
+    #[inline]
+    pub(crate) fn inertia_times_axis(&self, i: &SpatialInertia) -> Force {
+        match self.motion {
+            JointMotion::Fixed => Force::zero(),
+            JointMotion::Revolute(a) => Force {
+                moment: i.angular * a,
+                force: i.coupling.tr_mul(&a),
+            },
+            JointMotion::Prismatic(a) => Force {
+                moment: i.coupling * a,
+                force: i.linear * a,
+            },
+        }
+    }
+
+    /// `Sᵀ f`: the component of a force along this joint's motion.
+    #[inline]
+    pub(crate) fn project(&self, f: &Force) -> f64 {
+        match self.motion {
+            JointMotion::Fixed => 0.0,
+            JointMotion::Revolute(a) => a.dot(&f.moment),
+            JointMotion::Prismatic(a) => a.dot(&f.force),
+        }
+    }
+
+    /// The joint motion subspace times a rate, `S · qd`, in the child frame.
+    #[inline]
+    pub(crate) fn subspace_times(&self, qd: f64) -> Motion {
+        match self.motion {
+            JointMotion::Fixed => Motion::zero(),
+            JointMotion::Revolute(a) => Motion {
+                angular: a * qd,
+                linear: Vector3::zeros(),
+            },
+            JointMotion::Prismatic(a) => Motion {
+                angular: Vector3::zeros(),
+                linear: a * qd,
+            },
+        }
+    }
+}
+
+/// A fixed-base kinematic tree, flat and contiguous, parents before children. Immutable once
+/// built: change the bodies and build again.
+///
+/// `bodies[0]` is the root link, fixed to the world (its frame is the world frame); it has no
+/// joint and no coordinate.
+#[derive(Clone, Debug)]
+pub struct Tree {
+    bodies: Vec<Body>,
+    nq: usize,
+    coordinate_names: Vec<String>,
+    coordinate_body: Vec<usize>,
+    warnings: Vec<TreeWarning>,
+    /// Per-body constants (kinematics of every link).
+    pub(crate) constants: Vec<BodyConstants>,
+    /// Moving segments for the dynamics: each moving joint with the bodies welded to its child
+    /// by fixed joints merged in (inertia summed, placements composed). `segments[0]` is the
+    /// world with everything fixed to it.
+    pub(crate) segments: Vec<BodyConstants>,
+}
+
+impl Tree {
+    /// Builds a tree from bodies in parent-first order, checking every rule and collecting every
+    /// problem: `bodies[0]` is the root (no parent, fixed joint, no coordinate); every other body
+    /// has a parent with a smaller index; non-fixed joints, and only they, have coordinates, which
+    /// number 0..nq each once; masses and inertias are physical; names are unique.
+    pub fn new(bodies: Vec<Body>) -> Result<Tree, Vec<TreeError>> {
+        Tree::with_warnings(bodies, Vec::new(), true)
+    }
+
+    pub(crate) fn with_warnings(
+        bodies: Vec<Body>,
+        warnings: Vec<TreeWarning>,
+        triangle: bool,
+    ) -> Result<Tree, Vec<TreeError>> {
+        let mut errors = Vec::new();
+        let structure = |element: TreeElement, field, rule| TreeError {
+            element,
+            field,
+            kind: TreeErrorKind::Structure { rule },
+        };
+        if bodies.is_empty() {
+            errors.push(structure(
+                TreeElement::Robot,
+                TreeField::Name,
+                "the tree has no bodies",
+            ));
+            return Err(errors);
+        }
+        let nq = bodies
+            .iter()
+            .filter(|b| !matches!(b.joint, JointKind::Fixed))
+            .count();
+        let mut coordinate_body = vec![usize::MAX; nq];
+        let mut link_names = HashMap::new();
+        let mut joint_names = HashMap::new();
+        for (i, b) in bodies.iter().enumerate() {
+            let link = || TreeElement::Link(b.name.clone());
+            let joint = || TreeElement::Joint(b.joint_name.clone());
+            if link_names.insert(b.name.as_str(), i).is_some() {
+                errors.push(TreeError {
+                    element: link(),
+                    field: TreeField::Name,
+                    kind: TreeErrorKind::DuplicateName,
+                });
+            }
+            if i == 0 {
+                if b.parent.is_some()
+                    || !matches!(b.joint, JointKind::Fixed)
+                    || b.coordinate.is_some()
+                {
+                    errors.push(structure(
+                        link(),
+                        TreeField::Parent,
+                        "the root body must have no parent, a fixed joint and no coordinate",
+                    ));
+                }
+            } else {
+                if joint_names.insert(b.joint_name.as_str(), i).is_some() {
+                    errors.push(TreeError {
+                        element: joint(),
+                        field: TreeField::Name,
+                        kind: TreeErrorKind::DuplicateName,
+                    });
+                }
+                if !matches!(b.parent, Some(p) if p < i) {
+                    errors.push(structure(
+                        link(),
+                        TreeField::Parent,
+                        "a body's parent must come before it",
+                    ));
+                }
+                match (&b.joint, b.coordinate) {
+                    (JointKind::Fixed, None) => {}
+                    (JointKind::Fixed, Some(_)) => errors.push(structure(
+                        joint(),
+                        TreeField::Coordinate,
+                        "a fixed joint has no coordinate",
+                    )),
+                    (_, Some(c)) if c < nq && coordinate_body[c] == usize::MAX => {
+                        coordinate_body[c] = i
+                    }
+                    (_, _) => errors.push(structure(
+                        joint(),
+                        TreeField::Coordinate,
+                        "a moving joint needs a coordinate in 0..nq not used by another joint",
+                    )),
+                }
+            }
+            if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &b.joint {
+                if !axis.iter().all(|c| c.is_finite()) {
+                    errors.push(TreeError {
+                        element: joint(),
+                        field: TreeField::Axis,
+                        kind: TreeErrorKind::InvalidAxis {
+                            xyz: [axis.x, axis.y, axis.z],
+                        },
+                    });
+                }
+            }
+            let p = &b.placement;
+            if !(p.translation.vector.iter().all(|c| c.is_finite())
+                && p.rotation.coords.iter().all(|c| c.is_finite()))
+            {
+                errors.push(TreeError {
+                    element: joint(),
+                    field: TreeField::Origin,
+                    kind: TreeErrorKind::NonFinite,
+                });
+            }
+            if let Some((lower, upper)) = b.limits {
+                if lower.is_nan() || upper.is_nan() || lower > upper {
+                    errors.push(TreeError {
+                        element: joint(),
+                        field: TreeField::Limit,
+                        kind: TreeErrorKind::LimitOrder { lower, upper },
+                    });
+                }
+            }
+            errors.extend(check_inertia(
+                &b.name,
+                b.mass,
+                &b.com,
+                &b.inertia_com,
+                triangle,
+            ));
+        }
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let constants: Vec<BodyConstants> = bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| BodyConstants {
+                body: i,
+                parent: b.parent.unwrap_or(0),
+                placement: Transform {
+                    rotation: *b.placement.rotation.to_rotation_matrix().matrix(),
+                    translation: b.placement.translation.vector,
+                },
+                inertia: SpatialInertia::rigid(b.mass, &b.com, &b.inertia_com),
+                motion: match &b.joint {
+                    JointKind::Fixed => JointMotion::Fixed,
+                    JointKind::Revolute { axis } => JointMotion::Revolute(axis.into_inner()),
+                    JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
+                },
+                coordinate: b.coordinate.unwrap_or(usize::MAX),
+            })
+            .collect();
+        let segments = merge_fixed(&constants);
+        let coordinate_names = coordinate_body
+            .iter()
+            .map(|&i| bodies[i].joint_name.clone())
+            .collect();
+        Ok(Tree {
+            bodies,
+            nq,
+            coordinate_names,
+            coordinate_body,
+            warnings,
+            constants,
+            segments,
+        })
+    }
+
+    /// The bodies, parents first; `bodies()[0]` is the root.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// Number of coordinates (moving joints).
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// Joint name of each coordinate, by coordinate index (URDF joint order for `from_urdf`).
+    pub fn coordinate_names(&self) -> &[String] {
+        &self.coordinate_names
+    }
+
+    /// Body index moved by each coordinate.
+    pub fn coordinate_body(&self) -> &[usize] {
+        &self.coordinate_body
+    }
+
+    /// Index of the body (link) with this name.
+    pub fn body_index(&self, link: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == link)
+    }
+
+    /// Coordinate index of the joint with this name (None for fixed or unknown joints).
+    pub fn coordinate_index(&self, joint: &str) -> Option<usize> {
+        self.coordinate_names.iter().position(|n| n == joint)
+    }
+
+    /// Non-fatal remarks from building (e.g. mimic joints made independent).
+    pub fn warnings(&self) -> &[TreeWarning] {
+        &self.warnings
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+}
+
+/// Welds bodies attached by fixed joints to the segment of their parent: the dynamics then loop
+/// over moving joints only.
+fn merge_fixed(constants: &[BodyConstants]) -> Vec<BodyConstants> {
+    let mut segments: Vec<BodyConstants> = Vec::new();
+    // For each body: its segment and its frame in that segment's frame.
+    let mut segment_of = vec![0usize; constants.len()];
+    let mut frame_in_segment = vec![Transform::identity(); constants.len()];
+    for (i, b) in constants.iter().enumerate() {
+        if i == 0 {
+            segments.push(BodyConstants {
+                parent: 0,
+                placement: Transform::identity(),
+                inertia: b.inertia,
+                motion: JointMotion::Fixed,
+                coordinate: usize::MAX,
+                body: 0,
+            });
+            continue;
+        }
+        let parent_segment = segment_of[b.parent];
+        let placement = frame_in_segment[b.parent].compose(&b.placement);
+        match b.motion {
+            JointMotion::Fixed => {
+                segment_of[i] = parent_segment;
+                frame_in_segment[i] = placement;
+                let moved = b.inertia.to_parent(&placement);
+                segments[parent_segment].inertia.add_assign(&moved);
+            }
+            _ => {
+                segment_of[i] = segments.len();
+                segments.push(BodyConstants {
+                    parent: parent_segment,
+                    placement,
+                    inertia: b.inertia,
+                    motion: b.motion,
+                    coordinate: b.coordinate,
+                    body: i,
+                });
+            }
+        }
+    }
+    segments
+}

@@ -1,0 +1,545 @@
+//! Building a `Tree` from a parsed URDF (`urdf_rs::Robot`), collecting every problem.
+//!
+//! Read: links' `<inertial>` (origin, mass, inertia), joints' type, origin, parent, child, axis,
+//! limit (lower, upper), mimic (warned about). Ignored: visual and collision geometry (mesh file
+//! names are never opened), materials, `<dynamics>`, calibration, safety controllers, effort and
+//! velocity limits, transmissions and gazebo tags.
+
+use super::tree::{
+    check_inertia, Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField,
+    TreeWarning,
+};
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+use urdf_rs::JointType;
+
+/// Options of `from_urdf`.
+#[derive(Clone, Copy, Default)]
+pub struct UrdfOptions<'a> {
+    /// Whether the joint with this name had a `<limit>` element in the file. urdf-rs reads an
+    /// absent `<limit>` (URDF 1.0) as `lower = upper = 0`, indistinguishable from a joint limited
+    /// to 0; give this from a pass over the text so an absent limit means unlimited. `None`
+    /// takes every revolute and prismatic joint's limits as written (infinite bounds, as urdf-rs
+    /// gives for absent limits in URDF ≥ 1.2, still mean unlimited).
+    pub has_limit: Option<&'a dyn Fn(&str) -> bool>,
+    /// Accept inertias whose principal moments break the triangle inequality (as some
+    /// published robot files have, e.g. ANYmal C's camera and hatch links), reporting each in
+    /// `Tree::warnings` instead of refusing it. Default `false`: refuse.
+    pub allow_triangle_violation: bool,
+}
+
+impl std::fmt::Debug for UrdfOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("UrdfOptions")
+            .field("has_limit", &self.has_limit.map(|_| "fn"))
+            .field("allow_triangle_violation", &self.allow_triangle_violation)
+            .finish()
+    }
+}
+
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = p.xyz.0;
+    let [r, pi, ya] = p.rpy.0;
+    // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll), as nalgebra's from_euler_angles.
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, ya),
+    )
+}
+
+fn finite(p: &urdf_rs::Pose) -> bool {
+    p.xyz.0.iter().chain(p.rpy.0.iter()).all(|c| c.is_finite())
+}
+
+/// Builds the tree of a URDF robot with a fixed base: the single root link is the world frame.
+///
+/// Bodies are ordered depth first from the root (children in file order), so parents come
+/// first; coordinates are numbered in URDF joint order (coordinate index = position among the
+/// non-fixed joints as they appear in the file). `continuous` joints are revolute without limits;
+/// mimic joints are independent coordinates (listed in `Tree::warnings`).
+///
+/// Every problem is collected, each naming its link or joint and field: duplicate link or joint
+/// names, a joint naming a missing link, a link with two parent joints, no root or several roots,
+/// cycles, floating/planar/spherical joints, zero or non-finite axes, non-finite origins,
+/// lower > upper limits, negative mass, inertia not positive semi-definite or breaking the
+/// triangle inequality (relative tolerance `INERTIA_TOLERANCE`).
+pub fn from_urdf(
+    robot: &urdf_rs::Robot,
+    options: &UrdfOptions<'_>,
+) -> Result<Tree, Vec<TreeError>> {
+    let mut errors = Vec::new();
+    let mut warnings = Vec::new();
+    let joint_err = |name: &str, field, kind| TreeError {
+        element: TreeElement::Joint(name.to_string()),
+        field,
+        kind,
+    };
+
+    // Links: names and inertias.
+    let mut link_index: HashMap<&str, usize> = HashMap::new();
+    for (i, link) in robot.links.iter().enumerate() {
+        if link_index.insert(link.name.as_str(), i).is_some() {
+            errors.push(TreeError {
+                element: TreeElement::Link(link.name.clone()),
+                field: TreeField::Name,
+                kind: TreeErrorKind::DuplicateName,
+            });
+        }
+    }
+    let mut link_inertia = Vec::with_capacity(robot.links.len());
+    for link in &robot.links {
+        let inertial = &link.inertial;
+        let mass = inertial.mass.value;
+        let t = &inertial.inertia;
+        let inertia_origin = Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        );
+        if !finite(&inertial.origin) {
+            errors.push(TreeError {
+                element: TreeElement::Link(link.name.clone()),
+                field: TreeField::InertialOrigin,
+                kind: TreeErrorKind::NonFinite,
+            });
+            link_inertia.push((0.0, Vector3::zeros(), Matrix3::zeros()));
+            continue;
+        }
+        let frame = pose(&inertial.origin);
+        let r = frame.rotation.to_rotation_matrix();
+        let inertia = r.matrix() * inertia_origin * r.matrix().transpose();
+        let com = frame.translation.vector;
+        for e in check_inertia(&link.name, mass, &com, &inertia, true) {
+            match e.kind {
+                TreeErrorKind::InertiaTriangleInequality { principal }
+                    if options.allow_triangle_violation =>
+                {
+                    warnings.push(TreeWarning::InertiaTriangleInequality {
+                        link: link.name.clone(),
+                        principal,
+                    })
+                }
+                _ => errors.push(e),
+            }
+        }
+        link_inertia.push((mass, com, inertia));
+    }
+
+    // Joints: names, types, links, axes, limits.
+    let mut joint_names: HashMap<&str, usize> = HashMap::new();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    let mut kinds = Vec::with_capacity(robot.joints.len());
+    let mut limits = Vec::with_capacity(robot.joints.len());
+    let mut coordinate = Vec::with_capacity(robot.joints.len());
+    let mut nq = 0;
+    for (ji, joint) in robot.joints.iter().enumerate() {
+        let name = joint.name.as_str();
+        if joint_names.insert(name, ji).is_some() {
+            errors.push(joint_err(
+                name,
+                TreeField::Name,
+                TreeErrorKind::DuplicateName,
+            ));
+        }
+        let parent = link_index.get(joint.parent.link.as_str()).copied();
+        if parent.is_none() {
+            errors.push(joint_err(
+                name,
+                TreeField::Parent,
+                TreeErrorKind::MissingLink {
+                    link: joint.parent.link.clone(),
+                },
+            ));
+        }
+        match link_index.get(joint.child.link.as_str()).copied() {
+            None => errors.push(joint_err(
+                name,
+                TreeField::Child,
+                TreeErrorKind::MissingLink {
+                    link: joint.child.link.clone(),
+                },
+            )),
+            Some(c) if parent_joint[c].is_some() => errors.push(joint_err(
+                name,
+                TreeField::Child,
+                TreeErrorKind::SeveralParents {
+                    link: joint.child.link.clone(),
+                },
+            )),
+            Some(c) => {
+                parent_joint[c] = Some(ji);
+                if let Some(p) = parent {
+                    children[p].push(c);
+                }
+            }
+        }
+        if !finite(&joint.origin) {
+            errors.push(joint_err(name, TreeField::Origin, TreeErrorKind::NonFinite));
+        }
+        let xyz = joint.axis.xyz.0;
+        let axis = Vector3::from(xyz);
+        let unit = if axis.iter().all(|c| c.is_finite()) && axis.norm() > 1e-12 {
+            Some(Unit::new_normalize(axis))
+        } else {
+            None
+        };
+        let moving = matches!(
+            joint.joint_type,
+            JointType::Revolute | JointType::Continuous | JointType::Prismatic
+        );
+        if moving && unit.is_none() {
+            errors.push(joint_err(
+                name,
+                TreeField::Axis,
+                TreeErrorKind::InvalidAxis { xyz },
+            ));
+        }
+        let unit = unit.unwrap_or_else(Vector3::x_axis);
+        let kind = match joint.joint_type {
+            JointType::Fixed => JointKind::Fixed,
+            JointType::Revolute | JointType::Continuous => JointKind::Revolute { axis: unit },
+            JointType::Prismatic => JointKind::Prismatic { axis: unit },
+            JointType::Floating | JointType::Planar | JointType::Spherical => {
+                let joint_type = format!("{:?}", joint.joint_type).to_lowercase();
+                errors.push(joint_err(
+                    name,
+                    TreeField::Type,
+                    TreeErrorKind::UnsupportedJointType { joint_type },
+                ));
+                JointKind::Fixed
+            }
+        };
+        let limit = match joint.joint_type {
+            JointType::Revolute | JointType::Prismatic => {
+                let present = options.has_limit.is_none_or(|f| f(name));
+                let (lower, upper) = (joint.limit.lower, joint.limit.upper);
+                if !present || (lower == f64::NEG_INFINITY && upper == f64::INFINITY) {
+                    None
+                } else {
+                    if lower.is_nan() || upper.is_nan() || lower > upper {
+                        errors.push(joint_err(
+                            name,
+                            TreeField::Limit,
+                            TreeErrorKind::LimitOrder { lower, upper },
+                        ));
+                    }
+                    Some((lower, upper))
+                }
+            }
+            _ => None,
+        };
+        if let Some(mimic) = &joint.mimic {
+            if moving {
+                warnings.push(TreeWarning::MimicIgnored {
+                    joint: name.to_string(),
+                    leader: mimic.joint.clone(),
+                });
+            }
+        }
+        coordinate.push(if matches!(kind, JointKind::Fixed) {
+            None
+        } else {
+            nq += 1;
+            Some(nq - 1)
+        });
+        kinds.push(kind);
+        limits.push(limit);
+    }
+
+    // Root and reachability.
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [r] => Some(*r),
+        [] => {
+            if !robot.links.is_empty() {
+                errors.push(TreeError {
+                    element: TreeElement::Robot,
+                    field: TreeField::Child,
+                    kind: TreeErrorKind::NoRoot,
+                });
+            } else {
+                errors.push(TreeError {
+                    element: TreeElement::Robot,
+                    field: TreeField::Name,
+                    kind: TreeErrorKind::Structure {
+                        rule: "the robot has no links",
+                    },
+                });
+            }
+            None
+        }
+        many => {
+            let names: Vec<String> = many.iter().map(|&l| robot.links[l].name.clone()).collect();
+            for name in &names {
+                errors.push(TreeError {
+                    element: TreeElement::Link(name.clone()),
+                    field: TreeField::Name,
+                    kind: TreeErrorKind::SeveralRoots {
+                        roots: names.clone(),
+                    },
+                });
+            }
+            None
+        }
+    };
+    // Depth-first order from the root; links never reached lie on cycles (or hang from a
+    // second root, already reported).
+    let mut order = Vec::with_capacity(robot.links.len());
+    let mut reached = vec![false; robot.links.len()];
+    if let Some(r) = root {
+        let mut stack = vec![r];
+        while let Some(l) = stack.pop() {
+            if reached[l] {
+                continue;
+            }
+            reached[l] = true;
+            order.push(l);
+            stack.extend(children[l].iter().rev());
+        }
+        for (l, link) in robot.links.iter().enumerate() {
+            if !reached[l] {
+                errors.push(TreeError {
+                    element: TreeElement::Link(link.name.clone()),
+                    field: TreeField::Parent,
+                    kind: TreeErrorKind::Cycle,
+                });
+            }
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+
+    let mut body_of_link = vec![0usize; robot.links.len()];
+    for (bi, &l) in order.iter().enumerate() {
+        body_of_link[l] = bi;
+    }
+    let bodies = order
+        .iter()
+        .map(|&l| {
+            let (mass, com, inertia_com) = link_inertia[l];
+            let name = robot.links[l].name.clone();
+            match parent_joint[l] {
+                None => Body {
+                    name,
+                    parent: None,
+                    joint_name: String::new(),
+                    placement: Isometry3::identity(),
+                    joint: JointKind::Fixed,
+                    coordinate: None,
+                    limits: None,
+                    mass,
+                    com,
+                    inertia_com,
+                },
+                Some(ji) => {
+                    let joint = &robot.joints[ji];
+                    let parent = link_index
+                        .get(joint.parent.link.as_str())
+                        .map(|&p| body_of_link[p]);
+                    Body {
+                        name,
+                        parent,
+                        joint_name: joint.name.clone(),
+                        placement: pose(&joint.origin),
+                        joint: kinds[ji].clone(),
+                        coordinate: coordinate[ji],
+                        limits: limits[ji],
+                        mass,
+                        com,
+                        inertia_com,
+                    }
+                }
+            }
+        })
+        .collect();
+    Tree::with_warnings(bodies, warnings, !options.allow_triangle_violation)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> urdf_rs::Robot {
+        match urdf_rs::read_from_string(text) {
+            Ok(r) => r,
+            Err(e) => panic!("test URDF does not parse: {e}"),
+        }
+    }
+
+    fn link(name: &str, mass: f64, inertia: &str) -> String {
+        format!(
+            r#"<link name="{name}"><inertial><mass value="{mass}"/><inertia {inertia}/></inertial></link>"#
+        )
+    }
+
+    const UNIT: &str = r#"ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1""#;
+
+    fn has(errors: &[TreeError], element: TreeElement, field: TreeField) -> bool {
+        errors
+            .iter()
+            .any(|e| e.element == element && e.field == field)
+    }
+
+    #[test]
+    fn every_error_is_collected_with_element_and_field() {
+        let text = format!(
+            r#"<robot name="bad">
+            {base}{a}{a_again}{b}{c}{d}{e}{f}
+            <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+              <axis xyz="0 0 0"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint>
+            <joint name="j1" type="floating"><parent link="base"/><child link="b"/></joint>
+            <joint name="j3" type="fixed"><parent link="nowhere"/><child link="c"/></joint>
+            <joint name="j4" type="prismatic"><parent link="base"/><child link="d"/>
+              <axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="j5" type="continuous"><parent link="base"/><child link="e"/></joint>
+            <joint name="j6" type="fixed"><parent link="base"/><child link="f"/></joint>
+            <joint name="j7" type="planar"><parent link="base"/><child link="ghost"/></joint>
+            </robot>"#,
+            base = link("base", 1.0, UNIT),
+            a = link("a", 1.0, UNIT),
+            a_again = link("a", 1.0, UNIT),
+            b = link("b", 1.0, UNIT),
+            c = link("c", -2.0, UNIT),
+            d = link(
+                "d",
+                1.0,
+                r#"ixx="-0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1""#
+            ),
+            e = link(
+                "e",
+                1.0,
+                r#"ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.3""#
+            ),
+            f = link(
+                "f",
+                1.0,
+                r#"ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.1""#
+            ),
+        );
+        let errors = from_urdf(&read(&text), &UrdfOptions::default()).expect_err("bad file");
+        let j = |n: &str| TreeElement::Joint(n.into());
+        let l = |n: &str| TreeElement::Link(n.into());
+        assert!(has(&errors, l("a"), TreeField::Name), "duplicate link");
+        assert!(has(&errors, j("j1"), TreeField::Name), "duplicate joint");
+        assert!(has(&errors, j("j1"), TreeField::Axis), "zero axis");
+        assert!(has(&errors, j("j1"), TreeField::Limit), "lower > upper");
+        assert!(has(&errors, j("j1"), TreeField::Type), "floating");
+        assert!(has(&errors, j("j7"), TreeField::Type), "planar");
+        assert!(has(&errors, j("j7"), TreeField::Child), "missing child");
+        assert!(has(&errors, j("j3"), TreeField::Parent), "missing parent");
+        assert!(has(&errors, l("c"), TreeField::Mass), "negative mass");
+        assert!(errors.iter().any(|e| e.element == l("d")
+            && matches!(e.kind, TreeErrorKind::InertiaNotPositiveSemiDefinite { .. })));
+        assert!(errors.iter().any(|e| e.element == l("e")
+            && matches!(e.kind, TreeErrorKind::InertiaTriangleInequality { .. })));
+        // Equality (a flat body, Ixx + Izz = Iyy) is accepted.
+        assert!(!errors.iter().any(|e| e.element == l("f")));
+        // Messages name the element.
+        assert!(errors.iter().all(|e| e.to_string().contains('`')));
+    }
+
+    #[test]
+    fn several_roots_and_cycles_are_reported() {
+        let text = format!(
+            r#"<robot name="r">{}{}{}
+            <joint name="j1" type="fixed"><parent link="r1"/><child link="a"/></joint>
+            </robot>"#,
+            link("r1", 1.0, UNIT),
+            link("r2", 1.0, UNIT),
+            link("a", 1.0, UNIT)
+        );
+        let errors = from_urdf(&read(&text), &UrdfOptions::default()).expect_err("two roots");
+        assert!(errors
+            .iter()
+            .any(|e| e.element == TreeElement::Link("r2".into())
+                && matches!(&e.kind, TreeErrorKind::SeveralRoots { roots } if roots.len() == 2)));
+
+        let text = format!(
+            r#"<robot name="r">{}{}{}
+            <joint name="j1" type="fixed"><parent link="b"/><child link="c"/></joint>
+            <joint name="j2" type="fixed"><parent link="c"/><child link="b"/></joint>
+            </robot>"#,
+            link("root", 1.0, UNIT),
+            link("b", 1.0, UNIT),
+            link("c", 1.0, UNIT)
+        );
+        let errors = from_urdf(&read(&text), &UrdfOptions::default()).expect_err("cycle");
+        let cyc: Vec<_> = errors
+            .iter()
+            .filter(|e| e.kind == TreeErrorKind::Cycle)
+            .map(|e| e.element.clone())
+            .collect();
+        assert_eq!(
+            cyc,
+            [TreeElement::Link("b".into()), TreeElement::Link("c".into())]
+        );
+    }
+
+    #[test]
+    fn coordinates_follow_file_order_and_bodies_parents_first() {
+        // The joint to the leaf is listed first and the leaf link before its parent.
+        let text = format!(
+            r#"<robot name="r">{}{}{}
+            <joint name="elbow" type="revolute"><parent link="upper"/><child link="lower"/>
+              <axis xyz="0 1 0"/><limit lower="-1" upper="2" effort="1" velocity="1"/></joint>
+            <joint name="shoulder" type="continuous"><parent link="base"/><child link="upper"/>
+              <axis xyz="0 1 0"/></joint>
+            </robot>"#,
+            link("lower", 1.0, UNIT),
+            link("base", 1.0, UNIT),
+            link("upper", 1.0, UNIT)
+        );
+        let robot = read(&text);
+        let tree = from_urdf(&robot, &UrdfOptions::default()).expect("valid");
+        assert_eq!(tree.coordinate_names(), ["elbow", "shoulder"]);
+        let names: Vec<_> = tree.bodies().iter().map(|b| b.name.as_str()).collect();
+        assert_eq!(names, ["base", "upper", "lower"]);
+        assert_eq!(tree.bodies()[2].coordinate, Some(0));
+        assert_eq!(tree.bodies()[2].limits, Some((-1.0, 2.0)));
+        assert_eq!(tree.bodies()[1].limits, None, "continuous is unlimited");
+        // The text pass says the elbow had no <limit>: unlimited.
+        let no_limits = |_: &str| false;
+        let options = UrdfOptions {
+            has_limit: Some(&no_limits),
+            ..UrdfOptions::default()
+        };
+        let tree = from_urdf(&robot, &options).expect("valid");
+        assert_eq!(tree.bodies()[2].limits, None);
+    }
+
+    #[test]
+    fn inertial_frame_rotation_is_applied() {
+        // Principal moments (1, 2, 3) in a frame turned 90° about z: in link axes (2, 1, 3).
+        let text = r#"<robot name="r"><link name="base"/>
+            <link name="b"><inertial><origin xyz="0.1 0.2 0.3" rpy="0 0 1.5707963267948966"/>
+              <mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="2" iyz="0" izz="3"/>
+            </inertial></link>
+            <joint name="j" type="prismatic"><parent link="base"/><child link="b"/>
+              <axis xyz="2 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+            </robot>"#;
+        let tree = from_urdf(&read(text), &UrdfOptions::default()).expect("valid");
+        let b = &tree.bodies()[1];
+        let expected = Matrix3::from_diagonal(&Vector3::new(2.0, 1.0, 3.0));
+        assert!((b.inertia_com - expected).abs().max() < 1e-12);
+        assert!((b.com - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
+        match &b.joint {
+            JointKind::Prismatic { axis } => {
+                assert!((axis.into_inner() - Vector3::x()).norm() < 1e-15)
+            }
+            other => panic!("expected prismatic, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn mesh_files_are_never_opened() {
+        let text = r#"<robot name="r"><link name="base"/>
+            <link name="b"><visual><geometry><mesh filename="package://missing/none.stl"/></geometry></visual>
+            <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+            <joint name="j" type="continuous"><parent link="base"/><child link="b"/><axis xyz="0 0 1"/></joint>
+            </robot>"#;
+        let tree = from_urdf(&read(text), &UrdfOptions::default()).expect("valid");
+        assert_eq!(tree.nq(), 1);
+    }
+}

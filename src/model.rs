@@ -1,0 +1,107 @@
+//! The immutable compiled model: the body tree (from the URDF), the muscles with every
+//! parameter resolved for one subject, their paths, gravity, and where it all came from.
+//!
+//! Nothing edits a `Model`: change the files (or the overrides) and compile again. Everything
+//! that changes during a simulation lives in the simulator's state and workspace.
+
+use std::collections::BTreeMap;
+
+use nalgebra::Vector3;
+
+use crate::diagnostics::Diagnostics;
+use crate::dynamics::Tree;
+use crate::muscle::Muscle;
+use crate::path::{Path, TreeTopology};
+use crate::spec::params::{Setting, SettingValue};
+use crate::subject::Subject;
+
+/// Index of a muscle in [`Model::muscles`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MuscleId(pub usize);
+
+/// Index of a coordinate (a non-fixed joint, in URDF order).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CoordinateId(pub usize);
+
+/// A musculotendon unit: the Thelen (2003) muscle and its path.
+#[derive(Clone, Debug)]
+pub struct MuscleUnit {
+    pub muscle: Muscle,
+    pub path: Path,
+    /// Warning codes the file acknowledges for this muscle.
+    pub acknowledged: Vec<String>,
+}
+
+/// One input file and its SHA-256.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SourceFile {
+    pub role: &'static str,
+    pub path: String,
+    pub sha256: String,
+}
+
+/// A coordinate: a revolute, continuous or prismatic joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coordinate {
+    /// The joint's name.
+    pub name: String,
+    /// Body whose joint this is.
+    pub body: usize,
+    pub revolute: bool,
+    /// (lower, upper) in rad or m; `None` when unlimited.
+    pub limits: Option<(f64, f64)>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub name: String,
+    pub tree: Tree,
+    pub topology: TreeTopology,
+    pub coordinates: Vec<Coordinate>,
+    /// m/s^2, in the root (world) frame.
+    pub gravity: Vector3<f64>,
+    pub muscles: Vec<MuscleUnit>,
+    pub subject: Subject,
+    pub variant: Option<String>,
+    pub settings: BTreeMap<Setting, SettingValue>,
+    pub sources: Vec<SourceFile>,
+    /// Warnings from loading (none are errors).
+    pub warnings: Diagnostics,
+    /// Notes from resolving overrides against subject rules.
+    pub notes: Vec<String>,
+}
+
+impl Model {
+    pub fn nq(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    pub fn coordinate(&self, name: &str) -> Option<CoordinateId> {
+        self.coordinates
+            .iter()
+            .position(|c| c.name == name)
+            .map(CoordinateId)
+    }
+
+    pub fn muscle(&self, name: &str) -> Option<MuscleId> {
+        self.muscles
+            .iter()
+            .position(|m| m.muscle.name == name)
+            .map(MuscleId)
+    }
+
+    pub fn coordinate_names(&self) -> Vec<&str> {
+        self.coordinates.iter().map(|c| c.name.as_str()).collect()
+    }
+
+    pub fn muscle_names(&self) -> Vec<&str> {
+        self.muscles
+            .iter()
+            .map(|m| m.muscle.name.as_str())
+            .collect()
+    }
+
+    pub fn body(&self, name: &str) -> Option<usize> {
+        self.tree.bodies().iter().position(|b| b.name == name)
+    }
+}

@@ -1,0 +1,824 @@
+//! The muscle file as written: muscles (Table 2 parameters, path points on URDF links),
+//! modelling settings, model-level defaults (Appendix constants), subject rules (Table 1, sex and
+//! height scaling) and named variants. Every element keeps its source span so that later checks
+//! in `compile` still point at file:line:column.
+//!
+//! The reader is strict: unknown elements and attributes are errors (XML namespace and
+//! schema-instance attributes excepted). All problems of a file are collected in one run.
+
+use std::collections::BTreeMap;
+
+use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
+use super::reader::{check_children, AttrReader, Spanned};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::xml::{self, Element};
+
+/// The format version this musclesim reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A whole muscle file.
+#[derive(Clone, Debug)]
+pub struct MuscleFile {
+    pub index: LineIndex,
+    pub root: Span,
+    pub name: Option<String>,
+    /// The URDF, relative to the muscle file.
+    pub urdf: Spanned<String>,
+    pub gravity: Option<Spanned<[f64; 3]>>,
+    pub settings: BTreeMap<Setting, Spanned<SettingValue>>,
+    pub defaults: BTreeMap<Param, Spanned<f64>>,
+    pub muscles: Vec<MuscleSpec>,
+    pub subjects: Option<SubjectRules>,
+    /// Set in files written by `musclesim scale`: the one subject they describe.
+    pub subject: Option<SubjectRecord>,
+    pub variants: Vec<Variant>,
+    pub default_variant: Option<Spanned<String>>,
+}
+
+#[derive(Clone, Debug)]
+pub struct MuscleSpec {
+    pub name: Spanned<String>,
+    pub span: Span,
+    /// Parameters given on the muscle element.
+    pub params: BTreeMap<Param, Spanned<f64>>,
+    /// An absolute tendon slack length (m), instead of `tendon_slack_ratio`.
+    pub tendon_slack: Option<Spanned<f64>>,
+    pub points: Vec<PointSpec>,
+    /// Warning codes the file acknowledges for this muscle.
+    pub acknowledge: Vec<String>,
+}
+
+#[derive(Clone, Debug)]
+pub struct PointSpec {
+    pub span: Span,
+    pub link: Spanned<String>,
+    /// Position in the link frame (m).
+    pub xyz: Spanned<[f64; 3]>,
+    pub condition: Option<ConditionSpec>,
+}
+
+/// The point is part of the path while `min <= q(joint) <= max` (rad or m).
+#[derive(Clone, Debug)]
+pub struct ConditionSpec {
+    pub joint: Spanned<String>,
+    pub min: Spanned<f64>,
+    pub max: Spanned<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct SubjectRules {
+    pub span: Span,
+    pub reference_height: Spanned<f64>,
+    pub reference_mass: Option<Spanned<f64>>,
+    pub mass_exponent: Spanned<f64>,
+    pub default_age: Option<Spanned<String>>,
+    pub default_sex: Option<Spanned<String>>,
+    pub ages: Vec<Group>,
+    pub sexes: Vec<Group>,
+}
+
+/// A named age group or sex with its rules.
+#[derive(Clone, Debug)]
+pub struct Group {
+    pub name: Spanned<String>,
+    pub span: Span,
+    pub description: Option<String>,
+    /// Default height of the group (sexes only), m.
+    pub height: Option<Spanned<f64>>,
+    pub rules: Vec<Rule>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Rule {
+    pub span: Span,
+    pub param: Spanned<Param>,
+    /// Applies to one muscle, or all when `None`.
+    pub muscle: Option<Spanned<String>>,
+    pub op: RuleOp,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RuleOp {
+    Set(f64),
+    Scale(f64),
+}
+
+/// The subject a scaled file was made for (informational; it carries no rules).
+#[derive(Clone, Debug)]
+pub struct SubjectRecord {
+    pub span: Span,
+    pub age: Option<String>,
+    pub sex: Option<String>,
+    pub height: Option<f64>,
+    pub mass: Option<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Variant {
+    pub name: Spanned<String>,
+    pub description: Option<String>,
+    pub sets: Vec<Override>,
+}
+
+/// One `name=value` override, from a variant or from `--set`.
+#[derive(Clone, Debug)]
+pub struct Override {
+    pub target: OverrideTarget,
+    pub value: String,
+    /// Where it came from (a variant's `<set>`); `None` for the command line.
+    pub span: Option<Span>,
+    pub origin: String,
+}
+
+/// Read and check a muscle file's text. `file` is the name used in diagnostics.
+pub fn parse(file: &str, text: &str) -> Result<(MuscleFile, Diagnostics), Diagnostics> {
+    let index = LineIndex::new(file, text);
+    let root = xml::parse(&index, &xml::Limits::default())?;
+    let mut d = Diagnostics::new();
+    let spec = read_root(&index, &root, &mut d);
+    match spec {
+        Some(s) if !d.has_errors() => Ok((s, d)),
+        _ => Err(d),
+    }
+}
+
+const ROOT_ATTRS: &[&str] = &["format", "name", "urdf"];
+const ROOT_CHILDREN: &[&str] = &[
+    "gravity", "settings", "defaults", "muscle", "subjects", "subject", "variants",
+];
+
+fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<MuscleFile> {
+    if root.name != "musclesim-model" {
+        d.push(
+            Diagnostic::error(
+                "wrong-root",
+                Some(root.name_span.clone()),
+                format!("the root element is `<{}>`", root.name),
+            )
+            .with_expected("`<musclesim-model>`"),
+        );
+        return None;
+    }
+    let mut r = AttrReader::new(root);
+    let format = r.required_number("format", d);
+    if let Some(f) = &format {
+        if f.value != FORMAT_VERSION as f64 {
+            d.push(
+                Diagnostic::error(
+                    "unsupported-format",
+                    Some(f.span.clone()),
+                    format!("format version {} is not supported", f.value),
+                )
+                .with_expected(format!("format=\"{FORMAT_VERSION}\"")),
+            );
+        }
+    }
+    let name = r.string("name").map(|s| s.value);
+    let urdf = r.required_string("urdf", d);
+    r.finish(ROOT_ATTRS, d);
+    check_children(root, ROOT_CHILDREN, d);
+
+    let mut gravity = None;
+    let mut settings = BTreeMap::new();
+    let mut defaults = BTreeMap::new();
+    let mut muscles: Vec<MuscleSpec> = Vec::new();
+    let mut subjects = None;
+    let mut subject = None;
+    let mut variants = Vec::new();
+    let mut default_variant = None;
+
+    for c in &root.children {
+        match c.name.as_str() {
+            "gravity" => {
+                once(c, gravity.is_some(), d);
+                let mut r = AttrReader::new(c);
+                if c.attr("xyz").is_none() {
+                    missing(c, "xyz", d);
+                }
+                gravity = r.vector3("xyz", d);
+                r.finish(&["xyz"], d);
+                check_children(c, &[], d);
+            }
+            "settings" => {
+                once(c, !settings.is_empty(), d);
+                read_settings(c, &mut settings, d);
+            }
+            "defaults" => {
+                once(c, !defaults.is_empty(), d);
+                let mut r = AttrReader::new(c);
+                for p in Param::ALL {
+                    if let Some(v) = r.number(p.name(), d) {
+                        check_param(p, &v, d);
+                        defaults.insert(p, v);
+                    }
+                }
+                let known: Vec<&str> = Param::names().collect();
+                r.finish(&known, d);
+                check_children(c, &[], d);
+            }
+            "muscle" => {
+                if let Some(m) = read_muscle(c, d) {
+                    if let Some(prev) = muscles.iter().find(|p| p.name.value == m.name.value) {
+                        d.push(
+                            Diagnostic::error(
+                                "duplicate-muscle",
+                                Some(m.name.span.clone()),
+                                format!(
+                                    "muscle `{}` is defined twice (first at line {})",
+                                    m.name.value, prev.name.span.line
+                                ),
+                            )
+                            .with_expected("unique muscle names"),
+                        );
+                    }
+                    muscles.push(m);
+                }
+            }
+            "subjects" => {
+                once(c, subjects.is_some(), d);
+                subjects = read_subjects(c, d);
+            }
+            "subject" => {
+                once(c, subject.is_some(), d);
+                let mut r = AttrReader::new(c);
+                let age = r.string("age").map(|s| s.value);
+                let sex = r.string("sex").map(|s| s.value);
+                let height = r.number("height", d).map(|s| s.value);
+                let mass = r.number("mass", d).map(|s| s.value);
+                r.finish(&["age", "sex", "height", "mass"], d);
+                check_children(c, &[], d);
+                subject = Some(SubjectRecord {
+                    span: c.span.clone(),
+                    age,
+                    sex,
+                    height,
+                    mass,
+                });
+            }
+            "variants" => {
+                let mut r = AttrReader::new(c);
+                default_variant = r.string("default");
+                r.finish(&["default"], d);
+                check_children(c, &["variant"], d);
+                for v in c.children_named("variant") {
+                    if let Some(v) = read_variant(v, d) {
+                        if variants
+                            .iter()
+                            .any(|x: &Variant| x.name.value == v.name.value)
+                        {
+                            d.push(Diagnostic::error(
+                                "duplicate-variant",
+                                Some(v.name.span.clone()),
+                                format!("variant `{}` is defined twice", v.name.value),
+                            ));
+                        }
+                        variants.push(v);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    if let Some(dv) = &default_variant {
+        if !variants.iter().any(|v| v.name.value == dv.value) {
+            let names: Vec<&str> = variants.iter().map(|v| v.name.value.as_str()).collect();
+            let mut diag = Diagnostic::error(
+                "unknown-variant",
+                Some(dv.span.clone()),
+                format!("the default variant `{}` is not defined", dv.value),
+            )
+            .with_expected(super::reader::one_of(&names));
+            if let Some(h) = did_you_mean(&dv.value, names.iter().copied()) {
+                diag = diag.with_hint(h);
+            }
+            d.push(diag);
+        }
+    }
+    if subjects.is_some() && subject.is_some() {
+        if let Some(s) = &subject {
+            d.push(Diagnostic::error(
+                "subject-and-rules",
+                Some(s.span.clone()),
+                "a file describes either one subject (`<subject>`) or subject rules (`<subjects>`), not both",
+            ));
+        }
+    }
+    if muscles.is_empty() && !d.has_errors() {
+        d.push(Diagnostic::warning(
+            "no-muscles",
+            Some(root.name_span.clone()),
+            "the file defines no muscle",
+        ));
+    }
+    // Variant overrides that name a muscle must name one of the file's.
+    for v in &variants {
+        for o in &v.sets {
+            if let OverrideTarget::Param {
+                muscle: Some(m), ..
+            } = &o.target
+            {
+                if !muscles.iter().any(|x| &x.name.value == m) {
+                    let names: Vec<&str> = muscles.iter().map(|x| x.name.value.as_str()).collect();
+                    let mut diag = Diagnostic::error(
+                        "unknown-muscle",
+                        o.span.clone(),
+                        format!(
+                            "variant `{}` sets a parameter of unknown muscle `{m}`",
+                            v.name.value
+                        ),
+                    );
+                    if let Some(h) = did_you_mean(m, names.iter().copied()) {
+                        diag = diag.with_hint(h);
+                    }
+                    d.push(diag);
+                }
+            }
+        }
+    }
+    if let Some(s) = &subjects {
+        for g in s.ages.iter().chain(&s.sexes) {
+            for rule in &g.rules {
+                if let Some(m) = &rule.muscle {
+                    if !muscles.iter().any(|x| x.name.value == m.value) {
+                        let names: Vec<&str> =
+                            muscles.iter().map(|x| x.name.value.as_str()).collect();
+                        let mut diag = Diagnostic::error(
+                            "unknown-muscle",
+                            Some(m.span.clone()),
+                            format!(
+                                "rule of `{}` names unknown muscle `{}`",
+                                g.name.value, m.value
+                            ),
+                        );
+                        if let Some(h) = did_you_mean(&m.value, names.iter().copied()) {
+                            diag = diag.with_hint(h);
+                        }
+                        d.push(diag);
+                    }
+                }
+            }
+        }
+    }
+
+    Some(MuscleFile {
+        index: index.clone(),
+        root: root.span.clone(),
+        name,
+        urdf: urdf?,
+        gravity,
+        settings,
+        defaults,
+        muscles,
+        subjects,
+        subject,
+        variants,
+        default_variant,
+    })
+}
+
+fn missing(el: &Element, attr: &str, d: &mut Diagnostics) {
+    d.push(
+        Diagnostic::error(
+            "missing-attribute",
+            Some(el.span.clone()),
+            format!("`<{}>` has no `{attr}` attribute", el.name),
+        )
+        .with_expected(format!("`{attr}=\"...\"`")),
+    );
+}
+
+fn once(el: &Element, seen: bool, d: &mut Diagnostics) {
+    if seen {
+        d.push(Diagnostic::error(
+            "duplicate-element",
+            Some(el.name_span.clone()),
+            format!("`<{}>` may appear only once", el.name),
+        ));
+    }
+}
+
+fn check_param(p: Param, v: &Spanned<f64>, d: &mut Diagnostics) {
+    if let Err(what) = p.check(v.value) {
+        d.push(
+            Diagnostic::error(
+                "out-of-range",
+                Some(v.span.clone()),
+                format!("`{p}` = {} is out of range", v.value),
+            )
+            .with_expected(what),
+        );
+    }
+}
+
+fn read_settings(
+    c: &Element,
+    out: &mut BTreeMap<Setting, Spanned<SettingValue>>,
+    d: &mut Diagnostics,
+) {
+    let mut r = AttrReader::new(c);
+    for s in Setting::ALL {
+        if let Some(v) = r.string(s.name()) {
+            match s.parse(&v.value) {
+                Ok(val) => {
+                    out.insert(
+                        s,
+                        Spanned {
+                            value: val,
+                            span: v.span,
+                        },
+                    );
+                }
+                Err(what) => d.push(
+                    Diagnostic::error(
+                        "bad-setting",
+                        Some(v.span),
+                        format!("`{s}` = `{}` is not valid", v.value),
+                    )
+                    .with_expected(what),
+                ),
+            }
+        }
+    }
+    let known: Vec<&str> = Setting::names().collect();
+    r.finish(&known, d);
+    check_children(c, &[], d);
+}
+
+const MUSCLE_EXTRA: &[&str] = &["name", "tendon_slack", "acknowledge"];
+
+fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
+    let mut r = AttrReader::new(c);
+    let name = r.required_string("name", d);
+    let mut params = BTreeMap::new();
+    for p in Param::ALL {
+        if let Some(v) = r.number(p.name(), d) {
+            check_param(p, &v, d);
+            params.insert(p, v);
+        }
+    }
+    let tendon_slack = r.number("tendon_slack", d);
+    if let Some(ts) = &tendon_slack {
+        if !(ts.value > 0.0) {
+            d.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    Some(ts.span.clone()),
+                    format!("`tendon_slack` = {} is out of range", ts.value),
+                )
+                .with_expected("a positive length in m"),
+            );
+        }
+    }
+    let acknowledge = r
+        .string("acknowledge")
+        .map(|s| s.value.split_whitespace().map(str::to_string).collect())
+        .unwrap_or_default();
+    let mut known: Vec<&str> = Param::names().collect();
+    known.extend_from_slice(MUSCLE_EXTRA);
+    r.finish(&known, d);
+    check_children(c, &["point"], d);
+
+    for req in [Param::F0, Param::L0] {
+        if !params.contains_key(&req) && c.attr(req.name()).is_none() {
+            missing(c, req.name(), d);
+        }
+    }
+    let has_ratio = c.attr("tendon_slack_ratio").is_some();
+    let has_abs = c.attr("tendon_slack").is_some();
+    if has_ratio == has_abs {
+        d.push(
+            Diagnostic::error(
+                if has_ratio {
+                    "conflicting-attributes"
+                } else {
+                    "missing-attribute"
+                },
+                Some(c.span.clone()),
+                if has_ratio {
+                    "`<muscle>` gives both `tendon_slack_ratio` and `tendon_slack`".to_string()
+                } else {
+                    "`<muscle>` has no tendon slack length".to_string()
+                },
+            )
+            .with_expected(
+                "exactly one of `tendon_slack_ratio` (L_s^T / L0) or `tendon_slack` (m)",
+            ),
+        );
+    }
+
+    let mut points = Vec::new();
+    for p in c.children_named("point") {
+        let mut r = AttrReader::new(p);
+        let link = r.required_string("link", d);
+        if p.attr("xyz").is_none() {
+            missing(p, "xyz", d);
+        }
+        let xyz = r.vector3("xyz", d);
+        let joint = r.string("joint");
+        let min = r.number("min", d);
+        let max = r.number("max", d);
+        r.finish(&["link", "xyz", "joint", "min", "max"], d);
+        check_children(p, &[], d);
+        let condition = match (joint, min, max) {
+            (None, None, None) => None,
+            (Some(joint), Some(min), Some(max)) => {
+                if min.value > max.value {
+                    d.push(
+                        Diagnostic::error(
+                            "range-order",
+                            Some(min.span.clone()),
+                            format!(
+                                "conditional range has min {} > max {}",
+                                min.value, max.value
+                            ),
+                        )
+                        .with_expected("min <= max"),
+                    );
+                }
+                Some(ConditionSpec { joint, min, max })
+            }
+            _ => {
+                d.push(
+                    Diagnostic::error(
+                        "incomplete-condition",
+                        Some(p.span.clone()),
+                        "a conditional point needs all of `joint`, `min` and `max`",
+                    )
+                    .with_expected("`joint=\"...\" min=\"...\" max=\"...\"` together"),
+                );
+                None
+            }
+        };
+        if let (Some(link), Some(xyz)) = (link, xyz) {
+            points.push(PointSpec {
+                span: p.span.clone(),
+                link,
+                xyz,
+                condition,
+            });
+        }
+    }
+    let name = name?;
+    if c.children_named("point").count() < 2 {
+        d.push(
+            Diagnostic::error(
+                "short-path",
+                Some(c.span.clone()),
+                format!(
+                    "muscle `{}` has {} path point(s)",
+                    name.value,
+                    c.children_named("point").count()
+                ),
+            )
+            .with_expected("at least two `<point>` elements"),
+        );
+    }
+    Some(MuscleSpec {
+        name,
+        span: c.span.clone(),
+        params,
+        tendon_slack,
+        points,
+        acknowledge,
+    })
+}
+
+fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
+    let mut r = AttrReader::new(c);
+    let reference_height = r.required_number("reference_height", d);
+    let reference_mass = r.number("reference_mass", d);
+    let mass_exponent = r.number("mass_exponent", d);
+    let default_age = r.string("default_age");
+    let default_sex = r.string("default_sex");
+    r.finish(
+        &[
+            "reference_height",
+            "reference_mass",
+            "mass_exponent",
+            "default_age",
+            "default_sex",
+        ],
+        d,
+    );
+    check_children(c, &["age", "sex"], d);
+    for v in [&reference_height, &reference_mass].into_iter().flatten() {
+        if !(v.value > 0.0) {
+            d.push(
+                Diagnostic::error("out-of-range", Some(v.span.clone()), "must be positive")
+                    .with_expected("a positive number"),
+            );
+        }
+    }
+    let mut ages: Vec<Group> = Vec::new();
+    let mut sexes: Vec<Group> = Vec::new();
+    for g in &c.children {
+        let is_sex = match g.name.as_str() {
+            "age" => false,
+            "sex" => true,
+            _ => continue,
+        };
+        let mut r = AttrReader::new(g);
+        let name = r.required_string("name", d);
+        let description = r.string("description").map(|s| s.value);
+        let height = if is_sex { r.number("height", d) } else { None };
+        if let Some(h) = &height {
+            if !(h.value > 0.0) {
+                d.push(
+                    Diagnostic::error(
+                        "out-of-range",
+                        Some(h.span.clone()),
+                        "height must be positive",
+                    )
+                    .with_expected("a positive height in m"),
+                );
+            }
+        }
+        r.finish(
+            if is_sex {
+                &["name", "description", "height"]
+            } else {
+                &["name", "description"]
+            },
+            d,
+        );
+        check_children(g, &["set", "scale"], d);
+        let mut rules = Vec::new();
+        for rule in &g.children {
+            let is_scale = match rule.name.as_str() {
+                "set" => false,
+                "scale" => true,
+                _ => continue,
+            };
+            let mut r = AttrReader::new(rule);
+            let param = r.required_string("param", d);
+            let muscle = r.string("muscle");
+            let key = if is_scale { "factor" } else { "value" };
+            let val = r.required_number(key, d);
+            r.finish(&["param", "muscle", key], d);
+            check_children(rule, &[], d);
+            let param = param.and_then(|p| match Param::from_name(&p.value) {
+                Some(x) => Some(Spanned {
+                    value: x,
+                    span: p.span,
+                }),
+                None => {
+                    let mut diag = Diagnostic::error(
+                        "unknown-parameter",
+                        Some(p.span.clone()),
+                        format!("rule names unknown parameter `{}`", p.value),
+                    )
+                    .with_expected(super::reader::one_of(&Param::names().collect::<Vec<_>>()));
+                    if let Some(h) = did_you_mean(&p.value, Param::names()) {
+                        diag = diag.with_hint(h);
+                    }
+                    d.push(diag);
+                    None
+                }
+            });
+            if let (Some(param), Some(val)) = (param, val) {
+                if is_scale && !(val.value > 0.0) {
+                    d.push(
+                        Diagnostic::error(
+                            "out-of-range",
+                            Some(val.span.clone()),
+                            "a scale factor must be positive",
+                        )
+                        .with_expected("a positive factor"),
+                    );
+                } else if !is_scale {
+                    check_param(param.value, &val, d);
+                }
+                rules.push(Rule {
+                    span: rule.span.clone(),
+                    param,
+                    muscle,
+                    op: if is_scale {
+                        RuleOp::Scale(val.value)
+                    } else {
+                        RuleOp::Set(val.value)
+                    },
+                });
+            }
+        }
+        if let Some(name) = name {
+            let list = if is_sex { &mut sexes } else { &mut ages };
+            if list.iter().any(|x| x.name.value == name.value) {
+                d.push(Diagnostic::error(
+                    "duplicate-group",
+                    Some(name.span.clone()),
+                    format!("`{}` is defined twice", name.value),
+                ));
+            }
+            list.push(Group {
+                name,
+                span: g.span.clone(),
+                description,
+                height,
+                rules,
+            });
+        }
+    }
+    for (def, list, what) in [
+        (&default_age, &ages, "age group"),
+        (&default_sex, &sexes, "sex"),
+    ] {
+        if let Some(dv) = def {
+            if !list.iter().any(|g| g.name.value == dv.value) {
+                let names: Vec<&str> = list.iter().map(|g| g.name.value.as_str()).collect();
+                d.push(
+                    Diagnostic::error(
+                        "unknown-group",
+                        Some(dv.span.clone()),
+                        format!("default {what} `{}` is not defined", dv.value),
+                    )
+                    .with_expected(super::reader::one_of(&names)),
+                );
+            }
+        }
+    }
+    Some(SubjectRules {
+        span: c.span.clone(),
+        reference_height: reference_height?,
+        reference_mass,
+        mass_exponent: mass_exponent.unwrap_or(Spanned {
+            value: 3.0,
+            span: c.span.clone(),
+        }),
+        default_age,
+        default_sex,
+        ages,
+        sexes,
+    })
+}
+
+fn read_variant(c: &Element, d: &mut Diagnostics) -> Option<Variant> {
+    let mut r = AttrReader::new(c);
+    let name = r.required_string("name", d);
+    let description = r.string("description").map(|s| s.value);
+    r.finish(&["name", "description"], d);
+    check_children(c, &["set"], d);
+    let mut sets = Vec::new();
+    for s in c.children_named("set") {
+        let mut r = AttrReader::new(s);
+        let n = r.required_string("name", d);
+        let v = r.required_string("value", d);
+        r.finish(&["name", "value"], d);
+        check_children(s, &[], d);
+        if let (Some(n), Some(v)) = (n, v) {
+            match parse_override_name(&n.value) {
+                Ok(target) => {
+                    if let Err(what) = check_override_value(&target, &v.value) {
+                        d.push(
+                            Diagnostic::error(
+                                "bad-setting",
+                                Some(v.span.clone()),
+                                format!("`{}` = `{}` is not valid", n.value, v.value),
+                            )
+                            .with_expected(what),
+                        );
+                    }
+                    sets.push(Override {
+                        target,
+                        value: v.value,
+                        span: Some(n.span),
+                        origin: String::new(),
+                    });
+                }
+                Err(msg) => {
+                    let mut names: Vec<&str> = Setting::names().collect();
+                    names.extend(Param::names());
+                    let last = n.value.rsplit('.').next().unwrap_or(&n.value);
+                    let mut diag =
+                        Diagnostic::error("unknown-parameter", Some(n.span.clone()), msg)
+                            .with_expected("a setting, a parameter, or `muscle.parameter`");
+                    if let Some(h) = did_you_mean(last, names.iter().copied()) {
+                        diag = diag.with_hint(h);
+                    }
+                    d.push(diag);
+                }
+            }
+        }
+    }
+    let name = name?;
+    let origin = format!("variant `{}`", name.value);
+    for s in &mut sets {
+        s.origin = origin.clone();
+    }
+    Some(Variant {
+        name,
+        description,
+        sets,
+    })
+}
+
+/// Check an override's value text for its target.
+pub fn check_override_value(target: &OverrideTarget, value: &str) -> Result<(), String> {
+    match target {
+        OverrideTarget::Setting(s) => s.parse(value).map(|_| ()),
+        OverrideTarget::Param { param, .. } => {
+            let v: f64 = value.trim().parse().map_err(|_| "a number".to_string())?;
+            param.check(v).map_err(str::to_string)
+        }
+    }
+}

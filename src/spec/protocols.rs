@@ -1,0 +1,846 @@
+//! The protocol file as written: the dynamometer experiments of Thelen (2003), Methods,
+//! "Ankle Simulations" (twitch, rapid isometric, isometric torque-angle, isokinetic and power),
+//! as data. Nothing about the paper's angles, speeds, excitation shapes or measures is in Rust:
+//! it is all here, with source spans for diagnostics.
+
+use super::reader::{check_children, one_of, AttrReader, Spanned};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::xml::{self, Element};
+
+pub const FORMAT_VERSION: u32 = 1;
+
+#[derive(Clone, Debug)]
+pub struct ProtocolFile {
+    pub index: LineIndex,
+    /// The muscle file, relative to the protocol file.
+    pub muscles: Spanned<String>,
+    pub integrator: IntegratorSpec,
+    pub holds: Vec<Hold>,
+    pub directions: Vec<DirectionSpec>,
+    pub protocols: Vec<ProtocolSpec>,
+}
+
+/// Integrator choice and tolerances (on normalised states).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntegratorSpec {
+    pub method: IntegratorMethod,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Output sampling interval, s.
+    pub output_interval: f64,
+    pub span: Option<Span>,
+}
+
+impl Default for IntegratorSpec {
+    fn default() -> Self {
+        IntegratorSpec {
+            method: IntegratorMethod::Dopri5,
+            rtol: 1e-7,
+            atol: 1e-9,
+            output_interval: 1e-3,
+            span: None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorMethod {
+    Dopri5,
+    Rosenbrock,
+}
+
+/// A joint held at a fixed coordinate value in every protocol.
+#[derive(Clone, Debug)]
+pub struct Hold {
+    pub joint: Spanned<String>,
+    /// rad (or m for a prismatic joint, given as `value`).
+    pub value: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct DirectionSpec {
+    pub name: Spanned<String>,
+    pub label: String,
+    pub joint: Spanned<String>,
+    /// +1 or -1: the sign of the coordinate's motion in this direction.
+    pub sign: f64,
+    /// Explicit agonists (overrides the moment-arm rule), when given.
+    pub agonists: Option<Spanned<Vec<String>>>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProtocolKind {
+    Twitch,
+    RapidIsometric,
+    TorqueAngle,
+    Isokinetic,
+}
+
+impl ProtocolKind {
+    const NAMES: [&'static str; 4] = ["twitch", "rapid_isometric", "torque_angle", "isokinetic"];
+    fn from_name(s: &str) -> Option<Self> {
+        Some(match s {
+            "twitch" => ProtocolKind::Twitch,
+            "rapid_isometric" => ProtocolKind::RapidIsometric,
+            "torque_angle" => ProtocolKind::TorqueAngle,
+            "isokinetic" => ProtocolKind::Isokinetic,
+            _ => return None,
+        })
+    }
+}
+
+/// How the measured torque is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TorqueReference {
+    /// The net moment of all muscles, active and passive.
+    Raw,
+    /// The net moment minus its value at t = 0 (the resting torque).
+    MinusResting,
+}
+
+/// An excitation u(t) in [0, 1].
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "shape", rename_all = "snake_case")]
+pub enum Excitation {
+    Constant {
+        value: f64,
+    },
+    /// `amplitude` for start <= t < start + width; optionally through a first-order lag `lag` (s).
+    Pulse {
+        start: f64,
+        width: f64,
+        amplitude: f64,
+        lag: f64,
+    },
+    /// amplitude (1 - exp(-(t - start) / tau)) for t >= start: a step through a first-order
+    /// low-pass filter.
+    FilteredStep {
+        start: f64,
+        tau: f64,
+        amplitude: f64,
+    },
+}
+
+impl Excitation {
+    /// u(t).
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Excitation::Constant { value } => value,
+            Excitation::Pulse {
+                start,
+                width,
+                amplitude,
+                lag,
+            } => {
+                let s = t - start;
+                if s < 0.0 {
+                    0.0
+                } else if lag <= 0.0 {
+                    if s < width {
+                        amplitude
+                    } else {
+                        0.0
+                    }
+                } else if s < width {
+                    amplitude * (1.0 - (-s / lag).exp())
+                } else {
+                    amplitude * (1.0 - (-width / lag).exp()) * (-(s - width) / lag).exp()
+                }
+            }
+            Excitation::FilteredStep {
+                start,
+                tau,
+                amplitude,
+            } => {
+                let s = t - start;
+                if s <= 0.0 {
+                    0.0
+                } else {
+                    amplitude * (1.0 - (-s / tau).exp())
+                }
+            }
+        }
+    }
+
+    /// Times where u(t) or its derivative jumps (the integrator restarts there).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match *self {
+            Excitation::Constant { .. } => vec![],
+            Excitation::Pulse { start, width, .. } => vec![start, start + width],
+            Excitation::FilteredStep { start, .. } => vec![start],
+        }
+    }
+
+    /// The value u settles to.
+    pub fn final_value(&self) -> f64 {
+        match *self {
+            Excitation::Constant { value } => value,
+            Excitation::Pulse { .. } => 0.0,
+            Excitation::FilteredStep { amplitude, .. } => amplitude,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Shortening,
+    Lengthening,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Shortening => "shortening",
+            Mode::Lengthening => "lengthening",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct TestSpec {
+    pub direction: Spanned<String>,
+    /// Test angle (rad), for isometric kinds.
+    pub angle: Option<Spanned<f64>>,
+}
+
+#[derive(Clone, Debug)]
+pub struct PowerSpec {
+    /// rad/s
+    pub speed: f64,
+    pub mode: Mode,
+    /// Window in coordinate values (rad), in either order.
+    pub from: f64,
+    pub to: f64,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct ProtocolSpec {
+    pub name: Spanned<String>,
+    pub kind: ProtocolKind,
+    pub span: Span,
+    /// s (time-domain kinds).
+    pub duration: Option<f64>,
+    pub torque: TorqueReference,
+    pub t50_fraction: f64,
+    pub tests: Vec<TestSpec>,
+    pub agonists: Excitation,
+    pub antagonists: Excitation,
+    /// Angle range (rad) for torque-angle and isokinetic kinds.
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+    pub step: Option<f64>,
+    /// rad/s
+    pub speeds: Vec<f64>,
+    pub modes: Vec<Mode>,
+    pub power: Option<PowerSpec>,
+}
+
+pub fn parse(file: &str, text: &str) -> Result<(ProtocolFile, Diagnostics), Diagnostics> {
+    let index = LineIndex::new(file, text);
+    let root = xml::parse(&index, &xml::Limits::default())?;
+    let mut d = Diagnostics::new();
+    let spec = read_root(&index, &root, &mut d);
+    match spec {
+        Some(s) if !d.has_errors() => Ok((s, d)),
+        _ => Err(d),
+    }
+}
+
+fn err(code: &'static str, span: &Span, msg: impl Into<String>) -> Diagnostic {
+    Diagnostic::error(code, Some(span.clone()), msg)
+}
+
+fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<ProtocolFile> {
+    if root.name != "musclesim-protocols" {
+        d.push(
+            err(
+                "wrong-root",
+                &root.name_span,
+                format!("the root element is `<{}>`", root.name),
+            )
+            .with_expected("`<musclesim-protocols>`"),
+        );
+        return None;
+    }
+    let mut r = AttrReader::new(root);
+    if let Some(f) = r.required_number("format", d) {
+        if f.value != FORMAT_VERSION as f64 {
+            d.push(
+                err(
+                    "unsupported-format",
+                    &f.span,
+                    format!("format version {} is not supported", f.value),
+                )
+                .with_expected(format!("format=\"{FORMAT_VERSION}\"")),
+            );
+        }
+    }
+    let muscles = r.required_string("muscles", d);
+    r.finish(&["format", "muscles"], d);
+    check_children(root, &["integrator", "hold", "direction", "protocol"], d);
+
+    let mut integrator = IntegratorSpec::default();
+    let mut holds = Vec::new();
+    let mut directions: Vec<DirectionSpec> = Vec::new();
+    let mut protocols: Vec<ProtocolSpec> = Vec::new();
+    for c in &root.children {
+        match c.name.as_str() {
+            "integrator" => {
+                let mut r = AttrReader::new(c);
+                if let Some(m) = r.string("method") {
+                    integrator.method = match m.value.as_str() {
+                        "dopri5" => IntegratorMethod::Dopri5,
+                        "rosenbrock" => IntegratorMethod::Rosenbrock,
+                        _ => {
+                            d.push(
+                                err(
+                                    "bad-setting",
+                                    &m.span,
+                                    format!("unknown integrator `{}`", m.value),
+                                )
+                                .with_expected("`dopri5` or `rosenbrock`"),
+                            );
+                            integrator.method
+                        }
+                    }
+                }
+                for (name, slot) in [
+                    ("rtol", &mut integrator.rtol),
+                    ("atol", &mut integrator.atol),
+                    ("output_interval", &mut integrator.output_interval),
+                ] {
+                    if let Some(v) = r.number(name, d) {
+                        if v.value > 0.0 {
+                            *slot = v.value;
+                        } else {
+                            d.push(
+                                err(
+                                    "out-of-range",
+                                    &v.span,
+                                    format!("`{name}` must be positive"),
+                                )
+                                .with_expected("a positive number"),
+                            );
+                        }
+                    }
+                }
+                integrator.span = Some(c.span.clone());
+                r.finish(&["method", "rtol", "atol", "output_interval"], d);
+                check_children(c, &[], d);
+            }
+            "hold" => {
+                let mut r = AttrReader::new(c);
+                let joint = r.required_string("joint", d);
+                let deg = r.number("angle_deg", d);
+                let val = r.number("value", d);
+                r.finish(&["joint", "angle_deg", "value"], d);
+                check_children(c, &[], d);
+                let value = match (deg, val) {
+                    (Some(a), None) => Some(a.value.to_radians()),
+                    (None, Some(v)) => Some(v.value),
+                    _ => {
+                        d.push(
+                            err(
+                                "missing-attribute",
+                                &c.span,
+                                "`<hold>` needs exactly one of `angle_deg` or `value`",
+                            )
+                            .with_expected(
+                                "`angle_deg=\"...\"` (revolute) or `value=\"...\"` (rad or m)",
+                            ),
+                        );
+                        None
+                    }
+                };
+                if let (Some(joint), Some(value)) = (joint, value) {
+                    holds.push(Hold { joint, value });
+                }
+            }
+            "direction" => {
+                let mut r = AttrReader::new(c);
+                let name = r.required_string("name", d);
+                let label = r.string("label");
+                let joint = r.required_string("joint", d);
+                let sign = r.required_number("sign", d);
+                let agonists = r.string("agonists").map(|s| Spanned {
+                    value: s.value.split_whitespace().map(str::to_string).collect(),
+                    span: s.span,
+                });
+                r.finish(&["name", "label", "joint", "sign", "agonists"], d);
+                check_children(c, &[], d);
+                if let Some(s) = &sign {
+                    if s.value != 1.0 && s.value != -1.0 {
+                        d.push(
+                            err(
+                                "out-of-range",
+                                &s.span,
+                                format!("sign {} is not +1 or -1", s.value),
+                            )
+                            .with_expected("`1` or `-1`"),
+                        );
+                    }
+                }
+                if let (Some(name), Some(joint), Some(sign)) = (name, joint, sign) {
+                    if directions.iter().any(|x| x.name.value == name.value) {
+                        d.push(err(
+                            "duplicate-direction",
+                            &name.span,
+                            format!("direction `{}` is defined twice", name.value),
+                        ));
+                    }
+                    directions.push(DirectionSpec {
+                        label: label.map(|l| l.value).unwrap_or_else(|| name.value.clone()),
+                        name,
+                        joint,
+                        sign: sign.value,
+                        agonists,
+                    });
+                }
+            }
+            "protocol" => {
+                if let Some(p) = read_protocol(c, d) {
+                    if protocols.iter().any(|x| x.name.value == p.name.value) {
+                        d.push(err(
+                            "duplicate-protocol",
+                            &p.name.span,
+                            format!("protocol `{}` is defined twice", p.name.value),
+                        ));
+                    }
+                    protocols.push(p);
+                }
+            }
+            _ => {}
+        }
+    }
+    // Tests must name defined directions.
+    let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
+    for p in &protocols {
+        for t in &p.tests {
+            if !names.contains(&t.direction.value.as_str()) {
+                let mut diag = err(
+                    "unknown-direction",
+                    &t.direction.span,
+                    format!(
+                        "protocol `{}` tests unknown direction `{}`",
+                        p.name.value, t.direction.value
+                    ),
+                )
+                .with_expected(one_of(&names));
+                if let Some(h) = did_you_mean(&t.direction.value, names.iter().copied()) {
+                    diag = diag.with_hint(h);
+                }
+                d.push(diag);
+            }
+        }
+    }
+    Some(ProtocolFile {
+        index: index.clone(),
+        muscles: muscles?,
+        integrator,
+        holds,
+        directions,
+        protocols,
+    })
+}
+
+const PROTOCOL_ATTRS: &[&str] = &[
+    "name",
+    "kind",
+    "duration",
+    "torque",
+    "t50_fraction",
+    "from_deg",
+    "to_deg",
+    "step_deg",
+    "speeds_deg_s",
+    "modes",
+];
+
+fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
+    let mut r = AttrReader::new(c);
+    let name = r.required_string("name", d);
+    let kind_s = r.required_string("kind", d);
+    let duration = r.number("duration", d);
+    let torque_s = r.string("torque");
+    let t50 = r.number("t50_fraction", d);
+    let from = r.number("from_deg", d);
+    let to = r.number("to_deg", d);
+    let step = r.number("step_deg", d);
+    let speeds_s = r.string("speeds_deg_s");
+    let modes_s = r.string("modes");
+    r.finish(PROTOCOL_ATTRS, d);
+    check_children(c, &["test", "agonists", "antagonists", "power"], d);
+
+    let kind = kind_s.as_ref().and_then(|k| {
+        let v = ProtocolKind::from_name(&k.value);
+        if v.is_none() {
+            let mut diag = err(
+                "unknown-kind",
+                &k.span,
+                format!("unknown protocol kind `{}`", k.value),
+            )
+            .with_expected(one_of(&ProtocolKind::NAMES));
+            if let Some(h) = did_you_mean(&k.value, ProtocolKind::NAMES) {
+                diag = diag.with_hint(h);
+            }
+            d.push(diag);
+        }
+        v
+    });
+    let torque = match torque_s {
+        None => TorqueReference::Raw,
+        Some(t) => match t.value.as_str() {
+            "raw" => TorqueReference::Raw,
+            "minus_resting" => TorqueReference::MinusResting,
+            _ => {
+                d.push(
+                    err(
+                        "bad-setting",
+                        &t.span,
+                        format!("unknown torque reference `{}`", t.value),
+                    )
+                    .with_expected("`raw` or `minus_resting`"),
+                );
+                TorqueReference::Raw
+            }
+        },
+    };
+    if let Some(t) = &t50 {
+        if !(t.value > 0.0 && t.value < 1.0) {
+            d.push(
+                err("out-of-range", &t.span, "t50_fraction must be in (0, 1)")
+                    .with_expected("a fraction such as 0.5"),
+            );
+        }
+    }
+    if let Some(du) = &duration {
+        if !(du.value > 0.0) {
+            d.push(
+                err("out-of-range", &du.span, "duration must be positive")
+                    .with_expected("a positive time in s"),
+            );
+        }
+    }
+    if let Some(s) = &step {
+        if !(s.value > 0.0) {
+            d.push(
+                err("out-of-range", &s.span, "step_deg must be positive")
+                    .with_expected("a positive angle step"),
+            );
+        }
+    }
+    let mut speeds = Vec::new();
+    if let Some(s) = &speeds_s {
+        for tok in s.value.split_whitespace() {
+            match tok.parse::<f64>() {
+                Ok(v) if v > 0.0 && v.is_finite() => speeds.push(v.to_radians()),
+                _ => d.push(
+                    err(
+                        "bad-number",
+                        &s.span,
+                        format!("speed `{tok}` is not a positive number"),
+                    )
+                    .with_expected("positive speeds in deg/s separated by spaces"),
+                ),
+            }
+        }
+    }
+    let mut modes = Vec::new();
+    if let Some(s) = &modes_s {
+        for tok in s.value.split_whitespace() {
+            match tok {
+                "shortening" => modes.push(Mode::Shortening),
+                "lengthening" => modes.push(Mode::Lengthening),
+                _ => d.push(
+                    err("bad-setting", &s.span, format!("unknown mode `{tok}`"))
+                        .with_expected("`shortening` and/or `lengthening`"),
+                ),
+            }
+        }
+    }
+
+    let mut tests = Vec::new();
+    for t in c.children_named("test") {
+        let mut r = AttrReader::new(t);
+        let direction = r.required_string("direction", d);
+        let angle = r.number("angle_deg", d).map(|a| Spanned {
+            value: a.value.to_radians(),
+            span: a.span,
+        });
+        r.finish(&["direction", "angle_deg"], d);
+        check_children(t, &[], d);
+        if let Some(direction) = direction {
+            tests.push(TestSpec { direction, angle });
+        }
+    }
+    let agonists = read_excitation(c, "agonists", d);
+    let antagonists = read_excitation(c, "antagonists", d);
+    let power = c.child("power").and_then(|p| {
+        let mut r = AttrReader::new(p);
+        let speed = r.required_number("speed_deg_s", d);
+        let mode = r.required_string("mode", d);
+        let from = r.required_number("from_deg", d);
+        let to = r.required_number("to_deg", d);
+        r.finish(&["speed_deg_s", "mode", "from_deg", "to_deg"], d);
+        check_children(p, &[], d);
+        let mode = mode.and_then(|m| match m.value.as_str() {
+            "shortening" => Some(Mode::Shortening),
+            "lengthening" => Some(Mode::Lengthening),
+            _ => {
+                d.push(
+                    err(
+                        "bad-setting",
+                        &m.span,
+                        format!("unknown mode `{}`", m.value),
+                    )
+                    .with_expected("`shortening` or `lengthening`"),
+                );
+                None
+            }
+        });
+        Some(PowerSpec {
+            speed: speed?.value.to_radians(),
+            mode: mode?,
+            from: from?.value.to_radians(),
+            to: to?.value.to_radians(),
+            span: p.span.clone(),
+        })
+    });
+
+    let name = name?;
+    let kind = kind?;
+    // What each kind needs.
+    let need = |ok: bool, what: &str, d: &mut Diagnostics| {
+        if !ok {
+            d.push(
+                err(
+                    "missing-attribute",
+                    &c.span,
+                    format!(
+                        "a `{}` protocol needs {what}",
+                        kind_s.as_ref().map(|k| k.value.as_str()).unwrap_or("")
+                    ),
+                )
+                .with_expected(what.to_string()),
+            );
+        }
+    };
+    match kind {
+        ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
+            need(duration.is_some(), "`duration`", d);
+            for t in &tests {
+                if t.angle.is_none() {
+                    d.push(
+                        err(
+                            "missing-attribute",
+                            &t.direction.span,
+                            "an isometric test needs `angle_deg`",
+                        )
+                        .with_expected("`angle_deg=\"...\"`"),
+                    );
+                }
+            }
+        }
+        ProtocolKind::TorqueAngle => {
+            need(
+                from.is_some() && to.is_some() && step.is_some(),
+                "`from_deg`, `to_deg` and `step_deg`",
+                d,
+            );
+        }
+        ProtocolKind::Isokinetic => {
+            need(from.is_some() && to.is_some(), "`from_deg` and `to_deg`", d);
+            need(!speeds.is_empty(), "`speeds_deg_s`", d);
+            need(!modes.is_empty(), "`modes`", d);
+        }
+    }
+    if tests.is_empty() {
+        d.push(
+            err(
+                "missing-element",
+                &c.span,
+                format!("protocol `{}` has no `<test>`", name.value),
+            )
+            .with_expected("at least one `<test direction=\"...\"/>`"),
+        );
+    }
+    Some(ProtocolSpec {
+        name,
+        kind,
+        span: c.span.clone(),
+        duration: duration.map(|x| x.value),
+        torque,
+        t50_fraction: t50.map(|t| t.value).unwrap_or(0.5),
+        tests,
+        agonists: agonists.unwrap_or(Excitation::Constant { value: 0.0 }),
+        antagonists: antagonists.unwrap_or(Excitation::Constant { value: 0.0 }),
+        from: from.map(|x| x.value.to_radians()),
+        to: to.map(|x| x.value.to_radians()),
+        step: step.map(|x| x.value.to_radians()),
+        speeds,
+        modes,
+        power,
+    })
+}
+
+const SHAPES: [&str; 3] = ["constant", "pulse", "filtered_step"];
+
+fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Excitation> {
+    let el = c.child(which)?;
+    AttrReader::new(el).finish(&[], d);
+    check_children(el, &SHAPES, d);
+    let shapes: Vec<&Element> = el
+        .children
+        .iter()
+        .filter(|x| SHAPES.contains(&x.name.as_str()))
+        .collect();
+    if shapes.len() != 1 {
+        d.push(
+            err(
+                "excitation-shape",
+                &el.span,
+                format!("`<{which}>` has {} excitation shapes", shapes.len()),
+            )
+            .with_expected(format!("exactly one of {}", one_of(&SHAPES))),
+        );
+        return None;
+    }
+    let s = shapes[0];
+    let mut r = AttrReader::new(s);
+    let unit = |v: Option<Spanned<f64>>, d: &mut Diagnostics| -> Option<f64> {
+        let v = v?;
+        if (0.0..=1.0).contains(&v.value) {
+            Some(v.value)
+        } else {
+            d.push(
+                err(
+                    "out-of-range",
+                    &v.span,
+                    format!("excitation {} is outside [0, 1]", v.value),
+                )
+                .with_expected("a value in [0, 1]"),
+            );
+            None
+        }
+    };
+    let nonneg = |v: Option<Spanned<f64>>, pos: bool, d: &mut Diagnostics| -> Option<f64> {
+        let v = v?;
+        if v.value > 0.0 || (!pos && v.value == 0.0) {
+            Some(v.value)
+        } else {
+            d.push(
+                err(
+                    "out-of-range",
+                    &v.span,
+                    format!(
+                        "{} must be {}",
+                        v.value,
+                        if pos { "positive" } else { "non-negative" }
+                    ),
+                )
+                .with_expected(if pos {
+                    "a positive time in s"
+                } else {
+                    "a time >= 0 in s"
+                }),
+            );
+            None
+        }
+    };
+    let out = match s.name.as_str() {
+        "constant" => {
+            let v = r.required_number("value", d);
+            r.finish(&["value"], d);
+            unit(v, d).map(|value| Excitation::Constant { value })
+        }
+        "pulse" => {
+            let start = r.number("start", d);
+            let width = r.required_number("width", d);
+            let amp = r.number("amplitude", d);
+            let lag = r.number("lag", d);
+            r.finish(&["start", "width", "amplitude", "lag"], d);
+            let start = match start {
+                Some(s) => nonneg(Some(s), false, d),
+                None => Some(0.0),
+            };
+            let width = nonneg(width, true, d);
+            let amplitude = match amp {
+                Some(a) => unit(Some(a), d),
+                None => Some(1.0),
+            };
+            let lag = match lag {
+                Some(l) => nonneg(Some(l), false, d),
+                None => Some(0.0),
+            };
+            Some(Excitation::Pulse {
+                start: start?,
+                width: width?,
+                amplitude: amplitude?,
+                lag: lag?,
+            })
+        }
+        _ => {
+            let start = r.number("start", d);
+            let tau = r.required_number("tau", d);
+            let amp = r.number("amplitude", d);
+            r.finish(&["start", "tau", "amplitude"], d);
+            let start = match start {
+                Some(s) => nonneg(Some(s), false, d),
+                None => Some(0.0),
+            };
+            let tau = nonneg(tau, true, d);
+            let amplitude = match amp {
+                Some(a) => unit(Some(a), d),
+                None => Some(1.0),
+            };
+            Some(Excitation::FilteredStep {
+                start: start?,
+                tau: tau?,
+                amplitude: amplitude?,
+            })
+        }
+    };
+    check_children(s, &[], d);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn excitation_shapes() {
+        let p = Excitation::Pulse {
+            start: 0.0,
+            width: 0.005,
+            amplitude: 1.0,
+            lag: 0.0,
+        };
+        assert_eq!(p.value(0.0), 1.0);
+        assert_eq!(p.value(0.004999), 1.0);
+        assert_eq!(p.value(0.005), 0.0);
+        let lagged = Excitation::Pulse {
+            start: 0.0,
+            width: 0.005,
+            amplitude: 1.0,
+            lag: 0.01,
+        };
+        // Continuous at the end of the pulse.
+        let a = lagged.value(0.005 - 1e-12);
+        let b = lagged.value(0.005);
+        assert!((a - b).abs() < 1e-9);
+        assert!((b - (1.0 - (-0.5f64).exp())).abs() < 1e-12);
+        let f = Excitation::FilteredStep {
+            start: 0.0,
+            tau: 0.04,
+            amplitude: 0.05,
+        };
+        assert!((f.value(0.04) - 0.05 * (1.0 - (-1.0f64).exp())).abs() < 1e-15);
+        assert_eq!(f.value(-1.0), 0.0);
+    }
+}

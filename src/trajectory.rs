@@ -1,0 +1,251 @@
+//! A whole solution kept as its integrator steps with their dense output, so that outputs on
+//! any grid, peaks, threshold crossings and integrals are taken from the continuous solution
+//! after the run, without forcing steps.
+//!
+//! Each step stores `t_old`, `t_new`, `y_old` and the four coefficient vectors of the
+//! integrator's continuous extension `u(t) = y_old + s (q1 + (1 - s) (q2 + s (q3 + (1 - s) q4)))`
+//! with `s = (t - t_old) / h` (see [`crate::integrate::StepView`]).
+
+use crate::integrate::StepView;
+
+/// Dense solution of one run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    dim: usize,
+    /// (t_old, t_new) per step.
+    times: Vec<(f64, f64)>,
+    /// Per step: y_old, q1, q2, q3, q4 (5 * dim values).
+    coeffs: Vec<f64>,
+}
+
+/// Nodes and weights of 3-point Gauss-Legendre quadrature on [0, 1] (exact for degree 5).
+const GAUSS3: [(f64, f64); 3] = [
+    (0.112_701_665_379_258_3, 5.0 / 18.0),
+    (0.5, 8.0 / 18.0),
+    (0.887_298_334_620_741_7, 5.0 / 18.0),
+];
+
+impl Trajectory {
+    pub fn new(dim: usize) -> Self {
+        Trajectory {
+            dim,
+            times: Vec::new(),
+            coeffs: Vec::new(),
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.times.clear();
+        self.coeffs.clear();
+    }
+
+    /// Record one accepted step.
+    pub fn push(&mut self, view: &StepView<'_>) {
+        self.times.push((view.t_old(), view.t_new()));
+        self.coeffs.extend_from_slice(view.y_old());
+        for q in view.coefficients() {
+            self.coeffs.extend_from_slice(q);
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    pub fn steps(&self) -> usize {
+        self.times.len()
+    }
+
+    pub fn t_start(&self) -> f64 {
+        self.times.first().map(|t| t.0).unwrap_or(0.0)
+    }
+
+    pub fn t_end(&self) -> f64 {
+        self.times.last().map(|t| t.1).unwrap_or(0.0)
+    }
+
+    /// (t_old, t_new) of step `k`.
+    pub fn step_times(&self, k: usize) -> (f64, f64) {
+        self.times[k]
+    }
+
+    /// Index of the step containing t (the first one whose end is >= t).
+    pub fn step_at(&self, t: f64) -> usize {
+        let k = self.times.partition_point(|(_, b)| *b < t);
+        k.min(self.times.len().saturating_sub(1))
+    }
+
+    /// The state at time t (clamped to the solution's span), into `out`.
+    pub fn state_at(&self, t: f64, out: &mut [f64]) {
+        if self.times.is_empty() {
+            return;
+        }
+        let k = self.step_at(t);
+        self.state_in_step(k, t, out);
+    }
+
+    /// The state at t using step k's interpolant (t clamped to the step).
+    pub fn state_in_step(&self, k: usize, t: f64, out: &mut [f64]) {
+        let (t0, t1) = self.times[k];
+        let h = t1 - t0;
+        let s = if h > 0.0 {
+            ((t - t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let n = self.dim;
+        let base = 5 * n * k;
+        let c = &self.coeffs[base..base + 5 * n];
+        for i in 0..n.min(out.len()) {
+            let (y0, q1, q2, q3, q4) = (c[i], c[n + i], c[2 * n + i], c[3 * n + i], c[4 * n + i]);
+            out[i] = y0 + s * (q1 + (1.0 - s) * (q2 + s * (q3 + (1.0 - s) * q4)));
+        }
+    }
+
+    /// The global maximum of g(t, y(t)) over the solution: every step's ends and `samples`
+    /// interior points are scanned, then the best bracket is refined by golden-section search
+    /// on the interpolant to `t_tol`. Returns (t, g).
+    pub fn maximum<G, E>(&self, samples: usize, t_tol: f64, mut g: G) -> Result<(f64, f64), E>
+    where
+        G: FnMut(f64, &[f64]) -> Result<f64, E>,
+    {
+        let mut y = vec![0.0; self.dim];
+        let mut best = (self.t_start(), f64::NEG_INFINITY, 0usize);
+        let samples = samples.max(2);
+        for k in 0..self.steps() {
+            let (t0, t1) = self.times[k];
+            for j in 0..=samples {
+                let t = t0 + (t1 - t0) * j as f64 / samples as f64;
+                self.state_in_step(k, t, &mut y);
+                let v = g(t, &y)?;
+                if v > best.1 {
+                    best = (t, v, k);
+                }
+            }
+        }
+        if self.steps() == 0 {
+            return Ok((best.0, best.1));
+        }
+        // Refine in the neighbouring sample intervals of the best sample.
+        let (t0, t1) = self.times[best.2];
+        let dt = (t1 - t0) / samples as f64;
+        let (mut a, mut b) = ((best.0 - dt).max(t0), (best.0 + dt).min(t1));
+        // The best may sit at a step end: allow the neighbouring step too.
+        if best.0 <= t0 && best.2 > 0 {
+            let (p0, p1) = self.times[best.2 - 1];
+            a = (p1 - (p1 - p0) / samples as f64).max(p0);
+        }
+        if best.0 >= t1 && best.2 + 1 < self.steps() {
+            let (n0, n1) = self.times[best.2 + 1];
+            b = (n0 + (n1 - n0) / samples as f64).min(n1);
+        }
+        let inv_phi = (5f64.sqrt() - 1.0) / 2.0;
+        let mut eval = |t: f64| -> Result<f64, E> {
+            let k = self.step_at(t);
+            self.state_in_step(k, t, &mut y);
+            g(t, &y)
+        };
+        let mut c = b - inv_phi * (b - a);
+        let mut d = a + inv_phi * (b - a);
+        let mut fc = eval(c)?;
+        let mut fd = eval(d)?;
+        let mut iter = 0;
+        while (b - a) > t_tol && iter < 200 {
+            if fc > fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - inv_phi * (b - a);
+                fc = eval(c)?;
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + inv_phi * (b - a);
+                fd = eval(d)?;
+            }
+            iter += 1;
+        }
+        let (t, v) = if fc > fd { (c, fc) } else { (d, fd) };
+        if v >= best.1 {
+            Ok((t, v))
+        } else {
+            Ok((best.0, best.1))
+        }
+    }
+
+    /// The first time after `after` where g(t, y(t)) crosses `level` in the given direction
+    /// (`rising`: from below to at-or-above), located by bisection on the interpolant to
+    /// `t_tol`. `None` when it never does.
+    pub fn first_crossing<G, E>(
+        &self,
+        after: f64,
+        level: f64,
+        rising: bool,
+        samples: usize,
+        t_tol: f64,
+        mut g: G,
+    ) -> Result<Option<f64>, E>
+    where
+        G: FnMut(f64, &[f64]) -> Result<f64, E>,
+    {
+        let mut y = vec![0.0; self.dim];
+        let samples = samples.max(1);
+        let crossed = |v: f64| if rising { v >= level } else { v <= level };
+        let first = self.step_at(after);
+        let mut prev: Option<(f64, f64)> = None;
+        for k in first..self.steps() {
+            let (t0, t1) = self.times[k];
+            for j in 0..=samples {
+                let t = t0 + (t1 - t0) * j as f64 / samples as f64;
+                if t < after {
+                    continue;
+                }
+                self.state_in_step(k, t, &mut y);
+                let v = g(t, &y)?;
+                if crossed(v) {
+                    let Some((ta, _)) = prev else {
+                        return Ok(Some(t));
+                    };
+                    // Bisection in [ta, t] on this step's interpolant.
+                    let (mut a, mut b) = (ta, t);
+                    while b - a > t_tol {
+                        let m = 0.5 * (a + b);
+                        let km = self.step_at(m);
+                        self.state_in_step(km, m, &mut y);
+                        if crossed(g(m, &y)?) {
+                            b = m;
+                        } else {
+                            a = m;
+                        }
+                    }
+                    return Ok(Some(0.5 * (a + b)));
+                }
+                prev = Some((t, v));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The integral of g(t, y(t)) over [a, b] by 3-point Gauss-Legendre on every step piece.
+    pub fn integral<G, E>(&self, a: f64, b: f64, mut g: G) -> Result<f64, E>
+    where
+        G: FnMut(f64, &[f64]) -> Result<f64, E>,
+    {
+        let mut y = vec![0.0; self.dim];
+        let mut sum = 0.0;
+        for k in 0..self.steps() {
+            let (t0, t1) = self.times[k];
+            let (lo, hi) = (t0.max(a), t1.min(b));
+            if hi <= lo {
+                continue;
+            }
+            for (x, w) in GAUSS3 {
+                let t = lo + (hi - lo) * x;
+                self.state_in_step(k, t, &mut y);
+                sum += w * (hi - lo) * g(t, &y)?;
+            }
+        }
+        Ok(sum)
+    }
+}

@@ -1,0 +1,4 @@
+mod muscle_opensim;
+mod pinocchio;
+mod smoke;
+mod urdf_corpus;
