@@ -12,11 +12,13 @@ use crate::dynamics::{
     from_urdf, Tree, TreeElement, TreeError, TreeField, TreeWarning, UrdfOptions,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
-use crate::muscle::{Muscle, MuscleParams, MuscleSettings, PennationModel, TendonModel};
+use crate::muscle::{
+    Muscle, MuscleParams, MuscleSettings, PassiveForceBelowOptimal, PennationModel, TendonModel,
+};
 use crate::path::{Condition, Path, PathPoint, TreeTopology};
 use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
 use crate::spec::params::{
-    parse_override_name, Param, PennationChoice, Setting, SettingValue, TendonChoice,
+    parse_override_name, Param, PassiveChoice, PennationChoice, Setting, SettingValue, TendonChoice,
 };
 use crate::subject::{self, Resolved, SubjectRequest};
 use crate::urdf_text::{self, UrdfIndex};
@@ -215,17 +217,6 @@ pub fn compile(
     if d.has_errors() {
         return Err(d);
     }
-    let robot = match urdf_rs::read_from_string(&urdf.text) {
-        Ok(r) => r,
-        Err(e) => {
-            d.push(Diagnostic::error(
-                "urdf-error",
-                Some(uspans.robot.clone()),
-                format!("the URDF reader failed: {e}"),
-            ));
-            return Err(d);
-        }
-    };
     let resolved = match subject::resolve(
         &spec,
         &options.subject,
@@ -238,40 +229,16 @@ pub fn compile(
             return Err(d);
         }
     };
-    let robot = scale_robot(
-        robot,
+    let tree = match tree_from_text(
+        urdf,
+        &uspans,
         resolved.subject.length_scale,
         resolved.subject.mass_scale,
-    );
-    let has_limit = |name: &str| uspans.joint(name).map(|j| j.has_limit).unwrap_or(true);
-    let tree = match from_urdf(
-        &robot,
-        &UrdfOptions {
-            has_limit: Some(&has_limit),
-            allow_triangle_violation: false,
-        },
+        &mut d,
     ) {
-        Ok(t) => t,
-        Err(errors) => {
-            for e in errors {
-                d.push(tree_diagnostic(&e, &uspans));
-            }
-            return Err(d);
-        }
+        Some(t) => t,
+        None => return Err(d),
     };
-    for w in tree.warnings() {
-        let TreeWarning::MimicIgnored { joint, leader } = w else {
-            continue;
-        };
-        // urdf_text already warns with a position; only add when it did not.
-        if !d.iter().any(|x| x.code == "mimic-joint") {
-            d.push(Diagnostic::warning(
-                "mimic-joint",
-                uspans.joint(joint).map(|j| j.element.clone()),
-                format!("joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"),
-            ));
-        }
-    }
     let model = build(&spec, &tree, resolved, urdf, muscles, &mut d);
     match model {
         Some(m) if !d.has_errors() => {
@@ -286,6 +253,134 @@ pub fn compile(
         }
         _ => Err(d),
     }
+}
+
+/// The URDF checked (text pass), read by urdf-rs, scaled and built into a tree; `None` with
+/// the errors in `d` on failure.
+fn tree_from_text(
+    urdf: &TextSource,
+    uspans: &UrdfIndex,
+    k: f64,
+    ms: f64,
+    d: &mut Diagnostics,
+) -> Option<Tree> {
+    let robot = match urdf_rs::read_from_string(&urdf.text) {
+        Ok(r) => r,
+        Err(e) => {
+            d.push(Diagnostic::error(
+                "urdf-error",
+                Some(uspans.robot.clone()),
+                format!("the URDF reader failed: {e}"),
+            ));
+            return None;
+        }
+    };
+    let robot = scale_robot(robot, k, ms);
+    let has_limit = |name: &str| uspans.joint(name).map(|j| j.has_limit).unwrap_or(true);
+    let tree = match from_urdf(
+        &robot,
+        &UrdfOptions {
+            has_limit: Some(&has_limit),
+            allow_triangle_violation: false,
+        },
+    ) {
+        Ok(t) => t,
+        Err(errors) => {
+            for e in errors {
+                d.push(tree_diagnostic(&e, uspans));
+            }
+            return None;
+        }
+    };
+    for w in tree.warnings() {
+        let TreeWarning::MimicIgnored { joint, leader } = w else {
+            continue;
+        };
+        // The text pass already warns with a position; only add when it did not.
+        if !d.iter().any(|x| x.code == "mimic-joint") {
+            d.push(Diagnostic::warning(
+                "mimic-joint",
+                uspans.joint(joint).map(|j| j.element.clone()),
+                format!("joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"),
+            ));
+        }
+    }
+    Some(tree)
+}
+
+/// Load a URDF alone (no muscles) as a model with the given gravity (m/s^2).
+pub fn compile_urdf(
+    urdf: &TextSource,
+    gravity: Vector3<f64>,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    let mut d = Diagnostics::new();
+    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
+    let (uspans, udiags) = urdf_text::scan(&uindex, &xml::Limits::default());
+    d.extend(udiags);
+    let Some(uspans) = uspans else {
+        return Err(d);
+    };
+    if d.has_errors() {
+        return Err(d);
+    }
+    let Some(tree) = tree_from_text(urdf, &uspans, 1.0, 1.0, &mut d) else {
+        return Err(d);
+    };
+    let topology = TreeTopology::new(&tree);
+    let coordinates = coordinates_of(&tree);
+    let model = Model {
+        name: tree
+            .bodies()
+            .first()
+            .map(|b| b.name.clone())
+            .unwrap_or_default(),
+        topology,
+        coordinates,
+        gravity,
+        muscles: Vec::new(),
+        subject: crate::subject::Subject {
+            age: None,
+            sex: None,
+            height: f64::NAN,
+            mass: None,
+            length_scale: 1.0,
+            mass_scale: 1.0,
+        },
+        variant: None,
+        settings: Default::default(),
+        sources: vec![SourceFile {
+            role: "urdf",
+            path: urdf.name.clone(),
+            sha256: sha256_hex(&urdf.text),
+        }],
+        warnings: d.clone(),
+        notes: Vec::new(),
+        tree,
+    };
+    Ok((model, d))
+}
+
+/// The coordinates (moving joints) of a tree, in URDF order.
+fn coordinates_of(tree: &Tree) -> Vec<Coordinate> {
+    let bodies = tree.bodies();
+    let mut order: Vec<(usize, usize)> = bodies
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| b.coordinate.map(|c| (c, i)))
+        .collect();
+    order.sort_unstable();
+    order
+        .into_iter()
+        .map(|(_, i)| {
+            let b = &bodies[i];
+            Coordinate {
+                name: b.joint_name.clone(),
+                body: i,
+                revolute: matches!(b.joint, crate::dynamics::JointKind::Revolute { .. }),
+                limits: b.limits,
+            }
+        })
+        .collect()
 }
 
 /// Scale a robot's geometry by `k` and its masses by `ms` (inertia by ms k^2).
@@ -367,6 +462,12 @@ fn muscle_settings(r: &Resolved) -> MuscleSettings {
         fv_activation_floor: num(Setting::FvActivationFloor),
         minimum_fiber_length_ratio: num(Setting::MinimumFiberLengthRatio),
         maximum_pennation: num(Setting::MaximumPennationDeg).to_radians(),
+        passive_force_below_optimal: match r.settings.get(&Setting::PassiveForceBelowOptimal) {
+            Some(SettingValue::PassiveBelowOptimal(PassiveChoice::AsPrinted)) => {
+                PassiveForceBelowOptimal::AsPrinted
+            }
+            _ => PassiveForceBelowOptimal::Zero,
+        },
         ..MuscleSettings::default()
     }
 }
@@ -381,22 +482,7 @@ fn build(
 ) -> Option<Model> {
     let topology = TreeTopology::new(tree);
     let bodies = tree.bodies();
-    let mut coordinates: Vec<Coordinate> = Vec::with_capacity(tree.nq());
-    let mut order: Vec<(usize, usize)> = bodies
-        .iter()
-        .enumerate()
-        .filter_map(|(i, b)| b.coordinate.map(|c| (c, i)))
-        .collect();
-    order.sort_unstable();
-    for (_, i) in order {
-        let b = &bodies[i];
-        coordinates.push(Coordinate {
-            name: b.joint_name.clone(),
-            body: i,
-            revolute: matches!(b.joint, crate::dynamics::JointKind::Revolute { .. }),
-            limits: b.limits,
-        });
-    }
+    let coordinates = coordinates_of(tree);
     let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
     let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
     let settings = muscle_settings(&resolved);

@@ -38,6 +38,8 @@ pub mod muscle;
 pub mod path;
 pub mod plot;
 pub mod protocol;
+pub mod report;
+pub mod reproduce;
 pub mod simulate;
 pub mod spec;
 pub mod subject;

@@ -448,8 +448,16 @@ impl<'m> Simulator<'m> {
     pub fn reactions(&mut self, t: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
         let tau = self.muscle_generalized_forces().to_vec();
         let (qdd, req) = self.hybrid(t, &tau)?;
+        // The hybrid solve returns the total generalised force each non-free coordinate needs
+        // (M qdd + h); the dynamometer supplies what the muscles do not.
         let react: Vec<f64> = (0..self.model.nq())
-            .map(|j| if self.free_mask[j] { 0.0 } else { req[j] })
+            .map(|j| {
+                if self.free_mask[j] {
+                    0.0
+                } else {
+                    req[j] - tau[j]
+                }
+            })
             .collect();
         Ok((qdd, react))
     }

@@ -104,7 +104,7 @@ pub struct Resolved {
 /// Built-in setting defaults (the independent implementation's regularisation, see
 /// `tests/data/modelling_choices.md`), used where the file says nothing.
 pub fn default_setting(s: Setting) -> SettingValue {
-    use crate::spec::params::{PennationChoice, TendonChoice};
+    use crate::spec::params::{PassiveChoice, PennationChoice, TendonChoice};
     match s {
         Setting::MinimumActivation => SettingValue::Number(0.0),
         Setting::PennationModel => SettingValue::Pennation(PennationChoice::ConstantThickness),
@@ -113,6 +113,7 @@ pub fn default_setting(s: Setting) -> SettingValue {
         Setting::FvActivationFloor => SettingValue::Number(0.001),
         Setting::MinimumFiberLengthRatio => SettingValue::Number(0.01),
         Setting::MaximumPennationDeg => SettingValue::Number(0.1f64.acos().to_degrees()),
+        Setting::PassiveForceBelowOptimal => SettingValue::PassiveBelowOptimal(PassiveChoice::Zero),
     }
 }
 

@@ -28,7 +28,8 @@
             fv_extrapolation_threshold="0.95"
             fv_activation_floor="0.001"
             minimum_fiber_length_ratio="0.01"
-            maximum_pennation_deg="84.26082952273"/>
+            maximum_pennation_deg="84.26082952273"
+            passive_force_below_optimal="zero"/>
 
   <!-- Appendix constants and the young values of Table 1: defaults of every muscle. -->
   <defaults tau_act="0.015" tau_deact="0.050" vmax="10" eps0_muscle="0.6" flen="1.4"

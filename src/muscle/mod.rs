@@ -55,8 +55,11 @@
 //!   default: "activation time constants use the activation itself"), the excitation is clamped
 //!   to [a_min, 1] (OpenSim clamps controls at min_control = a_min), and the numerator of Eq. 1
 //!   uses the unclamped activation so that out-of-range states are driven back.
-//! - **Eq. 3 below L0**: as printed it is slightly negative; OpenSim sets it to zero. Setting
-//!   [`PassiveForceBelowOptimal`], default as printed.
+//! - **Eq. 3 below L0**: as printed it is slightly negative (down to -1/(e^k_PE - 1) =
+//!   -0.0068 F0); OpenSim sets it to zero, and so does the independent implementation of
+//!   `tests/data/modelling_choices.md` (its static cells agree with ours to 0.01 % only with
+//!   zero; with the printed curve dorsiflexion torque is 7 % higher because the antagonists'
+//!   negative passive force pushes). Setting [`PassiveForceBelowOptimal`], default zero.
 //! - **Guards for states an integrator may visit** (no physiological state reaches them):
 //!   exponent arguments above 100 continue linearly, Eq. 4's exponent is held at >= -100, the
 //!   fiber length is bounded above at 1e6 L0 and the tendon strain at 1e6; the derivative is

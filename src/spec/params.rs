@@ -140,10 +140,11 @@ pub enum Setting {
     FvActivationFloor,
     MinimumFiberLengthRatio,
     MaximumPennationDeg,
+    PassiveForceBelowOptimal,
 }
 
 impl Setting {
-    pub const ALL: [Setting; 7] = [
+    pub const ALL: [Setting; 8] = [
         Setting::MinimumActivation,
         Setting::PennationModel,
         Setting::TendonModel,
@@ -151,6 +152,7 @@ impl Setting {
         Setting::FvActivationFloor,
         Setting::MinimumFiberLengthRatio,
         Setting::MaximumPennationDeg,
+        Setting::PassiveForceBelowOptimal,
     ];
 
     pub fn name(self) -> &'static str {
@@ -162,6 +164,7 @@ impl Setting {
             Setting::FvActivationFloor => "fv_activation_floor",
             Setting::MinimumFiberLengthRatio => "minimum_fiber_length_ratio",
             Setting::MaximumPennationDeg => "maximum_pennation_deg",
+            Setting::PassiveForceBelowOptimal => "passive_force_below_optimal",
         }
     }
 
@@ -187,6 +190,11 @@ impl Setting {
                 "compliant" => Ok(SettingValue::Tendon(TendonChoice::Compliant)),
                 "rigid" => Ok(SettingValue::Tendon(TendonChoice::Rigid)),
                 _ => Err("`compliant` or `rigid`".into()),
+            },
+            Setting::PassiveForceBelowOptimal => match text {
+                "zero" => Ok(SettingValue::PassiveBelowOptimal(PassiveChoice::Zero)),
+                "as_printed" => Ok(SettingValue::PassiveBelowOptimal(PassiveChoice::AsPrinted)),
+                _ => Err("`zero` or `as_printed`".into()),
             },
             _ => {
                 let v: f64 = text.trim().parse().map_err(|_| "a number".to_string())?;
@@ -228,11 +236,20 @@ pub enum TendonChoice {
     Rigid,
 }
 
+/// Eq. 3 below optimal fiber length: as printed (slightly negative, down to -1/(e^k_PE - 1))
+/// or zero (OpenSim's Thelen2003Muscle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PassiveChoice {
+    Zero,
+    AsPrinted,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SettingValue {
     Number(f64),
     Pennation(PennationChoice),
     Tendon(TendonChoice),
+    PassiveBelowOptimal(PassiveChoice),
 }
 
 impl fmt::Display for SettingValue {
@@ -245,6 +262,10 @@ impl fmt::Display for SettingValue {
             }
             SettingValue::Tendon(TendonChoice::Compliant) => f.write_str("compliant"),
             SettingValue::Tendon(TendonChoice::Rigid) => f.write_str("rigid"),
+            SettingValue::PassiveBelowOptimal(PassiveChoice::Zero) => f.write_str("zero"),
+            SettingValue::PassiveBelowOptimal(PassiveChoice::AsPrinted) => {
+                f.write_str("as_printed")
+            }
         }
     }
 }

@@ -1,0 +1,181 @@
+//! Shared argument checking: command-line values become checked configuration before anything
+//! runs, and every error knows its exit code.
+
+use std::path::Path;
+
+use musclesim::compile::{self, LoadError, LoadOptions};
+use musclesim::diagnostics::Diagnostics;
+use musclesim::model::Model;
+use musclesim::subject::SubjectRequest;
+
+use super::{ModelArgs, SubjectArgs};
+
+/// An error of a subcommand, with its exit code.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad command-line values (exit 2).
+    Usage(String),
+    /// Files could not be read or written (exit 2).
+    Io(String),
+    /// The input has errors (exit 1); the diagnostics are printed.
+    Invalid(Diagnostics),
+    /// A run failed (numerical failure, no equilibrium; exit 1).
+    Failed(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Usage(_) | CliError::Io(_) => 2,
+            CliError::Invalid(_) | CliError::Failed(_) => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Usage(m) | CliError::Io(m) | CliError::Failed(m) => f.write_str(m),
+            CliError::Invalid(d) => {
+                let n = d.errors().count();
+                write!(f, "{n} error(s) in the input:\n{d}")
+            }
+        }
+    }
+}
+
+impl From<LoadError> for CliError {
+    fn from(e: LoadError) -> Self {
+        match e {
+            LoadError::Io(d) => CliError::Io(d.to_string()),
+            LoadError::Invalid(d) => CliError::Invalid(d),
+        }
+    }
+}
+
+impl SubjectArgs {
+    pub fn request(&self) -> Result<SubjectRequest, CliError> {
+        for (name, v) in [("--height", self.height), ("--mass", self.mass)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(CliError::Usage(format!(
+                        "{name} must be a positive number, found {v}"
+                    )));
+                }
+            }
+        }
+        Ok(SubjectRequest {
+            age: self.age.clone(),
+            sex: self.sex.clone(),
+            height: self.height,
+            mass: self.mass,
+        })
+    }
+}
+
+/// Load options from the subject and model flags.
+pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOptions, CliError> {
+    LoadOptions {
+        subject: subject.request()?,
+        variant: model.variant.clone(),
+        ..Default::default()
+    }
+    .with_sets(&model.sets)
+    .map_err(CliError::Invalid)
+}
+
+/// Load a model from files, printing its warnings to stderr.
+pub fn load_model(
+    muscles: &Path,
+    urdf: Option<&Path>,
+    opts: &LoadOptions,
+) -> Result<Model, CliError> {
+    let (m, warnings) = compile::load_files(muscles, urdf, opts)?;
+    for w in warnings.iter() {
+        eprintln!("{w}");
+    }
+    Ok(m)
+}
+
+/// Parse `joint=value,joint=value` (a `deg` suffix converts degrees to radians) against the
+/// model's coordinate names; unnamed coordinates are 0.
+pub fn parse_joint_list(
+    text: Option<&str>,
+    names: &[&str],
+    what: &str,
+) -> Result<Vec<f64>, CliError> {
+    let mut out = vec![0.0; names.len()];
+    let Some(text) = text else {
+        return Ok(out);
+    };
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (name, value) = parse_assignment(item, what)?;
+        let i = names.iter().position(|n| *n == name).ok_or_else(|| {
+            let hint = musclesim::diagnostics::did_you_mean(name, names.iter().copied())
+                .map(|h| format!(" ({h})"))
+                .unwrap_or_default();
+            CliError::Usage(format!(
+                "{what}: no moving joint `{name}`{hint}; the joints are {}",
+                names.join(", ")
+            ))
+        })?;
+        out[i] = value;
+    }
+    Ok(out)
+}
+
+/// `name=value`, where the value may end in `deg`.
+pub fn parse_assignment<'a>(item: &'a str, what: &str) -> Result<(&'a str, f64), CliError> {
+    let (name, value) = item
+        .split_once('=')
+        .ok_or_else(|| CliError::Usage(format!("{what}: `{item}` is not `joint=value`")))?;
+    Ok((name.trim(), parse_value(value.trim(), what)?))
+}
+
+/// A finite number, optionally with a `deg` suffix (converted to radians).
+pub fn parse_value(v: &str, what: &str) -> Result<f64, CliError> {
+    let (num, scale) = match v.strip_suffix("deg") {
+        Some(n) => (n.trim(), std::f64::consts::PI / 180.0),
+        None => (v, 1.0),
+    };
+    let x: f64 = num
+        .parse()
+        .map_err(|_| CliError::Usage(format!("{what}: `{v}` is not a number")))?;
+    if !x.is_finite() {
+        return Err(CliError::Usage(format!("{what}: `{v}` is not finite")));
+    }
+    Ok(x * scale)
+}
+
+/// `x,y,z`.
+pub fn parse_vector3(text: &str, what: &str) -> Result<[f64; 3], CliError> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(CliError::Usage(format!(
+            "{what}: `{text}` is not three numbers `x,y,z`"
+        )));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite())
+            .ok_or_else(|| CliError::Usage(format!("{what}: `{p}` is not a finite number")))?;
+    }
+    Ok(out)
+}
+
+/// Configure the rayon pool size once.
+pub fn set_jobs(jobs: Option<usize>) -> Result<(), CliError> {
+    if let Some(n) = jobs {
+        if n == 0 {
+            return Err(CliError::Usage("--jobs must be at least 1".into()));
+        }
+        // Fails only when a pool already exists, which cannot happen here.
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global();
+    }
+    Ok(())
+}

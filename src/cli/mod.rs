@@ -1,0 +1,247 @@
+//! Command-line arguments (clap derive) and the dispatch to one file per subcommand.
+
+mod args;
+mod dynamics;
+mod reproduce;
+mod run;
+mod simulate;
+mod validate;
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+pub use args::CliError;
+
+/// musclesim: Hill-type musculotendon simulation of Thelen (2003) on any URDF tree.
+#[derive(Parser, Debug)]
+#[command(name = "musclesim", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Which subject to build from the muscle file's subject rules.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SubjectArgs {
+    /// Age group, as the muscle file defines them (e.g. young, old).
+    #[arg(long)]
+    pub age: Option<String>,
+    /// Sex, as the muscle file defines them (e.g. male, female).
+    #[arg(long)]
+    pub sex: Option<String>,
+    /// Body height in m (default: the sex's height in the file).
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// Body mass in kg (default: scaled from the reference mass by height^3).
+    #[arg(long)]
+    pub mass: Option<f64>,
+}
+
+/// Model variant and overrides.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ModelArgs {
+    /// A named variant of the muscle file (`none` = the file as written; default: the file's
+    /// default variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Override a setting or parameter: `minimum_activation=0.01`, `vmax=9`,
+    /// `soleus.f0=3000` (repeatable; applied to the file's values before the subject rules).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check a URDF, a muscle file and optionally a protocol file; print every diagnostic
+    /// as `file:line:column: code: message`.
+    Validate {
+        urdf: PathBuf,
+        muscles: PathBuf,
+        protocols: Option<PathBuf>,
+        /// Print the diagnostics as JSON.
+        #[arg(long)]
+        json: bool,
+        /// One line per diagnostic, without the source excerpt.
+        #[arg(long)]
+        short: bool,
+        #[command(flatten)]
+        subject: SubjectArgs,
+        #[command(flatten)]
+        model: ModelArgs,
+    },
+    /// Regenerate the paper's tables and figures (Tables 3-5, Figs. 2-5) on the embedded
+    /// model, side by side with the paper's values.
+    Reproduce {
+        /// Use the model folder on disk (muscles.xml, protocols.xml, paper.toml) instead of the
+        /// embedded one.
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Results folder (replaced whole).
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Print the results as one JSON object and write no files (default variant only).
+        #[arg(long)]
+        json: bool,
+        /// Reproduce only this variant (no comparison of variants or choices).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Skip the modelling-choices table.
+        #[arg(long)]
+        no_choices: bool,
+        /// Override the protocol file's relative tolerance.
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Override the protocol file's absolute tolerance.
+        #[arg(long)]
+        atol: Option<f64>,
+        /// Worker threads (default: all cores; 1 = serial; results are identical).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Override a setting or parameter for every configuration (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Run one or all protocols of a protocol file on one subject; write the time series and
+    /// the outcome table.
+    Run {
+        protocols: PathBuf,
+        /// Only this protocol.
+        #[arg(long)]
+        protocol: Option<String>,
+        #[command(flatten)]
+        subject: SubjectArgs,
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Output folder (replaced whole); without it the outcomes are printed only.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the protocol file's relative tolerance.
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Print the outcomes as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Evaluate a URDF's dynamics at one state: link poses, inverse dynamics, gravity forces,
+    /// forward dynamics and the mass matrix, by joint and link name.
+    Dynamics {
+        urdf: PathBuf,
+        muscles: Option<PathBuf>,
+        /// Joint positions, `joint=value,...` (rad or m; a `deg` suffix converts).
+        #[arg(long, value_name = "LIST")]
+        q: Option<String>,
+        /// Joint velocities, `joint=value,...` (rad/s or m/s).
+        #[arg(long, value_name = "LIST")]
+        v: Option<String>,
+        /// Joint accelerations for inverse dynamics, `joint=value,...`.
+        #[arg(long, value_name = "LIST")]
+        a: Option<String>,
+        /// Joint forces for forward dynamics, `joint=value,...` (N m or N).
+        #[arg(long, value_name = "LIST")]
+        tau: Option<String>,
+        /// Gravity `x,y,z` in m/s^2 (default: the muscle file's, else 0,0,-9.81).
+        #[arg(long, allow_hyphen_values = true)]
+        gravity: Option<String>,
+        /// Print JSON (default: readable text).
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        subject: SubjectArgs,
+    },
+    /// A general forward simulation of a URDF (passive under gravity) or a URDF with muscles.
+    Simulate(simulate::SimulateArgs),
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<i32, CliError> {
+    match cli.command {
+        Command::Validate {
+            urdf,
+            muscles,
+            protocols,
+            json,
+            short,
+            subject,
+            model,
+        } => validate::run(
+            &urdf,
+            &muscles,
+            protocols.as_deref(),
+            json,
+            short,
+            &subject,
+            &model,
+        ),
+        Command::Reproduce {
+            model,
+            out,
+            json,
+            variant,
+            no_choices,
+            rtol,
+            atol,
+            jobs,
+            sets,
+            quiet,
+        } => reproduce::run(reproduce::Options {
+            model,
+            out,
+            json,
+            variant,
+            no_choices,
+            rtol,
+            atol,
+            jobs,
+            sets,
+            quiet,
+        }),
+        Command::Run {
+            protocols,
+            protocol,
+            subject,
+            model,
+            out,
+            rtol,
+            jobs,
+            json,
+        } => run::run(
+            &protocols,
+            protocol,
+            &subject,
+            &model,
+            out.as_deref(),
+            rtol,
+            jobs,
+            json,
+        ),
+        Command::Dynamics {
+            urdf,
+            muscles,
+            q,
+            v,
+            a,
+            tau,
+            gravity,
+            json,
+            subject,
+        } => dynamics::run(dynamics::Options {
+            urdf,
+            muscles,
+            q,
+            v,
+            a,
+            tau,
+            gravity,
+            json,
+            subject,
+        }),
+        Command::Simulate(a) => simulate::run(a),
+    }
+}

@@ -1,0 +1,112 @@
+//! `musclesim reproduce`: the paper's tables and figures on the embedded (or a given) model.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use musclesim::report::{self, tables};
+use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions};
+
+use super::args::{set_jobs, CliError};
+
+pub struct Options {
+    pub model: Option<PathBuf>,
+    pub out: PathBuf,
+    pub json: bool,
+    pub variant: Option<String>,
+    pub no_choices: bool,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub jobs: Option<usize>,
+    pub sets: Vec<String>,
+    pub quiet: bool,
+}
+
+pub fn run(o: Options) -> Result<i32, CliError> {
+    let start = Instant::now();
+    set_jobs(o.jobs)?;
+    for (name, v) in [("--rtol", o.rtol), ("--atol", o.atol)] {
+        if let Some(v) = v {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(CliError::Usage(format!(
+                    "{name} must be in (0, 1), found {v}"
+                )));
+            }
+        }
+    }
+    let files = match &o.model {
+        None => ModelFiles::embedded(),
+        Some(dir) => ModelFiles::from_dir(dir).map_err(|d| CliError::Io(d.to_string()))?,
+    };
+    let progress = !o.json && !o.quiet;
+    if progress {
+        eprintln!(
+            "musclesim {}: reproducing the paper on {} ...",
+            tables::VERSION,
+            o.model
+                .as_ref()
+                .map(|d| d.display().to_string())
+                .unwrap_or_else(|| "the embedded model".into())
+        );
+    }
+    let ropts = ReproduceOptions {
+        // --json reports the default (or the given) variant only.
+        only_variant: if o.json {
+            o.variant.clone().or_else(|| default_variant(&files))
+        } else {
+            o.variant.clone()
+        },
+        skip_choices: o.no_choices || o.json,
+        rtol: o.rtol,
+        atol: o.atol,
+        parallel: o.jobs != Some(1),
+        sets: o.sets.clone(),
+    };
+    let rep = reproduce::reproduce(&files, &ropts).map_err(|e| match e {
+        ReproduceError::Load(d) => CliError::Invalid(d),
+        other => CliError::Failed(other.to_string()),
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    if o.json {
+        let v = tables::reproduction_json(&rep, wall);
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(0);
+    }
+    if progress {
+        eprintln!(
+            "simulated {} runs and {} steady states in {:.3} s; writing {} ...",
+            rep.stats.simulations,
+            rep.stats.steady_state_solves,
+            wall,
+            o.out.display()
+        );
+    }
+    print!("{}", tables::terminal_tables(&rep));
+    let files_written =
+        report::write_results(&rep, &o.out).map_err(|e| CliError::Io(e.to_string()))?;
+    let (w, n) = rep.within_count();
+    println!(
+        "\n{w} of {n} scored cells within {} % / {} points of the paper (variant `{}`); report: {}",
+        rep.paper.tolerance_percent,
+        rep.paper.tolerance_points,
+        rep.default_result().config.name,
+        o.out.join("report.md").display()
+    );
+    let s = &rep.stats;
+    println!(
+        "wall time {:.3} s; {} simulations ({:.1} simulated s), {} steady-state solves, {} integrator steps, {} derivative evaluations; {} files",
+        start.elapsed().as_secs_f64(),
+        s.simulations,
+        s.simulated_seconds,
+        s.steady_state_solves,
+        s.steps,
+        s.evaluations,
+        files_written.len()
+    );
+    Ok(0)
+}
+
+fn default_variant(files: &ModelFiles) -> Option<String> {
+    musclesim::spec::muscles::parse(&files.muscles.name, &files.muscles.text)
+        .ok()
+        .and_then(|(f, _)| f.default_variant.map(|v| v.value))
+}

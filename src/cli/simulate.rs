@@ -1,0 +1,313 @@
+//! `musclesim simulate URDF [MUSCLES] --t-end T ...`: a general forward simulation.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use nalgebra::Vector3;
+
+use musclesim::compile::{self, LoadOptions, TextSource};
+use musclesim::integrate::{ObserverAction, StepView};
+use musclesim::model::Model;
+use musclesim::report::output::write_file_atomic;
+use musclesim::report::tables::VERSION;
+use musclesim::report::timeseries::record_outputs;
+use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
+use musclesim::trajectory::Trajectory;
+
+use super::args::{load_options, parse_assignment, parse_value, parse_vector3, CliError};
+use super::{ModelArgs, SubjectArgs};
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    pub urdf: PathBuf,
+    pub muscles: Option<PathBuf>,
+    /// End time, s.
+    #[arg(long)]
+    pub t_end: f64,
+    /// Initial position of a free joint, `joint=value` (rad or m; `deg` suffix converts).
+    #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
+    pub q0: Vec<String>,
+    /// Initial speed of a free joint, `joint=value` (rad/s or m/s).
+    #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
+    pub v0: Vec<String>,
+    /// Lock a joint at a value, `joint=value`.
+    #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
+    pub lock: Vec<String>,
+    /// Prescribe a constant-speed ramp, `joint=start:end:speed` (speed > 0, rad/s or m/s;
+    /// `deg` suffixes convert), held at `end` afterwards.
+    #[arg(long, value_name = "JOINT=START:END:SPEED", allow_hyphen_values = true)]
+    pub prescribe: Vec<String>,
+    /// A muscle's excitation: `muscle=0.5` (constant) or `muscle=file.csv` (two columns,
+    /// time in s and excitation in [0, 1], increasing times, linear between samples).
+    #[arg(long, value_name = "MUSCLE=VALUE|CSV")]
+    pub excitation: Vec<String>,
+    /// Relative tolerance (on normalised states).
+    #[arg(long, default_value_t = 1e-7)]
+    pub rtol: f64,
+    /// Absolute tolerance.
+    #[arg(long, default_value_t = 1e-9)]
+    pub atol: f64,
+    /// Output sampling interval, s.
+    #[arg(long, default_value_t = 1e-3)]
+    pub output_interval: f64,
+    /// Gravity `x,y,z` in m/s^2 (default: the muscle file's, else 0,0,-9.81).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+    /// Output file: `.csv`, or `.sto` (OpenSim storage).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub subject: SubjectArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+}
+
+fn usage(m: impl Into<String>) -> CliError {
+    CliError::Usage(m.into())
+}
+
+fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError> {
+    model.coordinate(name).map(|c| c.0).ok_or_else(|| {
+        let names = model.coordinate_names();
+        let hint = musclesim::diagnostics::did_you_mean(name, names.iter().copied())
+            .map(|h| format!(" ({h})"))
+            .unwrap_or_default();
+        usage(format!(
+            "{flag}: no moving joint `{name}`{hint}; the joints are {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// Read an excitation CSV: `time,excitation` rows (a header line and `#` comments allowed).
+pub fn read_excitation_csv(path: &Path) -> Result<ExcitationFn, CliError> {
+    let text = compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?;
+    parse_excitation_csv(&text, &path.display().to_string())
+}
+
+pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, CliError> {
+    let mut t = Vec::new();
+    let mut u = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let parts: Vec<&str> = l.split(',').map(str::trim).collect();
+        let parsed: Option<(f64, f64)> = match parts.as_slice() {
+            [a, b] => a.parse().ok().zip(b.parse().ok()),
+            _ => None,
+        };
+        let Some((ti, ui)) = parsed else {
+            if t.is_empty() && u.is_empty() && parts.len() == 2 {
+                continue; // a header line
+            }
+            return Err(usage(format!(
+                "{name}:{}: expected `time,excitation`, found `{l}`",
+                i + 1
+            )));
+        };
+        if !ti.is_finite() || !ui.is_finite() {
+            return Err(usage(format!("{name}:{}: values must be finite", i + 1)));
+        }
+        if !(0.0..=1.0).contains(&ui) {
+            return Err(usage(format!(
+                "{name}:{}: excitation {ui} is outside [0, 1]",
+                i + 1
+            )));
+        }
+        if let Some(last) = t.last() {
+            if ti <= *last {
+                return Err(usage(format!(
+                    "{name}:{}: time {ti} does not increase (previous {last})",
+                    i + 1
+                )));
+            }
+        }
+        t.push(ti);
+        u.push(ui);
+    }
+    if t.is_empty() {
+        return Err(usage(format!(
+            "{name}: no samples (expected `time,excitation` rows)"
+        )));
+    }
+    Ok(ExcitationFn::Table { t, u })
+}
+
+pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
+    if !(a.t_end > 0.0 && a.t_end.is_finite()) {
+        return Err(usage(format!(
+            "--t-end must be positive, found {}",
+            a.t_end
+        )));
+    }
+    let tolerances_ok = a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0;
+    if !tolerances_ok {
+        return Err(usage("--rtol must be in (0, 1) and --atol positive"));
+    }
+    if !(a.output_interval > 0.0) {
+        return Err(usage("--output-interval must be positive"));
+    }
+    let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext != "csv" && ext != "sto" {
+        return Err(usage(format!(
+            "--out `{}`: the file must end in .csv or .sto",
+            a.out.display()
+        )));
+    }
+    let gravity = a
+        .gravity
+        .as_deref()
+        .map(|g| parse_vector3(g, "--gravity"))
+        .transpose()?;
+    let model: Model = match &a.muscles {
+        Some(m) => {
+            let opts: LoadOptions = load_options(&a.subject, &a.model)?;
+            let (mut model, w) = compile::load_files(m, Some(&a.urdf), &opts)?;
+            for d in w.iter() {
+                eprintln!("{d}");
+            }
+            if let Some(g) = gravity {
+                model.gravity = Vector3::from(g);
+            }
+            model
+        }
+        None => {
+            let text = compile::read_text(&a.urdf).map_err(|d| CliError::Io(d.to_string()))?;
+            let src = TextSource {
+                name: a.urdf.display().to_string(),
+                text,
+            };
+            let (m, w) =
+                compile::compile_urdf(&src, Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81])))
+                    .map_err(CliError::Invalid)?;
+            for d in w.iter() {
+                eprintln!("{d}");
+            }
+            m
+        }
+    };
+    let mut cfg = RunConfig::new(&model, a.t_end);
+    cfg.motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
+    for s in &a.lock {
+        let (j, v) = parse_assignment(s, "--lock")?;
+        let i = joint_index(&model, j, "--lock")?;
+        cfg.motions[i] = Motion::Locked(v);
+    }
+    for s in &a.prescribe {
+        let (j, rest) = s
+            .split_once('=')
+            .ok_or_else(|| usage(format!("--prescribe: `{s}` is not `joint=start:end:speed`")))?;
+        let parts: Vec<&str> = rest.split(':').collect();
+        let [from, to, speed] = parts.as_slice() else {
+            return Err(usage(format!(
+                "--prescribe: `{s}` is not `joint=start:end:speed`"
+            )));
+        };
+        let (from, to, speed) = (
+            parse_value(from, "--prescribe")?,
+            parse_value(to, "--prescribe")?,
+            parse_value(speed, "--prescribe")?,
+        );
+        if !(speed > 0.0) {
+            return Err(usage(format!(
+                "--prescribe: the speed must be positive in `{s}`"
+            )));
+        }
+        let i = joint_index(&model, j.trim(), "--prescribe")?;
+        cfg.motions[i] = Motion::Ramp { from, to, speed };
+    }
+    for (flag, list, is_q) in [("--q0", &a.q0, true), ("--v0", &a.v0, false)] {
+        for s in list {
+            let (j, v) = parse_assignment(s, flag)?;
+            let i = joint_index(&model, j, flag)?;
+            match &mut cfg.motions[i] {
+                Motion::Free { q0, v0 } => {
+                    if is_q {
+                        *q0 = v;
+                    } else {
+                        *v0 = v;
+                    }
+                }
+                _ => {
+                    return Err(usage(format!(
+                        "{flag}: joint `{j}` is locked or prescribed"
+                    )))
+                }
+            }
+        }
+    }
+    for s in &a.excitation {
+        let (m, v) = s.split_once('=').ok_or_else(|| {
+            usage(format!(
+                "--excitation: `{s}` is not `muscle=value` or `muscle=file.csv`"
+            ))
+        })?;
+        let i = model.muscle(m.trim()).map(|x| x.0).ok_or_else(|| {
+            let names = model.muscle_names();
+            let hint = musclesim::diagnostics::did_you_mean(m.trim(), names.iter().copied())
+                .map(|h| format!(" ({h})"))
+                .unwrap_or_default();
+            usage(format!(
+                "--excitation: no muscle `{}`{hint}; the muscles are {}",
+                m.trim(),
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ))
+        })?;
+        let v = v.trim();
+        cfg.excitations[i] = match v.parse::<f64>() {
+            Ok(x) if (0.0..=1.0).contains(&x) => ExcitationFn::constant(x),
+            Ok(x) => return Err(usage(format!("--excitation: {x} is outside [0, 1]"))),
+            Err(_) => read_excitation_csv(Path::new(v))?,
+        };
+    }
+    cfg.integrator.rtol = a.rtol;
+    cfg.integrator.atol = a.atol;
+    cfg.integrator.output_interval = a.output_interval;
+    let fail = |e: musclesim::simulate::SimError| CliError::Failed(e.to_string());
+    let mut sim = Simulator::new(&model, cfg).map_err(fail)?;
+    let mut y = sim.initial_state().map_err(fail)?;
+    let mut traj = Trajectory::new(y.len());
+    let stats = sim
+        .run(&mut y, |v: &StepView<'_>| {
+            traj.push(v);
+            ObserverAction::Continue
+        })
+        .map_err(fail)?;
+    let table = record_outputs(&mut sim, &traj, a.output_interval).map_err(fail)?;
+    let mut header = vec![format!("musclesim {VERSION} simulate")];
+    for s in &model.sources {
+        header.push(format!("input {} {} sha256 {}", s.role, s.path, s.sha256));
+    }
+    if !model.muscles.is_empty() {
+        header.push(format!("subject {}", model.subject.label()));
+        header.push(format!(
+            "variant {}",
+            model.variant.as_deref().unwrap_or("none")
+        ));
+    }
+    header.push(format!(
+        "integrator dopri5 rtol {:e} atol {:e}; {} steps, {} derivative evaluations",
+        a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations
+    ));
+    header.push("units: s, rad, m, N, N m; <joint>.muscle_moment = net muscle moment (sum of r F, the paper's joint torque); <joint>.reaction = generalised force holding a locked or prescribed joint (with inertia and gravity)".into());
+    let text = if ext == "sto" {
+        table.to_sto("musclesim", &header, false)
+    } else {
+        table.to_csv(&header)
+    };
+    write_file_atomic(&a.out, text.as_bytes()).map_err(|e| CliError::Io(e.to_string()))?;
+    eprintln!(
+        "wrote {} rows x {} columns to {} ({} steps)",
+        table.rows.len(),
+        table.columns.len(),
+        a.out.display(),
+        stats.accepted_steps
+    );
+    Ok(0)
+}

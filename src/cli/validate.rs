@@ -1,0 +1,134 @@
+//! `musclesim validate URDF MUSCLES [PROTOCOLS] [--json]`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use musclesim::compile::{self, TextSource};
+use musclesim::diagnostics::{Diagnostic, Diagnostics, LineIndex};
+use musclesim::spec::protocols;
+
+use super::args::{load_options, CliError};
+use super::{ModelArgs, SubjectArgs};
+
+fn read(path: &Path) -> Result<TextSource, CliError> {
+    Ok(TextSource {
+        name: path.display().to_string(),
+        text: compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?,
+    })
+}
+
+/// Render one diagnostic: the contract line, then the source line with a marker, then the
+/// hint.
+pub fn render(d: &Diagnostic, sources: &BTreeMap<String, LineIndex>, short: bool) -> String {
+    let mut out = d.to_string();
+    if short {
+        return out;
+    }
+    if let Some(s) = &d.span {
+        if let Some(idx) = sources.get(s.file.as_ref()) {
+            let line = idx.line_text(s.line);
+            let width = line.chars().skip(s.column as usize - 1).count();
+            let marker_len = if s.len == 0 {
+                1
+            } else {
+                idx.text()
+                    .get(s.offset..s.offset + s.len)
+                    .map(|t| t.chars().take_while(|c| *c != '\n').count())
+                    .unwrap_or(1)
+                    .clamp(1, width.max(1))
+            };
+            let gutter = s.line.to_string().len();
+            out.push_str(&format!(
+                "\n{:gutter$} |\n{} | {}\n{:gutter$} | {}{}",
+                "",
+                s.line,
+                line.replace('\t', " "),
+                "",
+                " ".repeat(s.column as usize - 1),
+                "^".repeat(marker_len),
+            ));
+        }
+    }
+    if let Some(h) = &d.hint {
+        out.push_str(&format!("\n  = hint: {h}"));
+    }
+    out
+}
+
+pub fn run(
+    urdf: &Path,
+    muscles: &Path,
+    protocol_path: Option<&Path>,
+    json: bool,
+    short: bool,
+    subject: &SubjectArgs,
+    model: &ModelArgs,
+) -> Result<i32, CliError> {
+    let opts = load_options(subject, model)?;
+    let u = read(urdf)?;
+    let m = read(muscles)?;
+    let mut sources = BTreeMap::new();
+    sources.insert(
+        u.name.clone(),
+        LineIndex::new(u.name.as_str(), u.text.as_str()),
+    );
+    sources.insert(
+        m.name.clone(),
+        LineIndex::new(m.name.as_str(), m.text.as_str()),
+    );
+    let mut all = Diagnostics::new();
+    let loaded = match compile::compile(&u, &m, &opts) {
+        Ok((model, w)) => {
+            all.extend(w);
+            Some(model)
+        }
+        Err(d) => {
+            all.extend(d);
+            None
+        }
+    };
+    if let Some(pp) = protocol_path {
+        let p = read(pp)?;
+        sources.insert(
+            p.name.clone(),
+            LineIndex::new(p.name.as_str(), p.text.as_str()),
+        );
+        match protocols::parse(&p.name, &p.text) {
+            Ok((pf, w)) => {
+                all.extend(w);
+                if let Some(model) = &loaded {
+                    match musclesim::protocol::prepare(model, &pf) {
+                        Ok((_, w)) => all.extend(w),
+                        Err(d) => all.extend(d),
+                    }
+                }
+            }
+            Err(d) => all.extend(d),
+        }
+    }
+    let errors = all.errors().count();
+    let warnings = all.warnings().count();
+    if json {
+        let v = serde_json::json!({
+            "errors": errors,
+            "warnings": warnings,
+            "diagnostics": all,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        for d in all.iter() {
+            println!("{}", render(d, &sources, short));
+        }
+        let files = if protocol_path.is_some() {
+            "three files"
+        } else {
+            "both files"
+        };
+        if errors == 0 {
+            eprintln!("ok: {files} load ({warnings} warning(s))");
+        } else {
+            eprintln!("{errors} error(s), {warnings} warning(s)");
+        }
+    }
+    Ok(if errors > 0 { 1 } else { 0 })
+}

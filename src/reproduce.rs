@@ -1,0 +1,578 @@
+//! The paper's tables from protocol outcomes: Thelen (2003) Tables 3-5 and the Results-text
+//! figures, for the four subject groups and every named variant, with the effect of each
+//! documented modelling choice.
+//!
+//! What a cell is, which group and measure it takes, the paper's value and its tolerance are
+//! all data (`models/thelen2003/paper.toml`); this module only evaluates them.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::Deserialize;
+
+use crate::compile::{self, LoadOptions, TextSource};
+use crate::diagnostics::{Diagnostic, Diagnostics};
+use crate::model::{Model, SourceFile};
+use crate::protocol::{self, Outcome, RunOptions, RunStats, Study};
+use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, TorqueReference};
+use crate::subject::SubjectRequest;
+
+/// The shipped model of the paper, embedded in the binary.
+pub mod embedded {
+    pub const URDF: &str = include_str!("../models/thelen2003/ankle.urdf");
+    pub const MUSCLES: &str = include_str!("../models/thelen2003/muscles.xml");
+    pub const PROTOCOLS: &str = include_str!("../models/thelen2003/protocols.xml");
+    pub const PAPER: &str = include_str!("../models/thelen2003/paper.toml");
+}
+
+/// The four files of a reproducible model.
+#[derive(Clone, Debug)]
+pub struct ModelFiles {
+    pub urdf: TextSource,
+    pub muscles: TextSource,
+    pub protocols: TextSource,
+    pub paper: TextSource,
+}
+
+impl ModelFiles {
+    /// The shipped Thelen (2003) model.
+    pub fn embedded() -> Self {
+        let t = |name: &str, text: &str| TextSource {
+            name: format!("<embedded>/models/thelen2003/{name}"),
+            text: text.to_string(),
+        };
+        ModelFiles {
+            urdf: t("ankle.urdf", embedded::URDF),
+            muscles: t("muscles.xml", embedded::MUSCLES),
+            protocols: t("protocols.xml", embedded::PROTOCOLS),
+            paper: t("paper.toml", embedded::PAPER),
+        }
+    }
+
+    /// A model folder holding `muscles.xml`, `protocols.xml` and `paper.toml` (the URDF is the
+    /// one the muscle file names).
+    pub fn from_dir(dir: &std::path::Path) -> Result<Self, Diagnostic> {
+        let read = |name: &str| -> Result<TextSource, Diagnostic> {
+            let p = dir.join(name);
+            Ok(TextSource {
+                name: p.display().to_string(),
+                text: compile::read_text(&p)?,
+            })
+        };
+        let muscles = read("muscles.xml")?;
+        let urdf_path =
+            compile::urdf_path_of(&dir.join("muscles.xml"), &muscles.text).map_err(|e| {
+                Diagnostic::error(
+                    "bad-model",
+                    None,
+                    format!("cannot find the URDF of {}: {e}", muscles.name),
+                )
+            })?;
+        let urdf = TextSource {
+            name: urdf_path.display().to_string(),
+            text: compile::read_text(&urdf_path)?,
+        };
+        Ok(ModelFiles {
+            urdf,
+            muscles,
+            protocols: read("protocols.xml")?,
+            paper: read("paper.toml")?,
+        })
+    }
+
+    pub fn sources(&self) -> Vec<SourceFile> {
+        [
+            ("urdf", &self.urdf),
+            ("muscles", &self.muscles),
+            ("protocols", &self.protocols),
+            ("paper", &self.paper),
+        ]
+        .into_iter()
+        .map(|(role, s)| SourceFile {
+            role,
+            path: s.name.clone(),
+            sha256: compile::sha256_hex(&s.text),
+        })
+        .collect()
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSpec {
+    pub title: String,
+    pub protocols: String,
+    pub tolerance_percent: f64,
+    pub tolerance_points: f64,
+    pub variants: Vec<String>,
+    pub group: Vec<GroupSpec>,
+    pub cell: Vec<CellSpec>,
+    #[serde(default)]
+    pub choice: Vec<ChoiceSpec>,
+    #[serde(default)]
+    pub figure: Vec<FigureSpec>,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroupSpec {
+    pub key: String,
+    pub label: String,
+    pub age: String,
+    pub sex: String,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellKind {
+    #[default]
+    Value,
+    Ratio,
+    Loss,
+    Prolonged,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasureRef {
+    pub measure: String,
+    pub group: String,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Miss {
+    pub value: f64,
+    pub reason: String,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellSpec {
+    pub id: String,
+    pub table: String,
+    pub row: String,
+    pub column: String,
+    pub json: String,
+    pub paper: f64,
+    #[serde(default)]
+    pub kind: CellKind,
+    pub unit: Option<String>,
+    pub measure: Option<String>,
+    pub group: Option<String>,
+    pub a: Option<MeasureRef>,
+    pub b: Option<MeasureRef>,
+    #[serde(default)]
+    pub experimental: Vec<String>,
+    pub inconsistency: Option<String>,
+    #[serde(default = "yes")]
+    pub scored: bool,
+    pub miss: Option<Miss>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl CellSpec {
+    /// Whether a value is within the paper's tolerance.
+    pub fn within(&self, spec: &PaperSpec, v: f64) -> bool {
+        match self.kind {
+            CellKind::Value => {
+                (v - self.paper).abs() <= spec.tolerance_percent / 100.0 * self.paper.abs()
+            }
+            _ => (v - self.paper).abs() <= spec.tolerance_points,
+        }
+    }
+
+    /// The unit shown.
+    pub fn unit(&self) -> &str {
+        match self.kind {
+            CellKind::Value => self.unit.as_deref().unwrap_or(""),
+            _ => "%",
+        }
+    }
+
+    /// Difference from the paper: percent for values, points for the others.
+    pub fn difference(&self, v: f64) -> (f64, &'static str) {
+        match self.kind {
+            CellKind::Value => (100.0 * (v - self.paper) / self.paper, "%"),
+            _ => (v - self.paper, "pt"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChoiceSpec {
+    pub name: String,
+    #[serde(default)]
+    pub sets: Vec<String>,
+    pub torque: Option<String>,
+    pub twitch_lag: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FigureSpec {
+    pub file: String,
+    pub title: String,
+    pub kind: String,
+    pub series: Option<String>,
+    #[serde(default)]
+    pub groups: Vec<String>,
+    #[serde(default)]
+    pub columns: Vec<String>,
+    #[serde(default)]
+    pub directions: Vec<String>,
+    pub isometric: Option<String>,
+    pub isokinetic: Option<String>,
+    #[serde(default)]
+    pub speeds: Vec<f64>,
+    pub normalise_by: Option<String>,
+    pub x: Option<String>,
+    pub y: Option<String>,
+    pub joint: Option<String>,
+    pub from_deg: Option<f64>,
+    pub to_deg: Option<f64>,
+}
+
+/// Parse `paper.toml`; an error points at the line of the fault.
+pub fn parse_paper(src: &TextSource) -> Result<PaperSpec, Diagnostic> {
+    toml::from_str::<PaperSpec>(&src.text).map_err(|e| {
+        let span = e.span().map(|s| {
+            crate::diagnostics::LineIndex::new(src.name.as_str(), src.text.as_str())
+                .span(s.start, s.len())
+        });
+        Diagnostic::error("bad-paper-file", span, e.message().to_string())
+    })
+}
+
+/// One configuration: a variant, or a modelling choice on top of the default variant.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Config {
+    pub name: String,
+    pub variant: Option<String>,
+    pub sets: Vec<String>,
+    #[serde(skip)]
+    pub run: RunOptions,
+}
+
+/// The outcomes and cell values of one configuration.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ConfigResult {
+    pub config: Config,
+    /// Outcome per group key.
+    pub outcomes: BTreeMap<String, Outcome>,
+    /// Cell values in the cells' units, in `PaperSpec::cell` order.
+    pub cells: Vec<f64>,
+    /// Models per group (for reports: resolved parameters).
+    #[serde(skip)]
+    pub models: BTreeMap<String, Model>,
+}
+
+/// Everything `musclesim reproduce` computes.
+#[derive(Clone, Debug)]
+pub struct Reproduction {
+    pub paper: PaperSpec,
+    pub default_variant: Option<String>,
+    /// The default variant first, then the other named variants.
+    pub variants: Vec<ConfigResult>,
+    /// Modelling choices applied to the default variant.
+    pub choices: Vec<ConfigResult>,
+    pub stats: RunStats,
+    pub integrator: IntegratorSpec,
+    pub sources: Vec<SourceFile>,
+    pub warnings: Diagnostics,
+    /// Joints the protocols hold, with their values (rad): the posture of moment-arm figures.
+    pub holds: Vec<(String, f64)>,
+}
+
+impl Reproduction {
+    pub fn default_result(&self) -> &ConfigResult {
+        &self.variants[0]
+    }
+
+    /// Number of scored cells of the default variant within tolerance, and of scored cells.
+    pub fn within_count(&self) -> (usize, usize) {
+        let r = self.default_result();
+        let mut n = 0;
+        let mut w = 0;
+        for (c, v) in self.paper.cell.iter().zip(&r.cells) {
+            if c.scored {
+                n += 1;
+                if c.within(&self.paper, *v) {
+                    w += 1;
+                }
+            }
+        }
+        (w, n)
+    }
+}
+
+/// What to reproduce.
+#[derive(Clone, Debug, Default)]
+pub struct ReproduceOptions {
+    /// Only this variant (no other variants, no choices) when set.
+    pub only_variant: Option<String>,
+    /// Skip the modelling-choices runs.
+    pub skip_choices: bool,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub parallel: bool,
+    /// Extra overrides for every configuration.
+    pub sets: Vec<String>,
+}
+
+/// Why a reproduction failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    #[error("{0}")]
+    Load(Diagnostics),
+    #[error("{group}, {config}: {source}")]
+    Run {
+        group: String,
+        config: String,
+        source: protocol::ProtocolError,
+    },
+    #[error("{0}")]
+    Paper(String),
+}
+
+fn load_model(files: &ModelFiles, group: &GroupSpec, cfg: &Config) -> Result<Model, Diagnostics> {
+    let opts = LoadOptions {
+        subject: SubjectRequest::new(&group.age, &group.sex),
+        variant: cfg.variant.clone(),
+        ..Default::default()
+    }
+    .with_sets(&cfg.sets)?;
+    compile::compile(&files.urdf, &files.muscles, &opts).map(|(m, _)| m)
+}
+
+/// Run the reproduction.
+pub fn reproduce(
+    files: &ModelFiles,
+    opts: &ReproduceOptions,
+) -> Result<Reproduction, ReproduceError> {
+    let paper =
+        parse_paper(&files.paper).map_err(|d| ReproduceError::Load(Diagnostics(vec![d])))?;
+    let (pfile, mut warnings) = protocol_spec::parse(&files.protocols.name, &files.protocols.text)
+        .map_err(ReproduceError::Load)?;
+    // The default variant, from the muscle file.
+    let (mfile, w) = crate::spec::muscles::parse(&files.muscles.name, &files.muscles.text)
+        .map_err(ReproduceError::Load)?;
+    warnings.extend(w);
+    let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
+    let run_base = RunOptions {
+        rtol: opts.rtol,
+        atol: opts.atol,
+        ..Default::default()
+    };
+    let mut configs: Vec<Config> = Vec::new();
+    let first = opts.only_variant.clone().or(default_variant.clone());
+    configs.push(Config {
+        name: first.clone().unwrap_or_else(|| "none".into()),
+        variant: first.clone(),
+        sets: opts.sets.clone(),
+        run: run_base.clone(),
+    });
+    if opts.only_variant.is_none() {
+        for v in &paper.variants {
+            if Some(v) != first.as_ref() {
+                configs.push(Config {
+                    name: v.clone(),
+                    variant: Some(v.clone()),
+                    sets: opts.sets.clone(),
+                    run: run_base.clone(),
+                });
+            }
+        }
+    }
+    let n_variants = configs.len();
+    if !opts.skip_choices && opts.only_variant.is_none() {
+        for c in &paper.choice {
+            let mut run = run_base.clone();
+            run.twitch_lag = c.twitch_lag;
+            run.torque = match c.torque.as_deref() {
+                None => None,
+                Some("raw") => Some(TorqueReference::Raw),
+                Some("minus_resting") => Some(TorqueReference::MinusResting),
+                Some(o) => {
+                    return Err(ReproduceError::Paper(format!(
+                        "choice `{}`: unknown torque reference `{o}` (expected `raw` or `minus_resting`)",
+                        c.name
+                    )))
+                }
+            };
+            let mut sets = opts.sets.clone();
+            sets.extend(c.sets.iter().cloned());
+            configs.push(Config {
+                name: c.name.clone(),
+                variant: first.clone(),
+                sets,
+                run,
+            });
+        }
+    }
+    // Every (configuration, group) is independent.
+    let jobs: Vec<(usize, usize)> = (0..configs.len())
+        .flat_map(|c| (0..paper.group.len()).map(move |g| (c, g)))
+        .collect();
+    let run_one = |&(ci, gi): &(usize, usize)| -> Result<(Model, Outcome), ReproduceError> {
+        let cfg = &configs[ci];
+        let group = &paper.group[gi];
+        let model = load_model(files, group, cfg).map_err(ReproduceError::Load)?;
+        let (study, _): (Study, _) =
+            protocol::prepare(&model, &pfile).map_err(ReproduceError::Load)?;
+        let out =
+            protocol::run_study(&model, &study, &cfg.run).map_err(|e| ReproduceError::Run {
+                group: group.label.clone(),
+                config: cfg.name.clone(),
+                source: e,
+            })?;
+        Ok((model, out))
+    };
+    let results: Vec<Result<(Model, Outcome), ReproduceError>> = if opts.parallel {
+        jobs.par_iter().map(run_one).collect()
+    } else {
+        jobs.iter().map(run_one).collect()
+    };
+    let mut per_config: Vec<ConfigResult> = configs
+        .iter()
+        .map(|c| ConfigResult {
+            config: c.clone(),
+            outcomes: BTreeMap::new(),
+            cells: Vec::new(),
+            models: BTreeMap::new(),
+        })
+        .collect();
+    let mut stats = RunStats::default();
+    for ((ci, gi), r) in jobs.iter().zip(results) {
+        let (model, out) = r?;
+        stats.add(&out.stats);
+        let key = paper.group[*gi].key.clone();
+        per_config[*ci].outcomes.insert(key.clone(), out);
+        per_config[*ci].models.insert(key, model);
+    }
+    for r in &mut per_config {
+        r.cells = paper
+            .cell
+            .iter()
+            .map(|c| cell_value(c, &r.outcomes))
+            .collect::<Result<_, _>>()
+            .map_err(ReproduceError::Paper)?;
+    }
+    let choices = per_config.split_off(n_variants);
+    let mut sources = files.sources();
+    sources.sort_by(|a, b| a.role.cmp(b.role));
+    Ok(Reproduction {
+        paper,
+        default_variant,
+        variants: per_config,
+        choices,
+        stats,
+        integrator: {
+            let mut i = pfile.integrator.clone();
+            if let Some(r) = opts.rtol {
+                i.rtol = r;
+            }
+            if let Some(a) = opts.atol {
+                i.atol = a;
+            }
+            i
+        },
+        sources,
+        warnings,
+        holds: pfile
+            .holds
+            .iter()
+            .map(|h| (h.joint.value.clone(), h.value))
+            .collect(),
+    })
+}
+
+fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, String> {
+    outcomes
+        .get(&m.group)
+        .ok_or_else(|| format!("no group `{}`", m.group))?
+        .values
+        .get(&m.measure)
+        .copied()
+        .ok_or_else(|| {
+            format!(
+                "no measure `{}` (the protocol file does not produce it)",
+                m.measure
+            )
+        })
+}
+
+/// A cell's value in its unit.
+pub fn cell_value(c: &CellSpec, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, String> {
+    let err = |e: String| format!("cell `{}`: {e}", c.id);
+    match c.kind {
+        CellKind::Value => {
+            let (Some(me), Some(g)) = (&c.measure, &c.group) else {
+                return Err(err("a value cell needs `measure` and `group`".into()));
+            };
+            let v = measure(
+                &MeasureRef {
+                    measure: me.clone(),
+                    group: g.clone(),
+                },
+                outcomes,
+            )
+            .map_err(err)?;
+            let f = match c.unit.as_deref() {
+                Some("ms") => 1000.0,
+                _ => 1.0,
+            };
+            Ok(v * f)
+        }
+        kind => {
+            let (Some(a), Some(b)) = (&c.a, &c.b) else {
+                return Err(err(
+                    "a ratio, loss or prolonged cell needs `a` and `b`".into()
+                ));
+            };
+            let (a, b) = (
+                measure(a, outcomes).map_err(err)?,
+                measure(b, outcomes).map_err(err)?,
+            );
+            Ok(match kind {
+                CellKind::Ratio => 100.0 * a / b,
+                CellKind::Loss => 100.0 * (1.0 - a / b),
+                _ => 100.0 * (a / b - 1.0),
+            })
+        }
+    }
+}
+
+/// Set a value at a dotted path in a JSON object.
+fn json_insert(root: &mut serde_json::Value, path: &str, v: serde_json::Value) {
+    let mut cur = root;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, p) in parts.iter().enumerate() {
+        if i + 1 == parts.len() {
+            cur[*p] = v;
+            return;
+        }
+        if cur.get(*p).is_none() {
+            cur[*p] = serde_json::json!({});
+        }
+        cur = &mut cur[*p];
+    }
+}
+
+/// The cells of one configuration as the nested JSON object of `reproduce --json`.
+pub fn cells_json(paper: &PaperSpec, cells: &[f64]) -> serde_json::Value {
+    let mut root = serde_json::json!({});
+    for (c, v) in paper.cell.iter().zip(cells) {
+        let val = if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        };
+        json_insert(&mut root, &c.json, val);
+    }
+    root
+}

@@ -1,0 +1,2 @@
+#[path = "it/bad_inputs.rs"]
+mod bad_inputs;
