@@ -559,7 +559,7 @@ fn build(
             continue;
         }
         let path = Path::new(points, &topology);
-        if path.coordinates.is_empty() && !d.has_errors() {
+        if path.coordinates.is_empty() {
             d.push(
                 Diagnostic::error(
                     "crosses-no-joint",

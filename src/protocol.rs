@@ -80,18 +80,20 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
             continue;
         };
         let agonists = dir.agonists.as_ref().map(|a| {
-            a.value
-                .iter()
+            a.iter()
                 .filter_map(|n| {
-                    let m = model.muscle(n).map(|m| m.0);
+                    let m = model.muscle(&n.value).map(|m| m.0);
                     if m.is_none() {
                         let mut diag = Diagnostic::error(
                             "unknown-muscle",
-                            Some(a.span.clone()),
-                            format!("direction `{}` names unknown agonist `{n}`", dir.name.value),
+                            Some(n.span.clone()),
+                            format!(
+                                "direction `{}` names unknown agonist `{}`",
+                                dir.name.value, n.value
+                            ),
                         )
                         .with_expected(one_of(&muscles));
-                        if let Some(h) = did_you_mean(n, muscles.iter().copied()) {
+                        if let Some(h) = did_you_mean(&n.value, muscles.iter().copied()) {
                             diag = diag.with_hint(h);
                         }
                         d.push(diag);
@@ -208,6 +210,8 @@ pub struct RunOptions {
     pub twitch_lag: Option<f64>,
     /// Override the torque reference of every protocol.
     pub torque: Option<TorqueReference>,
+    /// Initial state of slack muscles (see [`RunConfig::literal_start_slack_strain`]).
+    pub literal_start_slack_strain: Option<f64>,
 }
 
 /// Run every protocol of the study (or the one named) on the model.
@@ -427,6 +431,7 @@ fn isometric(
     cfg.motions = q.iter().map(|v| Motion::Locked(*v)).collect();
     cfg.excitations = excitations(p, &roles, opts);
     cfg.integrator = integrator_for(study, opts);
+    cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let agonist_exc = cfg
         .excitations
         .iter()
@@ -620,6 +625,7 @@ fn isokinetic(
     cfg.motions[dir.coordinate] = Motion::Ramp { from, to, speed };
     cfg.excitations = excitations(p, &roles, opts);
     cfg.integrator = integrator_for(study, opts);
+    cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let mut sim = Simulator::new(model, cfg)?;
     let (traj, y0, stats) = simulate(&mut sim)?;
     let j = dir.coordinate;

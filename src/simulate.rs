@@ -20,12 +20,12 @@ use nalgebra::Vector3;
 
 use crate::dynamics::{self, Data, DynamicsError, HybridInput};
 use crate::integrate::{
-    AbsoluteTolerance, Dopri5, IntegrateError, NonFiniteQuantity, ObserverAction, OdeSystem,
-    Settings, Span, Stats, StepView,
+    AbsoluteTolerance, IntegrateError, Integrator, Method, NonFiniteQuantity, ObserverAction,
+    OdeSystem, Settings, Span, Stats, StepView,
 };
 use crate::model::Model;
 use crate::muscle::{self, MuscleEval, TendonModel};
-use crate::spec::protocols::{Excitation, IntegratorSpec};
+use crate::spec::protocols::{Excitation, IntegratorMethod, IntegratorSpec};
 
 /// How one coordinate moves during a simulation.
 #[derive(Clone, Debug, PartialEq)]
@@ -133,6 +133,14 @@ pub struct RunConfig {
     pub initial_activation: Option<Vec<f64>>,
     /// Largest number of integrator step attempts.
     pub max_steps: usize,
+    /// `None` (default): every fiber starts at rest under the regularised force-velocity
+    /// relation (its static equilibrium with the activation floored at `fv_activation_floor`,
+    /// the only state with zero fiber velocity). `Some(strain)`: the literal static equilibrium
+    /// F^T = (a f_l + F^PE) cos(alpha) with no floor, and where that is not unique (activation
+    /// 0 and a fiber shorter than L0 when its tendon is just slack) the fiber that leaves the
+    /// tendon at `strain` (< 0). `Some(-0.001)` reproduces the independent implementation's
+    /// start state (tests/it/reference.rs).
+    pub literal_start_slack_strain: Option<f64>,
 }
 
 impl RunConfig {
@@ -145,6 +153,7 @@ impl RunConfig {
             integrator: IntegratorSpec::default(),
             initial_activation: None,
             max_steps: 200_000,
+            literal_start_slack_strain: None,
         }
     }
 }
@@ -374,13 +383,33 @@ impl<'m> Simulator<'m> {
             let off = self.layout.muscle_offset[m];
             y[off] = a0;
             if self.layout.compliant[m] {
-                y[off + 1] = muscle::equilibrium(&unit.muscle, a0, self.lmt[m]).map_err(|e| {
+                let mut lm = muscle::equilibrium(&unit.muscle, a0, self.lmt[m]).map_err(|e| {
                     SimError::Equilibrium {
                         muscle: unit.muscle.name.clone(),
                         t: 0.0,
                         detail: e.to_string(),
                     }
                 })?;
+                if let Some(strain) = self.config.literal_start_slack_strain {
+                    // The literal static equilibrium (F^T = (a f_l + F^PE) cos alpha, no
+                    // activation floor) ...
+                    let mut literal = unit.muscle.clone();
+                    literal.settings.fv_activation_floor = 1e-300;
+                    if let Ok(l) = muscle::equilibrium(&literal, a0, self.lmt[m]) {
+                        lm = l;
+                    }
+                    // ... is not unique with no activation when the fiber with a just-slack
+                    // tendon is shorter than L0 (no passive force anywhere between): pick the
+                    // fiber that leaves the tendon at `strain`.
+                    let mu = &unit.muscle;
+                    let at_slack = muscle::rigid_fiber_length(mu, self.lmt[m]) / mu.params.l0;
+                    if a0 == 0.0 && at_slack < 1.0 {
+                        let ls = mu.params.tendon_slack;
+                        lm = muscle::rigid_fiber_length(mu, self.lmt[m] - ls * strain)
+                            / mu.params.l0;
+                    }
+                }
+                y[off + 1] = lm;
             }
         }
         Ok(y)
@@ -486,6 +515,7 @@ impl<'m> Simulator<'m> {
             rtol: s.rtol,
             atol: AbsoluteTolerance::Scalar(s.atol),
             max_steps: self.config.max_steps,
+            h_max: s.max_step,
             ..Settings::default()
         }
     }
@@ -513,7 +543,11 @@ impl<'m> Simulator<'m> {
         let settings = self.settings();
         let bps = self.breakpoints.clone();
         let span = Span::with_breakpoints(0.0, self.config.t_end, &bps);
-        let mut solver = Dopri5::new(self.layout.dim);
+        let method = match self.config.integrator.method {
+            IntegratorMethod::Dopri5 => Method::Dopri5,
+            IntegratorMethod::Rosenbrock => Method::Rodas4,
+        };
+        let mut solver = Integrator::new(method, self.layout.dim);
         let y_start = y.to_vec();
         let result = solver.integrate(self, &span, y, &settings, observer);
         match result {

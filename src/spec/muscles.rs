@@ -186,6 +186,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
     let mut subject = None;
     let mut variants = Vec::new();
     let mut default_variant = None;
+    let mut seen_variants = false;
 
     for c in &root.children {
         match c.name.as_str() {
@@ -256,6 +257,8 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
                 });
             }
             "variants" => {
+                once(c, seen_variants, d);
+                seen_variants = true;
                 let mut r = AttrReader::new(c);
                 default_variant = r.string("default");
                 r.finish(&["default"], d);
@@ -327,7 +330,8 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
                             "variant `{}` sets a parameter of unknown muscle `{m}`",
                             v.name.value
                         ),
-                    );
+                    )
+                    .with_expected(super::reader::one_of(&names));
                     if let Some(h) = did_you_mean(m, names.iter().copied()) {
                         diag = diag.with_hint(h);
                     }
@@ -350,7 +354,8 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
                                 "rule of `{}` names unknown muscle `{}`",
                                 g.name.value, m.value
                             ),
-                        );
+                        )
+                        .with_expected(super::reader::one_of(&names));
                         if let Some(h) = did_you_mean(&m.value, names.iter().copied()) {
                             diag = diag.with_hint(h);
                         }
@@ -602,12 +607,25 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
         d,
     );
     check_children(c, &["age", "sex"], d);
-    for v in [&reference_height, &reference_mass].into_iter().flatten() {
-        if !(v.value > 0.0) {
-            d.push(
-                Diagnostic::error("out-of-range", Some(v.span.clone()), "must be positive")
-                    .with_expected("a positive number"),
-            );
+    for (name, v) in [
+        ("reference_height", &reference_height),
+        ("reference_mass", &reference_mass),
+    ] {
+        if let Some(v) = v {
+            if !(v.value > 0.0) {
+                d.push(
+                    Diagnostic::error(
+                        "out-of-range",
+                        Some(v.span.clone()),
+                        format!("`{name}` = {} must be positive", v.value),
+                    )
+                    .with_expected(if name == "reference_height" {
+                        "a positive height in m"
+                    } else {
+                        "a positive mass in kg"
+                    }),
+                );
+            }
         }
     }
     let mut ages: Vec<Group> = Vec::new();

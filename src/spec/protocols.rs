@@ -3,7 +3,7 @@
 //! as data. Nothing about the paper's angles, speeds, excitation shapes or measures is in Rust:
 //! it is all here, with source spans for diagnostics.
 
-use super::reader::{check_children, one_of, AttrReader, Spanned};
+use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::xml::{self, Element};
 
@@ -28,6 +28,8 @@ pub struct IntegratorSpec {
     pub atol: f64,
     /// Output sampling interval, s.
     pub output_interval: f64,
+    /// Largest step, s (infinite when not given).
+    pub max_step: f64,
     pub span: Option<Span>,
 }
 
@@ -38,6 +40,7 @@ impl Default for IntegratorSpec {
             rtol: 1e-7,
             atol: 1e-9,
             output_interval: 1e-3,
+            max_step: f64::INFINITY,
             span: None,
         }
     }
@@ -65,8 +68,8 @@ pub struct DirectionSpec {
     pub joint: Spanned<String>,
     /// +1 or -1: the sign of the coordinate's motion in this direction.
     pub sign: f64,
-    /// Explicit agonists (overrides the moment-arm rule), when given.
-    pub agonists: Option<Spanned<Vec<String>>>,
+    /// Explicit agonists (overrides the moment-arm rule), when given, each with its span.
+    pub agonists: Option<Vec<Spanned<String>>>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -202,6 +205,8 @@ impl Mode {
 
 #[derive(Clone, Debug)]
 pub struct TestSpec {
+    /// The `<test>` element.
+    pub span: Span,
     pub direction: Spanned<String>,
     /// Test angle (rad), for isometric kinds.
     pub angle: Option<Spanned<f64>>,
@@ -313,6 +318,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                     ("rtol", &mut integrator.rtol),
                     ("atol", &mut integrator.atol),
                     ("output_interval", &mut integrator.output_interval),
+                    ("max_step", &mut integrator.max_step),
                 ] {
                     if let Some(v) = r.number(name, d) {
                         if v.value > 0.0 {
@@ -330,7 +336,10 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                     }
                 }
                 integrator.span = Some(c.span.clone());
-                r.finish(&["method", "rtol", "atol", "output_interval"], d);
+                r.finish(
+                    &["method", "rtol", "atol", "output_interval", "max_step"],
+                    d,
+                );
                 check_children(c, &[], d);
             }
             "hold" => {
@@ -367,9 +376,11 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                 let label = r.string("label");
                 let joint = r.required_string("joint", d);
                 let sign = r.required_number("sign", d);
-                let agonists = r.string("agonists").map(|s| Spanned {
-                    value: s.value.split_whitespace().map(str::to_string).collect(),
-                    span: s.span,
+                let agonists = r.string("agonists").map(|s| {
+                    token_spans(&s)
+                        .into_iter()
+                        .map(|(span, value)| Spanned { value, span })
+                        .collect()
                 });
                 r.finish(&["name", "label", "joint", "sign", "agonists"], d);
                 check_children(c, &[], d);
@@ -536,13 +547,13 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     }
     let mut speeds = Vec::new();
     if let Some(s) = &speeds_s {
-        for tok in s.value.split_whitespace() {
+        for (span, tok) in token_spans(s) {
             match tok.parse::<f64>() {
                 Ok(v) if v > 0.0 && v.is_finite() => speeds.push(v.to_radians()),
                 _ => d.push(
                     err(
                         "bad-number",
-                        &s.span,
+                        &span,
                         format!("speed `{tok}` is not a positive number"),
                     )
                     .with_expected("positive speeds in deg/s separated by spaces"),
@@ -552,12 +563,12 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     }
     let mut modes = Vec::new();
     if let Some(s) = &modes_s {
-        for tok in s.value.split_whitespace() {
-            match tok {
+        for (span, tok) in token_spans(s) {
+            match tok.as_str() {
                 "shortening" => modes.push(Mode::Shortening),
                 "lengthening" => modes.push(Mode::Lengthening),
                 _ => d.push(
-                    err("bad-setting", &s.span, format!("unknown mode `{tok}`"))
+                    err("bad-setting", &span, format!("unknown mode `{tok}`"))
                         .with_expected("`shortening` and/or `lengthening`"),
                 ),
             }
@@ -575,7 +586,11 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
         r.finish(&["direction", "angle_deg"], d);
         check_children(t, &[], d);
         if let Some(direction) = direction {
-            tests.push(TestSpec { direction, angle });
+            tests.push(TestSpec {
+                span: t.span.clone(),
+                direction,
+                angle,
+            });
         }
     }
     let agonists = read_excitation(c, "agonists", d);
@@ -638,7 +653,7 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
                     d.push(
                         err(
                             "missing-attribute",
-                            &t.direction.span,
+                            &t.span,
                             "an isometric test needs `angle_deg`",
                         )
                         .with_expected("`angle_deg=\"...\"`"),
@@ -706,7 +721,10 @@ fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Exci
                 &el.span,
                 format!("`<{which}>` has {} excitation shapes", shapes.len()),
             )
-            .with_expected(format!("exactly one of {}", one_of(&SHAPES))),
+            .with_expected(format!(
+                "exactly one of {}",
+                SHAPES.map(|x| format!("`{x}`")).join(", ")
+            )),
         );
         return None;
     }

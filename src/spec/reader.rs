@@ -211,6 +211,26 @@ pub fn parse_vector3(a: &Attr, diags: &mut Diagnostics) -> Option<[f64; 3]> {
     ok.then_some(out)
 }
 
+/// The white-space separated tokens of an attribute value, each with its own span (exact when
+/// the raw value has no entity references, else at the value's start).
+pub fn token_spans(v: &Spanned<String>) -> Vec<(Span, String)> {
+    tokens(&v.value)
+        .map(|(off, tok)| {
+            let span = if v.span.len == v.value.len() {
+                Span {
+                    offset: v.span.offset + off,
+                    column: v.span.column + v.value[..off].chars().count() as u32,
+                    len: tok.len(),
+                    ..v.span.clone()
+                }
+            } else {
+                v.span.clone()
+            };
+            (span, tok.to_string())
+        })
+        .collect()
+}
+
 /// White-space separated tokens with their byte offsets.
 fn tokens(s: &str) -> impl Iterator<Item = (usize, &str)> {
     let mut rest = 0;

@@ -35,18 +35,7 @@ use musclesim::subject::SubjectRequest;
 /// else today. For these the test asserts the `# current:` lines instead (and that the correct
 /// expectations still fail, so a fix is noticed), and prints a note. Remove a name when its bug
 /// is fixed. Each `.expected` says what is wrong in its `# KNOWN BUG:` line.
-const KNOWN_BUGS: &[&str] = &[
-    "muscles_bad/crosses_no_joint_after_unknown_link.xml",
-    "muscles_bad/duplicate_variants_element.xml",
-    "muscles_bad/nonpositive_reference_height.xml",
-    "muscles_bad/variant_unknown_muscle.xml",
-    "protocols_bad/bad_speed.xml",
-    "protocols_bad/isometric_no_angle.xml",
-    "protocols_bad/malformed_xml.xml",
-    "protocols_bad/two_excitation_shapes.xml",
-    "protocols_bad/unknown_agonist.xml",
-    "protocols_bad/unknown_mode.xml",
-];
+const KNOWN_BUGS: &[&str] = &["protocols_bad/malformed_xml.xml"];
 
 fn data(dir: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -149,6 +138,8 @@ struct Expected {
     /// (index into items, text that must occur in that diagnostic).
     texts: Vec<(usize, String)>,
     current: Vec<String>,
+    /// What is wrong, for a known bug.
+    bug: String,
 }
 
 fn read_expected(path: &Path) -> Expected {
@@ -159,11 +150,14 @@ fn read_expected(path: &Path) -> Expected {
         items: Vec::new(),
         texts: Vec::new(),
         current: Vec::new(),
+        bug: String::new(),
     };
     for line in text.lines().map(str::trim).filter(|l| !l.is_empty()) {
         if let Some(c) = line.strip_prefix("# current:") {
             e.current
                 .push(c.split_whitespace().collect::<Vec<_>>().join(" "));
+        } else if let Some(b) = line.strip_prefix("# KNOWN BUG:") {
+            e.bug = b.trim().to_string();
         } else if line.starts_with('#') {
             continue;
         } else {
@@ -237,8 +231,10 @@ fn check_corpus(dir: &str, skip: &[&str], min: usize, run: fn(&Path) -> Got) {
         }
         let verdict = compare(&got, &exp);
         if KNOWN_BUGS.contains(&format!("{dir}/{name}").as_str()) {
-            if exp.current.is_empty() {
-                failures.push_str(&show("  known bug without `# current:` lines\n"));
+            if exp.current.is_empty() || exp.bug.is_empty() {
+                failures.push_str(&show(
+                    "  known bug without `# KNOWN BUG:` and `# current:` lines\n",
+                ));
             } else if got.items != exp.current {
                 failures.push_str(&show("  known bug: the current output changed\n"));
             } else if verdict.is_ok() {
@@ -247,8 +243,8 @@ fn check_corpus(dir: &str, skip: &[&str], min: usize, run: fn(&Path) -> Got) {
                 ));
             } else {
                 notes.push_str(&format!(
-                    "note: known bug {dir}/{name}: expected {:?}, got {:?}\n",
-                    exp.items, got.items
+                    "note: known bug {dir}/{name}: {}\n  expected {:?}, got {:?}\n",
+                    exp.bug, exp.items, got.items
                 ));
             }
         } else if let Err(why) = verdict {

@@ -1,0 +1,288 @@
+//! Issue: protocols and `reproduce`. Every cell of the paper's Tables 3-5 and Results text
+//! against the independent implementation's per-cell values (tests/data/reference_cells.csv,
+//! from tests/data/modelling_choices.md), the exact identities between groups, convergence
+//! when the tolerances are tightened, and the paper's values within 5 % or declared misses.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::OnceLock;
+
+use musclesim::reproduce::{self, ModelFiles, ReproduceOptions, Reproduction};
+
+fn files() -> ModelFiles {
+    ModelFiles::from_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("models/thelen2003")).unwrap()
+}
+
+fn run(variant: &str, rtol: Option<f64>, atol: Option<f64>) -> Reproduction {
+    reproduce::reproduce(
+        &files(),
+        &ReproduceOptions {
+            only_variant: Some(variant.into()),
+            skip_choices: true,
+            rtol,
+            atol,
+            parallel: true,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+fn cached(variant: &'static str) -> &'static Reproduction {
+    static LITERAL: OnceLock<Reproduction> = OnceLock::new();
+    static BEST: OnceLock<Reproduction> = OnceLock::new();
+    match variant {
+        "literal" => LITERAL.get_or_init(|| run("literal", None, None)),
+        _ => BEST.get_or_init(|| run("best-fit", None, None)),
+    }
+}
+
+fn cells(rep: &Reproduction) -> BTreeMap<String, f64> {
+    rep.paper
+        .cell
+        .iter()
+        .zip(&rep.default_result().cells)
+        .map(|(c, v)| (c.id.clone(), *v))
+        .collect()
+}
+
+/// (id, paper, literal, best_fit) rows of the reference.
+fn reference() -> Vec<(String, f64, f64, f64)> {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference_cells.csv"),
+    )
+    .unwrap();
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("id,"))
+        .map(|l| {
+            let p: Vec<&str> = l.split(',').collect();
+            (
+                p[0].to_string(),
+                p[1].parse().unwrap(),
+                p[2].parse().unwrap(),
+                p[3].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// The issue's tolerance for a cell: (absolute, relative).
+fn tolerance(id: &str) -> (f64, f64) {
+    if id.starts_with("T3_") || id.contains("T50_young") || id.contains("T50_old") {
+        (0.5, 0.0) // times: 0.5 ms
+    } else if id.starts_with("TX_T50") {
+        (2.0, 0.0) // T50 prolongation: 2 points
+    } else if id.contains("ratio") || id.contains("loss") {
+        (1.0, 0.0) // ratios and losses: 1 point
+    } else {
+        (0.0, 0.01) // torques and powers: 1 %
+    }
+}
+
+/// Cells where musclesim and the reference differ for a shown reason: the reference starts the
+/// slack gastrocnemius 0.4 mm slack (tendon strain -0.001) instead of at rest; see
+/// `reference_twitch_start_explains_the_pf_contraction_times`.
+const REFERENCE_START_STATE: &[&str] = &["T3_PF_CT_young", "T3_PF_CT_old"];
+
+fn compare(variant: &'static str, col: usize) {
+    let ours = cells(cached(variant));
+    let mut bad = Vec::new();
+    for (id, _paper, lit, best) in reference() {
+        let r = if col == 0 { lit } else { best };
+        let v = ours[&id];
+        let (abs, rel) = tolerance(&id);
+        let tol = abs + rel * r.abs();
+        let ok = (v - r).abs() <= tol;
+        if !ok && !REFERENCE_START_STATE.contains(&id.as_str()) {
+            bad.push(format!(
+                "{id}: musclesim {v:.3}, reference {r:.3}, tolerance {tol:.3}"
+            ));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "{variant}: cells disagree with the reference:\n{}",
+        bad.join("\n")
+    );
+}
+
+#[test]
+fn literal_agrees_with_the_independent_implementation() {
+    compare("literal", 0);
+}
+
+#[test]
+fn best_fit_agrees_with_the_independent_implementation() {
+    compare("best-fit", 1);
+}
+
+/// The reference's plantarflexion twitch contraction times (84.84, 81.81 ms for the young
+/// male) are reproduced when the slack gastrocnemius starts with tendon strain -0.001 instead of
+/// at rest: at 5 deg DF and activation 0 it is slack, so its fiber length is not unique, and the
+/// independent implementation's root finder returns that bracket end (found by a separate
+/// Python re-implementation). musclesim starts slack muscles at rest under the regularised
+/// force-velocity relation, the only start with zero fiber velocity.
+#[test]
+fn reference_twitch_start_explains_the_pf_contraction_times() {
+    use musclesim::compile::{self, LoadOptions};
+    use musclesim::protocol::{prepare, run_study, RunOptions};
+    use musclesim::subject::SubjectRequest;
+    let f = files();
+    let (pf, _) = musclesim::spec::protocols::parse(&f.protocols.name, &f.protocols.text).unwrap();
+    for (variant, expect_ct, expect_hrt) in [("literal", 84.84, 88.29), ("best-fit", 81.81, 85.08)]
+    {
+        let opts = LoadOptions {
+            subject: SubjectRequest::new("young", "male"),
+            variant: Some(variant.into()),
+            ..Default::default()
+        };
+        let (m, _) = compile::compile(&f.urdf, &f.muscles, &opts).unwrap();
+        let (study, _) = prepare(&m, &pf).unwrap();
+        let out = run_study(
+            &m,
+            &study,
+            &RunOptions {
+                protocol: Some("twitch".into()),
+                literal_start_slack_strain: Some(-0.001),
+                rtol: Some(1e-9),
+                atol: Some(1e-11),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let ct = out.values["twitch.pf.contraction_time"] * 1000.0;
+        let hrt = out.values["twitch.pf.half_relaxation_time"] * 1000.0;
+        assert!(
+            (ct - expect_ct).abs() < 0.1,
+            "{variant}: CT {ct} vs {expect_ct}"
+        );
+        assert!(
+            (hrt - expect_hrt).abs() < 0.2,
+            "{variant}: HRT {hrt} vs {expect_hrt}"
+        );
+        // ... while our own start differs by about 0.8-1.2 ms.
+        let ours = cells(cached(if variant == "literal" {
+            "literal"
+        } else {
+            "best-fit"
+        }))["T3_PF_CT_young"];
+        assert!(
+            (ours - expect_ct).abs() > 0.5 && (ours - expect_ct).abs() < 1.5,
+            "{variant}: {ours}"
+        );
+    }
+}
+
+#[test]
+fn females_follow_males_exactly() {
+    let rep = cached("best-fit");
+    let k = 0.75 * 1.62 / 1.75;
+    for (young, old) in [("YM", "YF"), ("OM", "OF")] {
+        let m = &rep.default_result().outcomes[young].values;
+        let f = &rep.default_result().outcomes[old].values;
+        for (key, vm) in m {
+            let vf = f[key];
+            if key.ends_with("torque") || key.ends_with(".power") {
+                assert!(
+                    (vf - k * vm).abs() <= 1e-6 * vm.abs().max(1e-3),
+                    "{key}: female {vf} vs male {vm} x {k}"
+                );
+            } else if key.ends_with("time") || key.ends_with("t50") {
+                assert!(
+                    (vf - vm).abs() <= 1e-6,
+                    "{key}: female {vf} s vs male {vm} s"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn tightening_the_tolerances_tenfold_changes_no_cell_beyond_the_limits() {
+    let base = cached("best-fit");
+    let rtol = base.integrator.rtol;
+    let atol = base.integrator.atol;
+    let tight = run("best-fit", Some(rtol / 10.0), Some(atol / 10.0));
+    for ((c, a), b) in base
+        .paper
+        .cell
+        .iter()
+        .zip(&base.default_result().cells)
+        .zip(&tight.default_result().cells)
+    {
+        let ok = match c.unit() {
+            "ms" => (a - b).abs() < 0.1,
+            "%" => (a - b).abs() < 0.1,
+            _ => (a - b).abs() <= 1e-3 * b.abs(),
+        };
+        assert!(
+            ok,
+            "{}: {a} at rtol {rtol:e}, {b} at rtol {:e}",
+            c.id,
+            rtol / 10.0
+        );
+    }
+}
+
+#[test]
+fn paper_cells_are_within_tolerance_or_declared_misses() {
+    let rep = cached("best-fit");
+    let mut bad = Vec::new();
+    for (c, v) in rep.paper.cell.iter().zip(&rep.default_result().cells) {
+        let within = c.within(&rep.paper, *v);
+        match (&c.miss, within) {
+            (None, true) => {}
+            (Some(m), false) => {
+                if (v - m.value).abs() > 0.01 * m.value.abs() {
+                    bad.push(format!(
+                        "{}: declared miss pinned at {}, measured {v:.3}",
+                        c.id, m.value
+                    ));
+                }
+            }
+            (Some(m), true) => bad.push(format!(
+                "{}: declared a miss ({}) but is now within tolerance ({v:.3} vs paper {})",
+                c.id, m.value, c.paper
+            )),
+            (None, false) => bad.push(format!(
+                "{}: {v:.3} vs paper {} is outside tolerance and not declared",
+                c.id, c.paper
+            )),
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn qualitative_findings_hold() {
+    let rep = cached("best-fit");
+    for (claim, ok) in musclesim::report::tables::qualitative(rep) {
+        assert!(ok, "not reproduced: {claim}");
+    }
+}
+
+#[test]
+fn serial_and_parallel_runs_are_bit_identical() {
+    let par = cached("literal");
+    let ser = reproduce::reproduce(
+        &files(),
+        &ReproduceOptions {
+            only_variant: Some("literal".into()),
+            skip_choices: true,
+            parallel: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    for (a, b) in par
+        .default_result()
+        .cells
+        .iter()
+        .zip(&ser.default_result().cells)
+    {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    for (g, o) in &par.default_result().outcomes {
+        assert_eq!(o, &ser.default_result().outcomes[g], "group {g}");
+    }
+}

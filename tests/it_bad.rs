@@ -1,2 +1,0 @@
-#[path = "it/bad_inputs.rs"]
-mod bad_inputs;
