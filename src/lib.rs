@@ -45,4 +45,5 @@ pub mod spec;
 pub mod subject;
 pub mod trajectory;
 pub mod urdf_text;
+pub mod values;
 pub mod xml;

@@ -210,6 +210,8 @@ pub struct RunOptions {
     pub twitch_lag: Option<f64>,
     /// Override the torque reference of every protocol.
     pub torque: Option<TorqueReference>,
+    /// Keep only the outcome values, not the sampled series behind the figures.
+    pub skip_series: bool,
     /// Initial state of slack muscles (see [`RunConfig::literal_start_slack_strain`]).
     pub literal_start_slack_strain: Option<f64>,
 }
@@ -451,7 +453,7 @@ fn isometric(
     let mut tau = |t: f64, y: &[f64]| -> Result<f64, SimError> {
         Ok(sign * sim.muscle_moment(t, y, j)? - offset)
     };
-    let (t_peak, peak) = traj.maximum(8, EVENT_TOL, &mut tau)?;
+    let (t_peak, peak) = traj.maximum(1, EVENT_TOL, &mut tau)?;
     let key = format!("{}.{}", p.name.value, dir.name);
     let mut out = Outcome {
         stats,
@@ -469,7 +471,7 @@ fn isometric(
         ProtocolKind::Twitch => {
             out.values
                 .insert(format!("{key}.contraction_time"), t_peak - t_on);
-            let half = traj.first_crossing(t_peak, 0.5 * peak, false, 8, EVENT_TOL, &mut tau)?;
+            let half = traj.first_crossing(t_peak, 0.5 * peak, false, 2, EVENT_TOL, &mut tau)?;
             out.values.insert(
                 format!("{key}.half_relaxation_time"),
                 half.map(|t| t - t_peak).unwrap_or(f64::NAN),
@@ -477,12 +479,15 @@ fn isometric(
         }
         _ => {
             let t50 =
-                traj.first_crossing(t_on, p.t50_fraction * peak, true, 8, EVENT_TOL, &mut tau)?;
+                traj.first_crossing(t_on, p.t50_fraction * peak, true, 2, EVENT_TOL, &mut tau)?;
             out.values.insert(
                 format!("{key}.t50"),
                 t50.map(|t| t - t_on).unwrap_or(f64::NAN),
             );
         }
+    }
+    if opts.skip_series {
+        return Ok(out);
     }
     // Series on the output grid.
     let dt = study.integrator.output_interval;
@@ -637,7 +642,7 @@ fn isokinetic(
     let mut tau = |t: f64, y: &[f64]| -> Result<f64, SimError> {
         Ok(sign * sim.muscle_moment(t, y, j)? - offset)
     };
-    let (t_peak, peak) = traj.maximum(8, EVENT_TOL, &mut tau)?;
+    let (t_peak, peak) = traj.maximum(1, EVENT_TOL, &mut tau)?;
     let tag = format!("{}_{}", mode.name(), fmt_speed(speed));
     let key = format!("{}.{}.{tag}", p.name.value, dir.name);
     let mut out = Outcome {
@@ -661,6 +666,9 @@ fn isokinetic(
             out.values
                 .insert(format!("{}.{}.power", p.name.value, dir.name), power);
         }
+    }
+    if opts.skip_series {
+        return Ok(out);
     }
     let dt = study.integrator.output_interval;
     let n = (duration / dt).ceil() as usize;

@@ -322,6 +322,8 @@ pub struct ReproduceOptions {
     pub parallel: bool,
     /// Extra overrides for every configuration.
     pub sets: Vec<String>,
+    /// Compute the cells only, not the series behind the figures (`--json`).
+    pub skip_series: bool,
 }
 
 /// Why a reproduction failed.
@@ -366,6 +368,7 @@ pub fn reproduce(
     let run_base = RunOptions {
         rtol: opts.rtol,
         atol: opts.atol,
+        skip_series: opts.skip_series,
         ..Default::default()
     };
     let mut configs: Vec<Config> = Vec::new();

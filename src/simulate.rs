@@ -20,8 +20,8 @@ use nalgebra::Vector3;
 
 use crate::dynamics::{self, Data, DynamicsError, HybridInput};
 use crate::integrate::{
-    AbsoluteTolerance, IntegrateError, Integrator, Method, NonFiniteQuantity, ObserverAction,
-    OdeSystem, Settings, Span, Stats, StepView,
+    AbsoluteTolerance, ErrorNorm, IntegrateError, Integrator, Method, NonFiniteQuantity,
+    ObserverAction, OdeSystem, Settings, Span, Stats, StepView,
 };
 use crate::model::Model;
 use crate::muscle::{self, MuscleEval, TendonModel};
@@ -263,6 +263,11 @@ pub struct Simulator<'m> {
     breakpoints: Vec<f64>,
     /// Right-hand-side evaluations (for reports).
     pub evaluations: usize,
+    /// Whether `arms`, `lmt`, `vmt` and the poses hold the kinematics of the current `q`, `v`.
+    cached: bool,
+    /// Scratch of the grouped finite-difference Jacobian.
+    jac_y: Vec<f64>,
+    jac_f: Vec<f64>,
 }
 
 impl<'m> Simulator<'m> {
@@ -308,6 +313,7 @@ impl<'m> Simulator<'m> {
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
         let free_mask = config.motions.iter().map(Motion::is_free).collect();
+        let layout_dim = layout.dim;
         Ok(Simulator {
             model,
             layout,
@@ -325,22 +331,37 @@ impl<'m> Simulator<'m> {
             breakpoints,
             config,
             evaluations: 0,
+            cached: false,
+            jac_y: vec![0.0; layout_dim],
+            jac_f: vec![0.0; layout_dim],
         })
     }
 
-    /// Coordinates and speeds at (t, y), then kinematics and every path.
+    /// Coordinates and speeds at (t, y), then kinematics and every path. When the coordinates
+    /// and speeds are those of the previous call (every coordinate locked, or the same time),
+    /// the previous kinematics are reused.
     fn kinematics(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
         let nf = self.layout.free.len();
+        let mut same = self.cached;
         for (j, m) in self.config.motions.iter().enumerate() {
-            let (q, v, a) = m.at(t);
+            let (q, v, a) = match m {
+                Motion::Free { .. } => (self.q[j], self.v[j], 0.0),
+                _ => m.at(t),
+            };
+            same &= q == self.q[j] && v == self.v[j];
             self.q[j] = q;
             self.v[j] = v;
             self.qdd_known[j] = a;
         }
         for (k, &j) in self.layout.free.iter().enumerate() {
+            same &= y[k] == self.q[j] && y[nf + k] == self.v[j];
             self.q[j] = y[k];
             self.v[j] = y[nf + k];
         }
+        if same {
+            return Ok(());
+        }
+        self.cached = false;
         dynamics::forward_kinematics(&self.model.tree, &mut self.data, &self.q).map_err(|e| {
             SimError::Dynamics {
                 t,
@@ -360,6 +381,7 @@ impl<'m> Simulator<'m> {
             self.vmt[m] = e.speed;
             self.arms[m * nq..(m + 1) * nq].copy_from_slice(&self.arm_scratch);
         }
+        self.cached = true;
         Ok(())
     }
 
@@ -453,7 +475,18 @@ impl<'m> Simulator<'m> {
         for m in 0..self.model.muscles.len() {
             let r = self.arms[m * nq + j];
             if r != 0.0 {
-                tau += r * self.eval_muscle(m, y).tendon_force;
+                let f = if self.layout.compliant[m] {
+                    let off = self.layout.muscle_offset[m];
+                    muscle::tendon_force(
+                        &self.model.muscles[m].muscle,
+                        y[off],
+                        y[off + 1],
+                        self.lmt[m],
+                    )
+                } else {
+                    self.eval_muscle(m, y).tendon_force
+                };
+                tau += r * f;
             }
         }
         Ok(tau)
@@ -516,6 +549,7 @@ impl<'m> Simulator<'m> {
             atol: AbsoluteTolerance::Scalar(s.atol),
             max_steps: self.config.max_steps,
             h_max: s.max_step,
+            norm: ErrorNorm::Max,
             ..Settings::default()
         }
     }
@@ -607,6 +641,64 @@ impl OdeSystem for Simulator<'_> {
 
     fn dim(&self) -> usize {
         self.layout.dim
+    }
+
+    /// With no free coordinate every muscle's states depend on that muscle alone, so the
+    /// Jacobian is block diagonal: perturbing every activation at once, then every fiber
+    /// length at once, gives all its columns in two evaluations (column grouping) instead of
+    /// one per state. With free coordinates: plain forward differences.
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dydt: &[f64],
+        jac: &mut [f64],
+        scratch: &mut crate::integrate::FiniteDifferenceScratch,
+    ) -> Result<(), SimError> {
+        let n = y.len();
+        if !self.layout.free.is_empty() || n != self.layout.dim || jac.len() != n * n {
+            return crate::integrate::finite_difference_jacobian(self, t, y, dydt, jac, scratch);
+        }
+        jac.iter_mut().for_each(|x| *x = 0.0);
+        let mut ys = std::mem::take(&mut self.jac_y);
+        let mut fs = std::mem::take(&mut self.jac_f);
+        let offsets = self.layout.muscle_offset.clone();
+        let compliant = self.layout.compliant.clone();
+        let mut result = Ok(());
+        for group in 0..2 {
+            ys.copy_from_slice(y);
+            let mut any = false;
+            for (m, &off) in offsets.iter().enumerate() {
+                let j = off + group;
+                if group == 1 && !compliant[m] {
+                    continue;
+                }
+                ys[j] = y[j] + (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
+                any = true;
+            }
+            if !any {
+                continue;
+            }
+            if let Err(e) = self.rhs(t, &ys, &mut fs) {
+                result = Err(e);
+                break;
+            }
+            scratch.rhs_evaluations += 1;
+            for (m, &off) in offsets.iter().enumerate() {
+                let j = off + group;
+                if group == 1 && !compliant[m] {
+                    continue;
+                }
+                let delta = ys[j] - y[j];
+                let rows = if compliant[m] { 2 } else { 1 };
+                for i in off..off + rows {
+                    jac[i * n + j] = (fs[i] - dydt[i]) / delta;
+                }
+            }
+        }
+        self.jac_y = ys;
+        self.jac_f = fs;
+        result
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), SimError> {

@@ -102,19 +102,26 @@ impl Trajectory {
         }
     }
 
-    /// The global maximum of g(t, y(t)) over the solution: every step's ends and `samples`
-    /// interior points are scanned, then the best bracket is refined by golden-section search
-    /// on the interpolant to `t_tol`. Returns (t, g).
+    /// The global maximum of g(t, y(t)) over the solution: g is evaluated at every step end
+    /// (plus `samples - 1` interior points per step when `samples > 1`), then the best sample's
+    /// neighbourhood (the steps on both sides of it) is refined by golden-section search on the
+    /// interpolant to `t_tol`. For a function that is unimodal around its maximum, the best step
+    /// end is an end of the step holding the maximum, so the search cannot miss it. Returns (t, g).
     pub fn maximum<G, E>(&self, samples: usize, t_tol: f64, mut g: G) -> Result<(f64, f64), E>
     where
         G: FnMut(f64, &[f64]) -> Result<f64, E>,
     {
         let mut y = vec![0.0; self.dim];
+        if self.steps() == 0 {
+            return Ok((self.t_start(), f64::NEG_INFINITY));
+        }
+        let samples = samples.max(1);
+        // (t, value, step index)
         let mut best = (self.t_start(), f64::NEG_INFINITY, 0usize);
-        let samples = samples.max(2);
         for k in 0..self.steps() {
             let (t0, t1) = self.times[k];
-            for j in 0..=samples {
+            let first = if k == 0 { 0 } else { 1 };
+            for j in first..=samples {
                 let t = t0 + (t1 - t0) * j as f64 / samples as f64;
                 self.state_in_step(k, t, &mut y);
                 let v = g(t, &y)?;
@@ -123,20 +130,17 @@ impl Trajectory {
                 }
             }
         }
-        if self.steps() == 0 {
-            return Ok((best.0, best.1));
-        }
-        // Refine in the neighbouring sample intervals of the best sample.
-        let (t0, t1) = self.times[best.2];
+        let k = best.2;
+        let (t0, t1) = self.times[k];
         let dt = (t1 - t0) / samples as f64;
-        let (mut a, mut b) = ((best.0 - dt).max(t0), (best.0 + dt).min(t1));
-        // The best may sit at a step end: allow the neighbouring step too.
-        if best.0 <= t0 && best.2 > 0 {
-            let (p0, p1) = self.times[best.2 - 1];
+        let mut a = (best.0 - dt).max(t0);
+        let mut b = (best.0 + dt).min(t1);
+        if best.0 <= t0 + 0.5 * dt && k > 0 {
+            let (p0, p1) = self.times[k - 1];
             a = (p1 - (p1 - p0) / samples as f64).max(p0);
         }
-        if best.0 >= t1 && best.2 + 1 < self.steps() {
-            let (n0, n1) = self.times[best.2 + 1];
+        if best.0 >= t1 - 0.5 * dt && k + 1 < self.steps() {
+            let (n0, n1) = self.times[k + 1];
             b = (n0 + (n1 - n0) / samples as f64).min(n1);
         }
         let inv_phi = (5f64.sqrt() - 1.0) / 2.0;

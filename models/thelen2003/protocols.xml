@@ -10,7 +10,7 @@
     xsi:noNamespaceSchemaLocation="../../schemas/protocols.xsd">
 
   <!-- Error control on normalised states (activation, fiber length / L0, radians). -->
-  <integrator method="dopri5" rtol="1e-8" atol="1e-10" output_interval="0.001"/>
+  <integrator method="dopri5" rtol="1e-9" atol="1e-11" output_interval="0.001"/>
 
   <!-- "In all simulations, the knee was kept at 20 degrees of flexion." -->
   <hold joint="knee_r" angle_deg="-20"/>

@@ -7,6 +7,7 @@ use musclesim::compile::{self, LoadError, LoadOptions};
 use musclesim::diagnostics::Diagnostics;
 use musclesim::model::Model;
 use musclesim::subject::SubjectRequest;
+use musclesim::values;
 
 use super::{ModelArgs, SubjectArgs};
 
@@ -97,73 +98,25 @@ pub fn load_model(
     Ok(m)
 }
 
-/// Parse `joint=value,joint=value` (a `deg` suffix converts degrees to radians) against the
-/// model's coordinate names; unnamed coordinates are 0.
+/// `joint=value,...` against the model's coordinate names (see [`values::parse_joint_list`]).
 pub fn parse_joint_list(
     text: Option<&str>,
     names: &[&str],
     what: &str,
 ) -> Result<Vec<f64>, CliError> {
-    let mut out = vec![0.0; names.len()];
-    let Some(text) = text else {
-        return Ok(out);
-    };
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (name, value) = parse_assignment(item, what)?;
-        let i = names.iter().position(|n| *n == name).ok_or_else(|| {
-            let hint = musclesim::diagnostics::did_you_mean(name, names.iter().copied())
-                .map(|h| format!(" ({h})"))
-                .unwrap_or_default();
-            CliError::Usage(format!(
-                "{what}: no moving joint `{name}`{hint}; the joints are {}",
-                names.join(", ")
-            ))
-        })?;
-        out[i] = value;
-    }
-    Ok(out)
+    values::parse_joint_list(text, names, what).map_err(CliError::Usage)
 }
 
-/// `name=value`, where the value may end in `deg`.
 pub fn parse_assignment<'a>(item: &'a str, what: &str) -> Result<(&'a str, f64), CliError> {
-    let (name, value) = item
-        .split_once('=')
-        .ok_or_else(|| CliError::Usage(format!("{what}: `{item}` is not `joint=value`")))?;
-    Ok((name.trim(), parse_value(value.trim(), what)?))
+    values::parse_assignment(item, what).map_err(CliError::Usage)
 }
 
-/// A finite number, optionally with a `deg` suffix (converted to radians).
 pub fn parse_value(v: &str, what: &str) -> Result<f64, CliError> {
-    let (num, scale) = match v.strip_suffix("deg") {
-        Some(n) => (n.trim(), std::f64::consts::PI / 180.0),
-        None => (v, 1.0),
-    };
-    let x: f64 = num
-        .parse()
-        .map_err(|_| CliError::Usage(format!("{what}: `{v}` is not a number")))?;
-    if !x.is_finite() {
-        return Err(CliError::Usage(format!("{what}: `{v}` is not finite")));
-    }
-    Ok(x * scale)
+    values::parse_value(v, what).map_err(CliError::Usage)
 }
 
-/// `x,y,z`.
 pub fn parse_vector3(text: &str, what: &str) -> Result<[f64; 3], CliError> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(CliError::Usage(format!(
-            "{what}: `{text}` is not three numbers `x,y,z`"
-        )));
-    }
-    let mut out = [0.0; 3];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .parse()
-            .ok()
-            .filter(|x: &f64| x.is_finite())
-            .ok_or_else(|| CliError::Usage(format!("{what}: `{p}` is not a finite number")))?;
-    }
-    Ok(out)
+    values::parse_vector3(text, what).map_err(CliError::Usage)
 }
 
 /// Configure the rayon pool size once.

@@ -60,6 +60,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         atol: o.atol,
         parallel: o.jobs != Some(1),
         sets: o.sets.clone(),
+        skip_series: o.json,
     };
     let rep = reproduce::reproduce(&files, &ropts).map_err(|e| match e {
         ReproduceError::Load(d) => CliError::Invalid(d),

@@ -82,57 +82,8 @@ fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError>
 /// Read an excitation CSV: `time,excitation` rows (a header line and `#` comments allowed).
 pub fn read_excitation_csv(path: &Path) -> Result<ExcitationFn, CliError> {
     let text = compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?;
-    parse_excitation_csv(&text, &path.display().to_string())
-}
-
-pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, CliError> {
-    let mut t = Vec::new();
-    let mut u = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
-        let parts: Vec<&str> = l.split(',').map(str::trim).collect();
-        let parsed: Option<(f64, f64)> = match parts.as_slice() {
-            [a, b] => a.parse().ok().zip(b.parse().ok()),
-            _ => None,
-        };
-        let Some((ti, ui)) = parsed else {
-            if t.is_empty() && u.is_empty() && parts.len() == 2 {
-                continue; // a header line
-            }
-            return Err(usage(format!(
-                "{name}:{}: expected `time,excitation`, found `{l}`",
-                i + 1
-            )));
-        };
-        if !ti.is_finite() || !ui.is_finite() {
-            return Err(usage(format!("{name}:{}: values must be finite", i + 1)));
-        }
-        if !(0.0..=1.0).contains(&ui) {
-            return Err(usage(format!(
-                "{name}:{}: excitation {ui} is outside [0, 1]",
-                i + 1
-            )));
-        }
-        if let Some(last) = t.last() {
-            if ti <= *last {
-                return Err(usage(format!(
-                    "{name}:{}: time {ti} does not increase (previous {last})",
-                    i + 1
-                )));
-            }
-        }
-        t.push(ti);
-        u.push(ui);
-    }
-    if t.is_empty() {
-        return Err(usage(format!(
-            "{name}: no samples (expected `time,excitation` rows)"
-        )));
-    }
-    Ok(ExcitationFn::Table { t, u })
+    musclesim::values::parse_excitation_csv(&text, &path.display().to_string())
+        .map_err(CliError::Usage)
 }
 
 pub fn run(a: SimulateArgs) -> Result<i32, CliError> {

@@ -3,7 +3,9 @@
 
 use super::dense::StepView;
 use super::error::{IntegrateError, NonFiniteQuantity};
-use super::settings::{AbsoluteTolerance, ObserverAction, Outcome, Settings, Span, Stats};
+use super::settings::{
+    AbsoluteTolerance, ErrorNorm, ObserverAction, Outcome, Settings, Span, Stats,
+};
 use super::system::OdeSystem;
 
 /// Buffers every method needs, sized once for the dimension.
@@ -19,6 +21,8 @@ pub(crate) struct Workspace {
     pub f0: Vec<f64>,
     /// Absolute tolerance per component for the current run.
     pub atol: Vec<f64>,
+    /// Norm of the scaled error estimate for the current run.
+    pub norm: ErrorNorm,
     /// Dense-output coefficients of the last accepted step.
     pub q: [Vec<f64>; 4],
     /// Scratch for the initial-step estimate.
@@ -37,6 +41,7 @@ impl Workspace {
             y_new: vec![0.0; n],
             f0: vec![0.0; n],
             atol: vec![0.0; n],
+            norm: ErrorNorm::Rms,
             q: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             scratch_y: vec![0.0; n],
             scratch_f: vec![0.0; n],
@@ -48,19 +53,32 @@ impl Workspace {
         self.y.len()
     }
 
-    /// Weighted RMS norm `sqrt(mean (e_i / sc_i)^2)`, `sc_i = atol_i + rtol max(|y_i|, |y_new_i|)`.
+    /// Weighted RMS norm `sqrt(mean (e_i / sc_i)^2)` or max norm `max |e_i / sc_i|`, with
+    /// `sc_i = atol_i + rtol max(|y_i|, |y_new_i|)`.
     pub fn error_norm(&self, err: &[f64], rtol: f64) -> f64 {
         let n = self.dim();
         if n == 0 {
             return 0.0;
         }
         let mut sum = 0.0;
+        let mut max = 0.0f64;
         for i in 0..n {
             let sc = self.atol[i] + rtol * self.y[i].abs().max(self.y_new[i].abs());
             let r = err[i] / sc;
             sum += r * r;
+            max = max.max(r.abs());
         }
-        (sum / n as f64).sqrt()
+        match self.norm {
+            ErrorNorm::Rms => (sum / n as f64).sqrt(),
+            // NaN stays NaN (rejected as a non-finite error estimate).
+            ErrorNorm::Max => {
+                if sum.is_nan() {
+                    f64::NAN
+                } else {
+                    max
+                }
+            }
+        }
     }
 }
 
@@ -188,6 +206,7 @@ fn validate<S: OdeSystem>(
     if !(settings.rtol.is_finite() && settings.rtol >= 0.0) {
         return invalid("relative tolerance must be finite and >= 0");
     }
+    ws.norm = settings.norm;
     match &settings.atol {
         AbsoluteTolerance::Scalar(a) => ws.atol.iter_mut().for_each(|x| *x = *a),
         AbsoluteTolerance::PerComponent(v) => {

@@ -64,7 +64,7 @@ pub mod system;
 pub use dense::StepView;
 pub use dopri5::Dopri5;
 pub use error::{IntegrateError, NonFiniteQuantity};
-pub use settings::{AbsoluteTolerance, ObserverAction, Outcome, Settings, Span, Stats};
+pub use settings::{AbsoluteTolerance, ErrorNorm, ObserverAction, Outcome, Settings, Span, Stats};
 pub use system::{finite_difference_jacobian, FiniteDifferenceScratch, OdeSystem};
 pub mod events;
 pub use events::{

@@ -9,6 +9,17 @@ pub enum AbsoluteTolerance {
     PerComponent(Vec<f64>),
 }
 
+/// How the scaled local error estimates of the components are combined.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum ErrorNorm {
+    /// Root mean square (Hairer's choice).
+    #[default]
+    Rms,
+    /// The largest component: every component meets the tolerance on its own (stricter by up to
+    /// sqrt(n)); musclesim's simulator uses it on its normalised states.
+    Max,
+}
+
 /// Settings shared by both integration methods.
 ///
 /// The local error estimate `err_i` of each step must satisfy
@@ -33,6 +44,8 @@ pub struct Settings {
     /// First step size to try (unit of `t`); `None` estimates it (Hairer's `hinit`).
     /// Used only at the initial time; restarts at breakpoints always estimate.
     pub initial_step: Option<f64>,
+    /// Norm of the scaled error estimate.
+    pub norm: ErrorNorm,
 }
 
 impl Default for Settings {
@@ -46,6 +59,7 @@ impl Default for Settings {
             h_max: f64::INFINITY,
             max_steps: 100_000,
             initial_step: None,
+            norm: ErrorNorm::Rms,
         }
     }
 }

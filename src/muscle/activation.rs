@@ -23,14 +23,16 @@ pub fn activation_time_constant(u: f64, a: f64, tau_act: f64, tau_deact: f64) ->
 /// Eq. 1, activation rate da/dt = (u - a) / tau_a(a, u) (1/s).
 ///
 /// Inputs: the muscle (tau_act, tau_deact, minimum activation), excitation `u` and activation
-/// `a` (dimensionless). The excitation is clamped to [a_min, 1] (OpenSim clamps controls to
-/// [min_control = a_min, 1]); Eq. 2 is evaluated at the activation clamped to [a_min, 1]; the
-/// numerator uses the unclamped activation, so a state outside [a_min, 1] is driven back.
-/// Output finite for every finite input.
+/// `a` (dimensionless). The excitation is clamped to [0, 1] (as OpenSim 4.6's Thelen2003Muscle
+/// does under a prescribed controller: an excitation below the minimum activation still drives
+/// deactivation; `tests/it/opensim_protocol.rs`); Eq. 2 is evaluated at the activation clamped
+/// to [a_min, 1]; the numerator uses the unclamped activation, so a state outside [0, 1] is
+/// driven back. Forces use the activation clamped to [a_min, 1]. Output finite for every
+/// finite input.
 #[inline]
 pub fn activation_rate(m: &Muscle, u: f64, a: f64) -> f64 {
     let a_min = m.settings.minimum_activation;
-    let u_c = u.clamp(a_min, 1.0);
+    let u_c = u.clamp(0.0, 1.0);
     let a_c = a.clamp(a_min, 1.0);
     let tau = activation_time_constant(u_c, a_c, m.params.tau_act, m.params.tau_deact);
     (u_c - a) / tau

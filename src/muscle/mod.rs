@@ -53,8 +53,10 @@
 //!   shortening slope (Appendix).
 //! - **Activation**: Eq. 2 is evaluated at the activation clamped to [a_min, 1] (a_min = 0 by
 //!   default: "activation time constants use the activation itself"), the excitation is clamped
-//!   to [a_min, 1] (OpenSim clamps controls at min_control = a_min), and the numerator of Eq. 1
-//!   uses the unclamped activation so that out-of-range states are driven back.
+//!   to [0, 1] (as OpenSim 4.6 does: an excitation below a_min still deactivates; measured
+//!   against OpenSim in `tests/it/opensim_protocol.rs`), and the numerator of Eq. 1 uses the
+//!   unclamped activation so that out-of-range states are driven back; forces use the
+//!   activation clamped to [a_min, 1].
 //! - **Eq. 3 below L0**: as printed it is slightly negative (down to -1/(e^k_PE - 1) =
 //!   -0.0068 F0); OpenSim sets it to zero, and so does the independent implementation of
 //!   `tests/data/modelling_choices.md` (its static cells agree with ours to 0.01 % only with
@@ -98,8 +100,8 @@ pub use params::{
     TendonModel,
 };
 pub use state::{
-    derivative, evaluate, rigid_fiber_length, MuscleEval, MAX_NORMALIZED_FIBER_LENGTH,
-    MAX_TENDON_STRAIN,
+    derivative, evaluate, rigid_fiber_length, tendon_force, MuscleEval,
+    MAX_NORMALIZED_FIBER_LENGTH, MAX_TENDON_STRAIN,
 };
 pub use velocity::{
     fiber_velocity_from_force, force_velocity, ForceVelocityShape, MAX_FORCE_RATIO,

@@ -407,7 +407,12 @@ mod tests {
         use crate::muscle::curves::{
             active_force_length, passive_force_length, tendon_force_strain_with,
         };
-        let m = Muscle::new("soleus", params(), MuscleSettings::default()).unwrap();
+        let settings = MuscleSettings {
+            passive_force_below_optimal: PassiveForceBelowOptimal::AsPrinted,
+            ..MuscleSettings::default()
+        };
+        let m = Muscle::new("soleus", params(), settings).unwrap();
+        let zero = Muscle::new("soleus", params(), MuscleSettings::default()).unwrap();
         let p = &m.params;
         for i in 0..=300 {
             let l = 0.01 * i as f64;
@@ -415,6 +420,11 @@ mod tests {
             assert!((m.active_force_length(l) - fl).abs() <= 1e-13 * fl);
             let fp = passive_force_length(l, p.eps0_muscle, p.k_pe);
             assert!((m.passive_force(l) - fp).abs() <= 1e-14 * fp.abs().max(1e-3));
+            // The default (zero below L0, as OpenSim).
+            assert_eq!(
+                zero.passive_force(l),
+                if l < 1.0 { 0.0 } else { m.passive_force(l) }
+            );
             let e = -0.01 + 0.0003 * i as f64;
             let ft = tendon_force_strain_with(e, m.toe_strain(), m.k_lin(), p.f_toe, p.k_toe);
             assert!((m.tendon_force_norm(e) - ft).abs() <= 1e-14 * ft.max(1e-3));

@@ -155,8 +155,8 @@ impl Default for MuscleSettings {
 }
 
 impl MuscleSettings {
-    /// OpenSim 4.6 `Thelen2003Muscle` defaults: minimum activation 0.01 (activation and, through
-    /// `min_control`, excitation clamped to [0.01, 1]), constant thickness, compliant tendon,
+    /// OpenSim 4.6 `Thelen2003Muscle` defaults: minimum activation 0.01 (activation clamped to
+    /// [0.01, 1], excitation to [0, 1]), constant thickness, compliant tendon,
     /// fv extrapolation above 0.95 F_len a f_l, maximum pennation acos(0.1), passive force zero
     /// below L0. OpenSim has no separate fv activation floor (the 0.01 clamp is above any floor
     /// below it); the floor kept here (0.001) is then never active.

@@ -99,6 +99,25 @@ fn compliant_core(m: &Muscle, a: f64, lm_norm: f64, lmt: f64) -> CompliantCore {
     }
 }
 
+/// Tendon force (N) of a compliant-tendon muscle at normalised fiber length `lm_norm` and
+/// musculotendon length `lmt` (m): Eq. 5 at L^T = L^MT - L^M cos(alpha), the same value as
+/// [`evaluate`]'s `tendon_force`, without the force-velocity inverse. Rigid tendon: the force at
+/// activation `a` with the fiber isometric (f_v = 1), use [`evaluate`] for moving paths.
+#[inline]
+pub fn tendon_force(m: &Muscle, a: f64, lm_norm: f64, lmt: f64) -> f64 {
+    match m.settings.tendon_model {
+        TendonModel::Compliant => {
+            let d = &m.d;
+            let lm = lm_norm.clamp(d.lm_min_norm, MAX_NORMALIZED_FIBER_LENGTH);
+            let cos = m.cos_pennation(lm);
+            let strain = (lmt / m.params.tendon_slack - lm * cos * d.l0_over_ls - 1.0)
+                .min(MAX_TENDON_STRAIN);
+            m.tendon_force_norm(strain) * m.params.f0
+        }
+        TendonModel::Rigid => evaluate(m, a, lm_norm, lmt, 0.0).tendon_force,
+    }
+}
+
 /// State derivative (da/dt (1/s), d(L^M/L0)/dt (1/s)) of Eqs. 1 and 6 at excitation `u`,
 /// activation `a`, normalised fiber length `lm_norm` (L0) and musculotendon length `lmt` (m).
 ///

@@ -64,11 +64,17 @@ fn activation_rate_hand_values() {
     assert!((activation_rate(&m, 0.0, 1.0) + 1.0 / 0.025).abs() < 1e-9);
     // excitation clamped to [0, 1]
     assert_eq!(activation_rate(&m, 5.0, 0.5), activation_rate(&m, 1.0, 0.5));
-    // OpenSim minimum activation: excitation 0 acts as 0.01, fixed point at 0.01
+    // OpenSim minimum activation 0.01: an excitation below it still deactivates, as OpenSim
+    // 4.6 does (its state falls at (0 - 0.01)(0.5 + 1.5 x 0.01)/tau_deact = -0.103 /s at u = 0).
     let (n, p) = table2_params(1, false);
     let m = Muscle::new(n, p, MuscleSettings::opensim()).unwrap();
-    assert_eq!(activation_rate(&m, 0.0, 0.01), 0.0);
-    assert!(activation_rate(&m, 0.0, 0.005) > 0.0);
+    assert!((activation_rate(&m, 0.0, 0.01) + 0.103).abs() < 1e-12);
+    assert!((activation_rate(&m, 0.0, 0.1) + 1.3).abs() < 1e-12);
+    // Excitations below zero act as zero.
+    assert_eq!(
+        activation_rate(&m, -3.0, 0.1),
+        activation_rate(&m, 0.0, 0.1)
+    );
 }
 
 #[test]

@@ -238,7 +238,9 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
             (vec![c], "angle_deg", "torque_nm")
         }
         "moment_arms" => {
-            let model = rep.default_result().models.values().next()?;
+            // The first group of the paper file (the reference subject: young male).
+            let first = rep.paper.group.first()?;
+            let model = rep.default_result().models.get(&first.key)?;
             let joint = model.coordinate(f.joint.as_deref().unwrap_or(""))?.0;
             let (from, to) = (f.from_deg.unwrap_or(15.0), f.to_deg.unwrap_or(-45.0));
             let mut c = Chart::new(

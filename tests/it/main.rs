@@ -1,6 +1,10 @@
 mod bad_inputs;
+mod model_files;
 mod muscle_opensim;
+mod opensim_protocol;
+mod paths;
 mod pinocchio;
 mod reference;
+mod simulator;
 mod smoke;
 mod urdf_corpus;
