@@ -1,4 +1,5 @@
 mod bad_inputs;
+mod cli;
 mod model_files;
 mod muscle_opensim;
 mod opensim_protocol;

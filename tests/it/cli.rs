@@ -1,0 +1,348 @@
+//! The command line as a user runs it: exit codes, output formats, error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_musclesim"))
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(bin())
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("musclesim runs")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("musclesim-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn validate_exit_codes() {
+    let ok = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "models/thelen2003/protocols.xml",
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{}", text(&ok));
+    let bad = run(&[
+        "validate",
+        "tests/data/muscles_bad/ankle.urdf",
+        "tests/data/muscles_bad/unknown_link.xml",
+    ]);
+    assert_eq!(bad.status.code(), Some(1), "{}", text(&bad));
+    // The contract line: file:line:column: code: message.
+    let out = String::from_utf8_lossy(&bad.stdout);
+    let first = out.lines().next().unwrap_or("");
+    let parts: Vec<&str> = first.splitn(5, ':').collect();
+    assert!(
+        parts.len() == 5 && parts[1].parse::<u32>().is_ok() && parts[2].parse::<u32>().is_ok(),
+        "{first}"
+    );
+    assert_eq!(parts[3].trim(), "unknown-link");
+    // Source excerpt and hint follow.
+    assert!(out.contains('^') && out.contains("hint"), "{out}");
+    let missing = run(&["validate", "nope.urdf", "models/thelen2003/muscles.xml"]);
+    assert_eq!(missing.status.code(), Some(2), "{}", text(&missing));
+    let usage = run(&["validate"]);
+    assert_eq!(usage.status.code(), Some(2));
+}
+
+#[test]
+fn validate_json_lists_diagnostics() {
+    let o = run(&[
+        "validate",
+        "--json",
+        "tests/data/muscles_bad/ankle.urdf",
+        "tests/data/muscles_bad/unknown_link.xml",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["errors"].as_u64().unwrap() >= 1);
+    let d = &v["diagnostics"][0];
+    assert_eq!(d["code"], "unknown-link");
+    assert!(d["span"]["line"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn reproduce_json_has_the_papers_keys() {
+    let o = run(&["reproduce", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in ["ct_young", "ct_old", "rt_young", "rt_old"] {
+        assert!(
+            v["table3"]["df"][k].is_number() && v["table3"]["pf"][k].is_number(),
+            "table3 {k}"
+        );
+    }
+    for k in ["YF", "OF", "YM", "OM", "t50_young", "t50_old"] {
+        assert!(v["table4"]["pf"][k].is_number(), "table4 {k}");
+    }
+    for k in [
+        "YF",
+        "OF",
+        "YM",
+        "OM",
+        "f_old_over_young",
+        "m_old_over_young",
+    ] {
+        assert!(v["table5"]["df"][k].is_number(), "table5 {k}");
+    }
+    assert!(v["text"]["isokinetic_pf_young_male"]["shortening_120"].is_number());
+    assert!(v["text"]["isokinetic_pf_old_male_loss_percent"]["isometric"].is_number());
+    assert!(v["text"]["t50_prolonged_old_percent"]["df"].is_number());
+    assert!(v["run"]["simulations"].as_u64().unwrap() > 0);
+    assert!(v["run"]["integrator_steps"].as_u64().unwrap() > 0);
+    // Units: times in ms.
+    let ct = v["table3"]["df"]["ct_young"].as_f64().unwrap();
+    assert!(ct > 20.0 && ct < 100.0, "{ct}");
+}
+
+#[test]
+fn reproduce_writes_a_whole_results_folder() {
+    let d = tmp("reproduce");
+    let out = d.join("results");
+    let o = run(&[
+        "reproduce",
+        "--quiet",
+        "--no-choices",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    for f in [
+        "report.md",
+        "table3.csv",
+        "table4.csv",
+        "table5.csv",
+        "results.json",
+        "fig2_rapid_isometric.svg",
+        "fig5_normalised_torque_velocity.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("Table 3") && report.contains("sha256") && report.contains("(default)")
+    );
+    // An interrupted second run leaves the first results intact.
+    let o = Command::new(bin())
+        .args([
+            "reproduce",
+            "--quiet",
+            "--no-choices",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env("MUSCLESIM_FAIL_AFTER_FILES", "3")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("report.md")).unwrap(),
+        report
+    );
+    let left: Vec<_> = std::fs::read_dir(&d).unwrap().collect();
+    assert_eq!(left.len(), 1, "a staging folder was left behind");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn simulate_a_double_pendulum_to_csv_and_sto() {
+    let d = tmp("simulate");
+    for ext in ["csv", "sto"] {
+        let out = d.join(format!("run.{ext}"));
+        let o = run(&[
+            "simulate",
+            "tests/data/dynamics/double_pendulum.urdf",
+            "--t-end",
+            "1",
+            "--q0",
+            "shoulder=0.5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        let t = std::fs::read_to_string(&out).unwrap();
+        if ext == "sto" {
+            assert!(
+                t.contains("endheader") && t.contains("nRows=1001"),
+                "{}",
+                &t[..200.min(t.len())]
+            );
+        } else {
+            let table = musclesim::report::timeseries::Table::from_csv(&t).unwrap();
+            assert_eq!(table.columns[0], "time");
+            assert_eq!(table.rows.len(), 1001);
+            assert!(table.columns.iter().any(|c| c == "shoulder.speed"));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn simulate_rejects_bad_arguments_clearly() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--t-end", "0"], "--t-end"),
+        (&["--t-end", "1", "--lock", "ankle=0"], "ankle_r"),
+        (&["--t-end", "1", "--excitation", "solues=0.5"], "soleus"),
+        (
+            &["--t-end", "1", "--prescribe", "ankle_r=0:1"],
+            "joint=start:end:speed",
+        ),
+    ];
+    for (extra, needle) in cases {
+        let mut args = vec![
+            "simulate",
+            "models/thelen2003/ankle.urdf",
+            "models/thelen2003/muscles.xml",
+            "--out",
+            "/tmp/never-written.csv",
+        ];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", text(&o));
+        assert!(text(&o).contains(needle), "{extra:?}: {}", text(&o));
+    }
+    // An excitation CSV with non-increasing time.
+    let d = tmp("exc");
+    let csv = d.join("u.csv");
+    std::fs::write(&csv, "time,u\n0,0\n0.1,1\n0.05,0.5\n").unwrap();
+    let spec = format!("soleus={}", csv.display());
+    let o = run(&[
+        "simulate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "--t-end",
+        "0.2",
+        "--excitation",
+        &spec,
+        "--out",
+        "/tmp/never-written.csv",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("does not increase"), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn simulate_the_ankle_with_muscles_and_a_prescribed_ramp() {
+    let d = tmp("ramp");
+    let out = d.join("run.csv");
+    let o = run(&[
+        "simulate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "--t-end",
+        "0.5",
+        "--lock",
+        "knee_r=-20deg",
+        "--prescribe",
+        "ankle_r=15deg:-45deg:120deg",
+        "--excitation",
+        "soleus=1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let t = musclesim::report::timeseries::Table::from_csv(&std::fs::read_to_string(&out).unwrap())
+        .unwrap();
+    let col = |n: &str| {
+        t.columns
+            .iter()
+            .position(|c| c == n)
+            .unwrap_or_else(|| panic!("no column {n}"))
+    };
+    let (ia, im, ir) = (
+        col("ankle_r"),
+        col("ankle_r.muscle_moment"),
+        col("ankle_r.reaction"),
+    );
+    let last = t.rows.last().unwrap();
+    assert!((last[ia] - (-45f64).to_radians()).abs() < 1e-12);
+    // The soleus pulls the foot into plantarflexion (negative moment).
+    assert!(t.rows[200][im] < -20.0, "{}", t.rows[200][im]);
+    assert!(t.rows[200][ir].is_finite());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn dynamics_json_names_joints_and_links() {
+    let o = run(&[
+        "dynamics",
+        "tests/data/dynamics/double_pendulum.urdf",
+        "--q",
+        "shoulder=0.3",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let joints = v["joints"].as_array().unwrap();
+    assert!(!joints.is_empty());
+    for k in ["inverse_dynamics", "gravity_forces", "forward_dynamics"] {
+        assert!(v[k][joints[0].as_str().unwrap()].is_number(), "{k}");
+    }
+    assert!(v["links"]
+        .as_object()
+        .unwrap()
+        .values()
+        .all(|l| l["rotation"].as_array().unwrap().len() == 3));
+    let n = joints.len();
+    assert_eq!(v["mass_matrix"]["matrix"].as_array().unwrap().len(), n);
+    let bad = run(&[
+        "dynamics",
+        "tests/data/dynamics/double_pendulum.urdf",
+        "--q",
+        "nope=1",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn run_with_set_overrides_and_unknown_names() {
+    let o = run(&[
+        "run",
+        "models/thelen2003/protocols.xml",
+        "--age",
+        "old",
+        "--sex",
+        "female",
+        "--protocol",
+        "twitch",
+        "--set",
+        "minimum_activation=0.01",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["values"]["twitch.df.contraction_time"].is_number());
+    let bad = run(&[
+        "run",
+        "models/thelen2003/protocols.xml",
+        "--set",
+        "soleus.bogus=1",
+    ]);
+    assert_eq!(bad.status.code(), Some(1), "{}", text(&bad));
+    assert!(text(&bad).contains("unknown parameter"));
+    let bad = run(&["run", "models/thelen2003/protocols.xml", "--age", "ancient"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(text(&bad).contains("`young`"), "{}", text(&bad));
+}
