@@ -9,7 +9,7 @@ use std::hint::black_box;
 fn arm(c: &mut Criterion) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/robots/panda/panda_arm7.urdf"
+        "/tests/data/dynamics/robots/panda/panda_arm7.urdf"
     );
     let robot = match urdf_rs::read_file(path) {
         Ok(r) => r,
@@ -66,5 +66,9 @@ fn arm(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, arm);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = arm
+}
 criterion_main!(benches);
