@@ -29,6 +29,7 @@
 // cold path only, so their size does not matter.
 #![allow(clippy::result_large_err)]
 
+pub mod check;
 pub mod compile;
 pub mod diagnostics;
 pub mod dynamics;
@@ -40,6 +41,7 @@ pub mod plot;
 pub mod protocol;
 pub mod report;
 pub mod reproduce;
+pub mod scale;
 pub mod simulate;
 pub mod spec;
 pub mod subject;

@@ -2,8 +2,10 @@
 
 mod args;
 mod dynamics;
+mod inspect;
 mod reproduce;
 mod run;
+mod scale;
 mod simulate;
 mod validate;
 
@@ -157,6 +159,38 @@ pub enum Command {
     },
     /// A general forward simulation of a URDF (passive under gravity) or a URDF with muscles.
     Simulate(simulate::SimulateArgs),
+    /// Print the model as a person wants to see it: the body tree (joints, axes, limits), each
+    /// muscle's resolved parameters for the subject, and over a joint's range each muscle's
+    /// musculotendon length, moment arm, fiber length at rest and at full activation and
+    /// maximum isometric moment (table, `--csv`, `--svg`); `--compare` reports the largest
+    /// difference from a reference moment-arm CSV per muscle.
+    Inspect(inspect::InspectArgs),
+    /// Write the URDF and the muscle file of one subject, every parameter resolved.
+    ///
+    /// Writes OUT/<URDF file name> and OUT/muscles.xml: segment lengths, joint origins,
+    /// inertias, path points, fiber and tendon slack lengths, F0 and the age parameters of the
+    /// subject. The written muscle file has no subject rules (loading it with subject options
+    /// is an error) and simulates exactly like the subject built in memory. Protocols are not
+    /// copied: a protocols.xml naming `muscles.xml` can be copied next to the written files.
+    Scale {
+        /// The source URDF.
+        urdf: PathBuf,
+        /// The source muscle file (with subject rules).
+        muscles: PathBuf,
+        #[command(flatten)]
+        subject: SubjectArgs,
+        /// Apply this variant (`none` = the file as written) to the written values and keep no
+        /// variants (default: keep every variant, re-expressed for this subject).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Override a setting or parameter in the written values: `minimum_activation=0.01`,
+        /// `soleus.f0=3000` (repeatable; applied before the subject rules).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        /// Output folder (created if needed; other files in it are left alone).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 /// Run a parsed command line.
@@ -243,5 +277,21 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             subject,
         }),
         Command::Simulate(a) => simulate::run(a),
+        Command::Inspect(a) => inspect::run(a),
+        Command::Scale {
+            urdf,
+            muscles,
+            subject,
+            variant,
+            sets,
+            out,
+        } => scale::run(scale::Options {
+            urdf,
+            muscles,
+            subject,
+            variant,
+            sets,
+            out,
+        }),
     }
 }

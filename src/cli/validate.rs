@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use musclesim::check;
 use musclesim::compile::{self, TextSource};
 use musclesim::diagnostics::{Diagnostic, Diagnostics, LineIndex};
 use musclesim::spec::protocols;
@@ -87,6 +88,7 @@ pub fn run(
             None
         }
     };
+    let mut study = None;
     if let Some(pp) = protocol_path {
         let p = read(pp)?;
         sources.insert(
@@ -98,12 +100,25 @@ pub fn run(
                 all.extend(w);
                 if let Some(model) = &loaded {
                     match musclesim::protocol::prepare(model, &pf) {
-                        Ok((_, w)) => all.extend(w),
+                        Ok((s, w)) => {
+                            all.extend(w);
+                            study = Some(s);
+                        }
                         Err(d) => all.extend(d),
                     }
                 }
             }
             Err(d) => all.extend(d),
+        }
+    }
+    // Semantic checks over the protocols' angles (else the URDF limits), on a model that loads.
+    if let (Some(model), false) = (&loaded, all.has_errors()) {
+        if let Ok((file, _)) = musclesim::spec::muscles::parse(&m.name, &m.text) {
+            let ranges = match &study {
+                Some(s) => check::Ranges::from_study(model, s),
+                None => check::Ranges::from_limits(model),
+            };
+            all.extend(check::semantic_warnings(model, &file, &ranges));
         }
     }
     let errors = all.errors().count();

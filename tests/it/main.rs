@@ -1,11 +1,14 @@
 mod bad_inputs;
 mod cli;
+mod inspect;
 mod model_files;
 mod muscle_opensim;
 mod opensim_protocol;
 mod paths;
 mod pinocchio;
+mod properties;
 mod reference;
+mod scale;
 mod simulator;
 mod smoke;
 mod urdf_corpus;

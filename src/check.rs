@@ -1,0 +1,691 @@
+//! Semantic checks of a compiled model: the warnings a modeller needs beyond what the loader
+//! rejects, each computed over the range of every joint a muscle crosses, and the comparison of
+//! a model's moment arms with a published moment-arm table.
+//!
+//! The checks sample the Thelen (2003) musculotendon model (Appendix, Eqs. 3-5 and the static
+//! fiber-tendon equilibrium of [`crate::muscle::equilibrium`]) on the paths of
+//! [`crate::path`]; they implement no new equation.
+//!
+//! # Ranges
+//! [`Ranges::from_study`] takes, for each coordinate, the union of every value the protocols
+//! use: test angles (0 when a test gives none, as the protocol runner does), the `from`/`to`
+//! of torque-angle, isokinetic and power windows, and the holds. A coordinate the protocols do
+//! not use stays at 0 clamped into its URDF limits. [`Ranges::from_limits`] sweeps every
+//! coordinate over its URDF limits (unlimited: [-pi, pi] rad, or [-1, 1] m for prismatic) with
+//! the other coordinates at 0 clamped into their limits. A coordinate is sampled in steps of
+//! [`REVOLUTE_STEP`] (1 deg) or [`PRISMATIC_STEP`] (1 mm), both ends included, while every
+//! other coordinate is held at the posture.
+//!
+//! # Warnings (stable codes)
+//!
+//! | code | condition at a sample |
+//! |---|---|
+//! | `tendon-slack` | at rest (a = minimum activation, static equilibrium) the tendon strain is <= 0: the tendon carries no force (L^MT shorter than L_s^T plus the shortest fiber along the tendon) |
+//! | `fiber-length-range` | L^M / L0 at rest or at full activation (a = 1) outside [0.5, 1.5], at samples where that state's tendon is taut (one warning per state) |
+//! | `moment-arm-sign` | the moment arm is above +1e-6 m at some samples and below -1e-6 m at others |
+//! | `large-moment-arm` | the moment arm's magnitude exceeds 0.15 m (revolute coordinates only) |
+//! | `far-path-point` | a path point is more than 0.5 m from its link's origin (as scaled for the subject) |
+//! | `no-equilibrium` | [`crate::muscle::equilibrium`] fails at rest or at full activation |
+//!
+//! One warning per muscle, coordinate and code (per state for the fiber-length and equilibrium
+//! warnings), at the `<muscle>` element (the `<point>` for far points), naming the intervals of
+//! the coordinate where it happens (degrees for revolute coordinates) and the extreme value.
+//! A code listed in the muscle's `acknowledge` attribute gives an acknowledged warning.
+//!
+//! | symbol | Rust | unit |
+//! |---|---|---|
+//! | L^MT | `lmt` | m |
+//! | L_s^T | `tendon_slack` | m |
+//! | L^M / L0 | `fiber_rest`, `fiber_active` | - |
+//! | r_j = -dL^MT/dq_j | `arm` | m (1 for prismatic) |
+//!
+//! Departure: a slack tendon leaves the fiber at its minimum length in the static equilibrium
+//! (the fiber length is then not determined by the path), so such samples are reported once as
+//! `tendon-slack` and left out of `fiber-length-range`.
+
+use std::collections::BTreeMap;
+
+use crate::diagnostics::{Diagnostic, Diagnostics, Span};
+use crate::dynamics::{forward_kinematics, Data};
+use crate::model::{Model, MuscleUnit};
+use crate::muscle::{equilibrium, evaluate, MuscleError};
+use crate::protocol::Study;
+use crate::spec::muscles::MuscleFile;
+use crate::spec::protocols::ProtocolKind;
+
+/// Sampling step of a revolute coordinate, rad (1 deg).
+pub const REVOLUTE_STEP: f64 = std::f64::consts::PI / 180.0;
+/// Sampling step of a prismatic coordinate, m.
+pub const PRISMATIC_STEP: f64 = 1e-3;
+/// Most samples per coordinate (a wider range is sampled more coarsely).
+pub const MAX_SAMPLES: usize = 10_001;
+/// Normalised fiber lengths (L0) outside which `fiber-length-range` warns.
+pub const FIBER_LENGTH_BOUNDS: (f64, f64) = (0.5, 1.5);
+/// Moment-arm magnitude (m) above which `large-moment-arm` warns.
+pub const LARGE_MOMENT_ARM: f64 = 0.15;
+/// Distance (m) of a path point from its link's origin above which `far-path-point` warns.
+pub const FAR_POINT: f64 = 0.5;
+/// Moment arms (m) smaller than this in magnitude have no sign for `moment-arm-sign`.
+pub const SIGN_THRESHOLD: f64 = 1e-6;
+
+/// Where the ranges of the checks came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RangeSource {
+    /// The URDF joint limits.
+    Limits,
+    /// The angles a protocol file uses.
+    Protocols,
+}
+
+/// The range (rad or m) of every coordinate that the checks sample, and the posture of the
+/// coordinates not being swept.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ranges {
+    /// (lower, upper) per coordinate, in model order; lower <= upper.
+    pub ranges: Vec<(f64, f64)>,
+    /// Value of each coordinate while another one is swept.
+    pub posture: Vec<f64>,
+    pub source: RangeSource,
+}
+
+fn limits_of(model: &Model, c: usize) -> (f64, f64) {
+    let co = &model.coordinates[c];
+    match co.limits {
+        Some((lo, hi)) if lo <= hi => (lo, hi),
+        _ if co.revolute => (-std::f64::consts::PI, std::f64::consts::PI),
+        _ => (-1.0, 1.0),
+    }
+}
+
+fn rest_posture(model: &Model) -> Vec<f64> {
+    (0..model.nq())
+        .map(|c| {
+            let (lo, hi) = limits_of(model, c);
+            0.0f64.clamp(lo, hi)
+        })
+        .collect()
+}
+
+impl Ranges {
+    /// Every coordinate over its URDF limits ([-pi, pi] rad or [-1, 1] m when unlimited), the
+    /// others at 0 clamped into their limits.
+    pub fn from_limits(model: &Model) -> Ranges {
+        Ranges {
+            ranges: (0..model.nq()).map(|c| limits_of(model, c)).collect(),
+            posture: rest_posture(model),
+            source: RangeSource::Limits,
+        }
+    }
+
+    /// The union of the values every protocol of `study` gives each coordinate (see the module
+    /// doc); coordinates the protocols leave alone stay at 0 clamped into their limits.
+    pub fn from_study(model: &Model, study: &Study) -> Ranges {
+        let nq = model.nq();
+        let mut span: Vec<Option<(f64, f64)>> = vec![None; nq];
+        let mut add = |c: usize, a: f64, b: f64| {
+            if c >= nq || !a.is_finite() || !b.is_finite() {
+                return;
+            }
+            let (lo, hi) = (a.min(b), a.max(b));
+            span[c] = Some(match span[c] {
+                Some((l, h)) => (l.min(lo), h.max(hi)),
+                None => (lo, hi),
+            });
+        };
+        for (c, v) in &study.holds {
+            add(*c, *v, *v);
+        }
+        for p in &study.file.protocols {
+            for t in &p.tests {
+                let Some(dir) = study
+                    .directions
+                    .iter()
+                    .find(|d| d.name == t.direction.value)
+                else {
+                    continue;
+                };
+                let c = dir.coordinate;
+                match p.kind {
+                    ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
+                        let a = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);
+                        add(c, a, a);
+                    }
+                    ProtocolKind::TorqueAngle | ProtocolKind::Isokinetic => {
+                        if let (Some(a), Some(b)) = (p.from, p.to) {
+                            add(c, a, b);
+                        }
+                        if let Some(pw) = &p.power {
+                            add(c, pw.from, pw.to);
+                        }
+                    }
+                }
+            }
+        }
+        let rest = rest_posture(model);
+        let mut ranges = Vec::with_capacity(nq);
+        let mut posture = Vec::with_capacity(nq);
+        for c in 0..nq {
+            match span[c] {
+                Some((lo, hi)) => {
+                    ranges.push((lo, hi));
+                    // A held coordinate sits at its hold; a swept one at 0 inside its range.
+                    posture.push(0.0f64.clamp(lo, hi));
+                }
+                None => {
+                    ranges.push((rest[c], rest[c]));
+                    posture.push(rest[c]);
+                }
+            }
+        }
+        Ranges {
+            ranges,
+            posture,
+            source: RangeSource::Protocols,
+        }
+    }
+
+    /// The sampled values of coordinate `c`: from the lower to the upper end in steps of 1 deg
+    /// (revolute) or 1 mm (prismatic), both ends included, at most [`MAX_SAMPLES`].
+    pub fn samples(&self, model: &Model, c: usize) -> Vec<f64> {
+        let Some(&(lo, hi)) = self.ranges.get(c) else {
+            return Vec::new();
+        };
+        let step = if model.coordinates[c].revolute {
+            REVOLUTE_STEP
+        } else {
+            PRISMATIC_STEP
+        };
+        // A range of a whole number of steps (up to rounding) gets exactly that many.
+        let n = (((hi - lo) / step - 1e-6).ceil().max(0.0) as usize).min(MAX_SAMPLES - 1);
+        if n == 0 {
+            return vec![lo];
+        }
+        let h = (hi - lo) / n as f64;
+        (0..=n).map(|i| lo + h * i as f64).collect()
+    }
+}
+
+/// A muscle in static equilibrium at one activation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticState {
+    /// L^M / L0.
+    pub fiber_length: f64,
+    /// Tendon force, N.
+    pub tendon_force: f64,
+    /// Tendon strain (<= 0: slack).
+    pub tendon_strain: f64,
+    pub tendon_slack: bool,
+}
+
+/// The static fiber-tendon equilibrium of `unit` at activation `a` and musculotendon length
+/// `lmt` (m); errors are the equilibrium solver's.
+pub fn static_state(unit: &MuscleUnit, a: f64, lmt: f64) -> Result<StaticState, MuscleError> {
+    let m = &unit.muscle;
+    let lm = equilibrium(m, a, lmt)?;
+    let e = evaluate(m, a, lm, lmt, 0.0);
+    Ok(StaticState {
+        fiber_length: e.normalized_fiber_length,
+        tendon_force: e.tendon_force,
+        tendon_strain: e.tendon_strain,
+        tendon_slack: e.tendon_slack,
+    })
+}
+
+/// One muscle at one posture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MuscleSample {
+    /// Musculotendon length L^MT, m.
+    pub lmt: f64,
+    /// Moment arm about every coordinate (m, or 1 for prismatic; 0 for those not crossed).
+    pub arms: Vec<f64>,
+    /// Static equilibrium at the minimum activation.
+    pub rest: Result<StaticState, MuscleError>,
+    /// Static equilibrium at a = 1.
+    pub active: Result<StaticState, MuscleError>,
+}
+
+impl MuscleSample {
+    /// Maximum isometric moment about coordinate `c` (N m, or N for prismatic): the moment
+    /// arm times the tendon force at full activation; NaN without an equilibrium.
+    pub fn max_isometric_moment(&self, c: usize) -> f64 {
+        match &self.active {
+            Ok(s) => self.arms.get(c).copied().unwrap_or(f64::NAN) * s.tendon_force,
+            Err(_) => f64::NAN,
+        }
+    }
+}
+
+/// Every muscle of `model` at the coordinates `q` (rad or m, model order); `None` if the
+/// kinematics fail (a `q` of the wrong length or not finite).
+pub fn sample_muscles(model: &Model, data: &mut Data, q: &[f64]) -> Option<Vec<MuscleSample>> {
+    if q.len() != model.nq() || q.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    forward_kinematics(&model.tree, data, q).ok()?;
+    let zeros = vec![0.0; model.nq()];
+    let mut arms = vec![0.0; model.nq()];
+    Some(
+        model
+            .muscles
+            .iter()
+            .map(|u| {
+                let e = u.path.evaluate(&model.topology, data, q, &zeros, &mut arms);
+                MuscleSample {
+                    lmt: e.length,
+                    arms: arms.clone(),
+                    rest: static_state(u, u.muscle.settings.minimum_activation, e.length),
+                    active: static_state(u, 1.0, e.length),
+                }
+            })
+            .collect(),
+    )
+}
+
+/// A coordinate value for messages: degrees for revolute coordinates, m otherwise.
+pub fn format_coordinate(revolute: bool, v: f64) -> String {
+    if revolute {
+        let d = v.to_degrees();
+        let r = (d * 10.0).round() / 10.0;
+        if r == r.trunc() {
+            format!("{} deg", r as i64)
+        } else {
+            format!("{r:.1} deg")
+        }
+    } else {
+        format!("{v:.3} m")
+    }
+}
+
+/// "from A to B, at C" for the runs of samples where `flag` holds.
+fn intervals(revolute: bool, xs: &[f64], flag: &[bool]) -> String {
+    let mut parts = Vec::new();
+    let mut i = 0;
+    while i < xs.len() {
+        if !flag[i] {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i + 1 < xs.len() && flag[i + 1] {
+            i += 1;
+        }
+        if start == i {
+            parts.push(format!("at {}", format_coordinate(revolute, xs[i])));
+        } else {
+            parts.push(format!(
+                "from {} to {}",
+                format_coordinate(revolute, xs[start]),
+                format_coordinate(revolute, xs[i])
+            ));
+        }
+        i += 1;
+    }
+    parts.join(", ")
+}
+
+/// Index of the extreme (by `key`, largest first) among the flagged samples.
+fn extreme(flag: &[bool], key: impl Fn(usize) -> f64) -> Option<usize> {
+    (0..flag.len())
+        .filter(|i| flag[*i])
+        .max_by(|a, b| key(*a).total_cmp(&key(*b)))
+}
+
+struct Emitter<'a> {
+    out: &'a mut Diagnostics,
+    acknowledged: &'a [String],
+    span: Option<Span>,
+}
+
+impl Emitter<'_> {
+    fn warn(&mut self, code: &'static str, message: String, hint: &str, span: Option<Span>) {
+        let mut d =
+            Diagnostic::warning(code, span.or_else(|| self.span.clone()), message).with_hint(hint);
+        d.acknowledged = self.acknowledged.iter().any(|a| a == code);
+        self.out.push(d);
+    }
+}
+
+/// The semantic warnings of `model` (compiled from `file`) over `ranges`: see the module doc
+/// for the codes and what each means. Muscles are matched to the file's `<muscle>` elements by
+/// name for positions. Never fails: a sample whose kinematics fail is skipped.
+pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> Diagnostics {
+    let mut out = Diagnostics::new();
+    let nq = model.nq();
+    if ranges.ranges.len() != nq || ranges.posture.len() != nq {
+        return out;
+    }
+    let mut data = Data::new(&model.tree);
+    let zeros = vec![0.0; nq];
+    let mut arms = vec![0.0; nq];
+    let (fmin, fmax) = FIBER_LENGTH_BOUNDS;
+    for unit in &model.muscles {
+        let name = &unit.muscle.name;
+        let spec = file.muscles.iter().find(|m| &m.name.value == name);
+        let mut em = Emitter {
+            out: &mut out,
+            acknowledged: &unit.acknowledged,
+            span: spec.map(|s| s.span.clone()),
+        };
+        // Far path points.
+        let bodies = model.tree.bodies();
+        for (k, p) in unit.path.points.iter().enumerate() {
+            let dist = p.local.norm();
+            if dist > FAR_POINT {
+                let link = bodies.get(p.body).map(|b| b.name.as_str()).unwrap_or("?");
+                let span = spec.and_then(|s| s.points.get(k)).map(|p| p.span.clone());
+                em.warn(
+                    "far-path-point",
+                    format!(
+                        "point {} of muscle `{name}` is {dist:.3} m from the origin of link `{link}` (more than {FAR_POINT} m)",
+                        k + 1
+                    ),
+                    "path points are in the link's frame, in metres: a point in millimetres or in another link's frame?",
+                    span,
+                );
+            }
+        }
+        let ls = unit.muscle.params.tendon_slack;
+        let a_rest = unit.muscle.settings.minimum_activation;
+        for &c in &unit.path.coordinates {
+            let co = &model.coordinates[c];
+            let rev = co.revolute;
+            let joint = &co.name;
+            let xs = ranges.samples(model, c);
+            let mut q = ranges.posture.clone();
+            let mut kept = Vec::with_capacity(xs.len());
+            let mut arm = Vec::with_capacity(xs.len());
+            let mut rest = Vec::with_capacity(xs.len());
+            let mut active = Vec::with_capacity(xs.len());
+            for &x in &xs {
+                q[c] = x;
+                if forward_kinematics(&model.tree, &mut data, &q).is_err() {
+                    continue;
+                }
+                let e = unit
+                    .path
+                    .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+                kept.push(x);
+                arm.push(arms[c]);
+                rest.push(static_state(unit, a_rest, e.length));
+                active.push(static_state(unit, 1.0, e.length));
+            }
+            let xs = kept;
+            let n = xs.len();
+            if n == 0 {
+                continue;
+            }
+            let at = |i: usize| format_coordinate(rev, xs[i]);
+
+            // Tendon slack at rest.
+            let slack: Vec<bool> = rest
+                .iter()
+                .map(|r| matches!(r, Ok(s) if s.tendon_slack))
+                .collect();
+            if let Some(i) = extreme(&slack, |i| match &rest[i] {
+                Ok(s) => -s.tendon_strain,
+                Err(_) => f64::NEG_INFINITY,
+            }) {
+                let by = match &rest[i] {
+                    Ok(s) => -s.tendon_strain * ls,
+                    Err(_) => f64::NAN,
+                };
+                em.warn(
+                    "tendon-slack",
+                    format!(
+                        "the tendon of muscle `{name}` is slack at rest over {joint} {} (the musculotendon unit is shorter than the tendon slack length {ls:.4} m plus the shortest fiber; most slack by {:.1} mm at {})",
+                        intervals(rev, &xs, &slack),
+                        by * 1e3,
+                        at(i)
+                    ),
+                    "a slack tendon carries no force, so the muscle gives no moment there; check the tendon slack length and the path (it may be right for the model)",
+                    None,
+                );
+            }
+
+            // Fiber length at rest and at full activation.
+            for (label, states) in [("at rest", &rest), ("at full activation", &active)] {
+                let len = |i: usize| match &states[i] {
+                    Ok(s) if !s.tendon_slack => Some(s.fiber_length),
+                    _ => None,
+                };
+                let out_of: Vec<bool> = (0..n)
+                    .map(|i| len(i).is_some_and(|l| !(fmin..=fmax).contains(&l)))
+                    .collect();
+                if let Some(i) = extreme(&out_of, |i| {
+                    len(i).map(|l| (l - 1.0).abs()).unwrap_or(f64::NEG_INFINITY)
+                }) {
+                    let l = len(i).unwrap_or(f64::NAN);
+                    em.warn(
+                        "fiber-length-range",
+                        format!(
+                            "the fiber of muscle `{name}` {label} is outside [{fmin}, {fmax}] L0 over {joint} {} (extreme {l:.3} L0 at {})",
+                            intervals(rev, &xs, &out_of),
+                            at(i)
+                        ),
+                        "the fiber works far from its optimal length: check L0, the tendon slack length and the path",
+                        None,
+                    );
+                }
+            }
+
+            // Moment-arm sign.
+            let pos: Vec<bool> = arm.iter().map(|r| *r > SIGN_THRESHOLD).collect();
+            let neg: Vec<bool> = arm.iter().map(|r| *r < -SIGN_THRESHOLD).collect();
+            if pos.iter().any(|b| *b) && neg.iter().any(|b| *b) {
+                let imax = extreme(&pos, |i| arm[i]).unwrap_or(0);
+                let imin = extreme(&neg, |i| -arm[i]).unwrap_or(0);
+                em.warn(
+                    "moment-arm-sign",
+                    format!(
+                        "the moment arm of muscle `{name}` about {joint} changes sign: positive {}, negative {} (from {:.4} m at {} to {:.4} m at {})",
+                        intervals(rev, &xs, &pos),
+                        intervals(rev, &xs, &neg),
+                        arm[imin],
+                        at(imin),
+                        arm[imax],
+                        at(imax)
+                    ),
+                    "sometimes right (a path crossing the joint axis), often a misplaced path point",
+                    None,
+                );
+            }
+
+            // Large moment arm.
+            if rev {
+                let big: Vec<bool> = arm.iter().map(|r| r.abs() > LARGE_MOMENT_ARM).collect();
+                if let Some(i) = extreme(&big, |i| arm[i].abs()) {
+                    em.warn(
+                        "large-moment-arm",
+                        format!(
+                            "the moment arm of muscle `{name}` about {joint} is larger than {LARGE_MOMENT_ARM} m {} (extreme {:.4} m at {})",
+                            intervals(rev, &xs, &big),
+                            arm[i],
+                            at(i)
+                        ),
+                        "no muscle of the human body has a moment arm this large: a misplaced path point, or a point in millimetres?",
+                        None,
+                    );
+                }
+            }
+
+            // Static equilibrium.
+            for (label, states) in [("at rest", &rest), ("at full activation", &active)] {
+                let failed: Vec<bool> = states.iter().map(|s| s.is_err()).collect();
+                if let Some(i) = failed.iter().position(|b| *b) {
+                    let why = match &states[i] {
+                        Err(e) => e.to_string(),
+                        Ok(_) => String::new(),
+                    };
+                    em.warn(
+                        "no-equilibrium",
+                        format!(
+                            "muscle `{name}` has no static fiber-tendon equilibrium {label} over {joint} {} (first at {}: {why})",
+                            intervals(rev, &xs, &failed),
+                            at(i)
+                        ),
+                        "the muscle cannot start at rest there: check its parameters",
+                        None,
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One row of a reference moment-arm table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceRow {
+    /// Coordinate value, rad.
+    pub angle: f64,
+    pub muscle: String,
+    /// Moment arm, m.
+    pub moment_arm: f64,
+}
+
+/// Read a reference moment-arm CSV: `#` lines are comments, the first other line is the header
+/// with a `muscle` column, a `moment_arm_m` column and an angle column (the first whose name
+/// ends in `_deg`, else in `_rad`). Errors name the line.
+pub fn parse_moment_arm_reference(text: &str) -> Result<Vec<ReferenceRow>, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err("the reference table has no header line".into());
+    };
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |name: &str| cols.iter().position(|c| *c == name);
+    let muscle = find("muscle").ok_or("the reference table has no `muscle` column")?;
+    let arm = find("moment_arm_m").ok_or("the reference table has no `moment_arm_m` column")?;
+    let (angle, scale) = match cols.iter().position(|c| c.ends_with("_deg")) {
+        Some(i) => (i, std::f64::consts::PI / 180.0),
+        None => (
+            cols.iter()
+                .position(|c| c.ends_with("_rad"))
+                .ok_or("the reference table has no angle column (`..._deg` or `..._rad`)")?,
+            1.0,
+        ),
+    };
+    let mut rows = Vec::new();
+    for (ln, line) in lines {
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |i: usize, what: &str| -> Result<f64, String> {
+            let v = f
+                .get(i)
+                .ok_or_else(|| format!("line {}: no {what} value", ln + 1))?;
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("line {}: {what} `{v}` is not a finite number", ln + 1))
+        };
+        rows.push(ReferenceRow {
+            angle: get(angle, cols[angle])? * scale,
+            muscle: f
+                .get(muscle)
+                .ok_or_else(|| format!("line {}: no muscle name", ln + 1))?
+                .to_string(),
+            moment_arm: get(arm, "moment_arm_m")?,
+        });
+    }
+    Ok(rows)
+}
+
+/// The largest difference between a model's moment arms and a reference for one muscle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MomentArmComparison {
+    pub muscle: String,
+    /// The reference's name for it.
+    pub reference: String,
+    /// Reference rows compared.
+    pub points: usize,
+    /// Largest |ours - reference|, m.
+    pub max_difference: f64,
+    /// Where it is, rad.
+    pub at: f64,
+    /// Largest |reference| moment arm, m (for a relative figure).
+    pub max_reference: f64,
+}
+
+/// Compare the moment arms of every muscle of `model` about coordinate `joint`, at the posture
+/// `q` for the other coordinates, with `rows`. `map` gives the reference name of a muscle
+/// (default: its own name). Muscles without reference rows are left out.
+pub fn compare_moment_arms(
+    model: &Model,
+    joint: usize,
+    q: &[f64],
+    rows: &[ReferenceRow],
+    map: &BTreeMap<String, String>,
+) -> Vec<MomentArmComparison> {
+    let nq = model.nq();
+    if joint >= nq || q.len() != nq {
+        return Vec::new();
+    }
+    let mut data = Data::new(&model.tree);
+    let zeros = vec![0.0; nq];
+    let mut arms = vec![0.0; nq];
+    let mut q = q.to_vec();
+    let mut out = Vec::new();
+    for unit in &model.muscles {
+        let name = &unit.muscle.name;
+        let reference = map.get(name).cloned().unwrap_or_else(|| name.clone());
+        let mut cmp = MomentArmComparison {
+            muscle: name.clone(),
+            reference: reference.clone(),
+            points: 0,
+            max_difference: 0.0,
+            at: f64::NAN,
+            max_reference: 0.0,
+        };
+        for r in rows.iter().filter(|r| r.muscle == reference) {
+            q[joint] = r.angle;
+            if forward_kinematics(&model.tree, &mut data, &q).is_err() {
+                continue;
+            }
+            unit.path
+                .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+            let d = (arms[joint] - r.moment_arm).abs();
+            cmp.points += 1;
+            cmp.max_reference = cmp.max_reference.max(r.moment_arm.abs());
+            if !(d <= cmp.max_difference) || cmp.at.is_nan() {
+                cmp.max_difference = d;
+                cmp.at = r.angle;
+            }
+        }
+        if cmp.points > 0 {
+            out.push(cmp);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intervals_name_runs() {
+        let xs: Vec<f64> = (0..6).map(|i| (i as f64).to_radians()).collect();
+        let f = [true, true, false, true, false, false];
+        assert_eq!(intervals(true, &xs, &f), "from 0 deg to 1 deg, at 3 deg");
+        assert_eq!(intervals(true, &xs, &[false; 6]), "");
+        assert_eq!(format_coordinate(true, 0.5f64.to_radians()), "0.5 deg");
+        assert_eq!(format_coordinate(false, 0.0125), "0.013 m");
+    }
+
+    #[test]
+    fn reference_csv_reads_degrees_and_rejects_bad_numbers() {
+        let text = "# c\nankle_angle_deg,ankle_angle_rad,muscle,moment_arm_m\n-45,-0.78,a,0.02\n10,0.17,b,-0.05\n";
+        let rows = parse_moment_arm_reference(text).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert!((rows[0].angle - (-45f64).to_radians()).abs() < 1e-15);
+        assert_eq!(rows[1].muscle, "b");
+        assert_eq!(rows[1].moment_arm, -0.05);
+        let bad = parse_moment_arm_reference("angle_deg,muscle,moment_arm_m\n1,a,x\n");
+        assert_eq!(
+            bad.unwrap_err(),
+            "line 2: moment_arm_m `x` is not a finite number"
+        );
+        assert!(parse_moment_arm_reference("muscle,moment_arm_m\n").is_err());
+    }
+}

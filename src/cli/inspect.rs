@@ -1,0 +1,468 @@
+//! `musclesim inspect URDF MUSCLES`: the model as a person wants to see it (the body tree, each
+//! muscle's resolved parameters, and per muscle over a joint's range: musculotendon length,
+//! moment arm, fiber length at rest and at full activation, maximum isometric moment), as a
+//! table, CSV and SVG; `--compare` checks the moment arms against a reference table.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use musclesim::check::{self, MuscleSample};
+use musclesim::dynamics::{Data, JointKind};
+use musclesim::model::Model;
+use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
+use musclesim::report::output::write_file_atomic;
+
+use super::args::{load_model, load_options, parse_joint_list, CliError};
+use super::{ModelArgs, SubjectArgs};
+
+#[derive(Args, Debug)]
+pub struct InspectArgs {
+    pub urdf: PathBuf,
+    pub muscles: PathBuf,
+    #[command(flatten)]
+    pub subject: SubjectArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The revolute joint to sweep (default: the first revolute joint a muscle crosses).
+    #[arg(long)]
+    pub joint: Option<String>,
+    /// Start of the sweep, deg (default: the joint's lower limit, -180 when unlimited).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from_deg: Option<f64>,
+    /// End of the sweep, deg (default: the joint's upper limit, 180 when unlimited).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to_deg: Option<f64>,
+    /// Step of the printed table and the CSV, deg (the SVG uses 1 deg).
+    #[arg(long, default_value_t = 5.0)]
+    pub step_deg: f64,
+    /// The other joints, `joint=value,...` (rad or m; a `deg` suffix converts; default 0).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub posture: Option<String>,
+    /// Write the sweep as CSV (one row per angle and muscle).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write an SVG plot of the moment arms and maximum isometric moments versus angle.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// A reference moment-arm CSV (`muscle`, `moment_arm_m` and an angle column `..._deg`):
+    /// print the largest difference per muscle.
+    #[arg(long, value_name = "FILE")]
+    pub compare: Option<PathBuf>,
+    /// Reference names of our muscles, `ours=theirs,...` (default: the same name).
+    #[arg(long, value_name = "LIST")]
+    pub map: Option<String>,
+}
+
+fn deg(v: f64) -> String {
+    format!("{:.1}", v.to_degrees())
+}
+
+fn body_tree(model: &Model, out: &mut String) {
+    let bodies = model.tree.bodies();
+    let mut depth = vec![0usize; bodies.len()];
+    let _ = writeln!(
+        out,
+        "Body tree ({} links, {} moving joints):",
+        bodies.len(),
+        model.nq()
+    );
+    for (i, b) in bodies.iter().enumerate() {
+        if let Some(p) = b.parent {
+            depth[i] = depth[p] + 1;
+        }
+        let indent = "  ".repeat(depth[i] + 1);
+        let joint = match (&b.joint, b.parent) {
+            (_, None) => "(root)".to_string(),
+            (JointKind::Fixed, _) => format!("fixed joint `{}`", b.joint_name),
+            (JointKind::Revolute { axis }, _) | (JointKind::Prismatic { axis }, _) => {
+                let kind = if matches!(b.joint, JointKind::Revolute { .. }) {
+                    "revolute"
+                } else {
+                    "prismatic"
+                };
+                let limits = match (b.limits, kind) {
+                    (Some((lo, hi)), "revolute") => {
+                        format!("limits [{}, {}] deg", deg(lo), deg(hi))
+                    }
+                    (Some((lo, hi)), _) => format!("limits [{lo:.4}, {hi:.4}] m"),
+                    (None, _) => "unlimited".to_string(),
+                };
+                format!(
+                    "{kind} joint `{}`, axis ({:.4}, {:.4}, {:.4}), {limits}",
+                    b.joint_name, axis[0], axis[1], axis[2]
+                )
+            }
+        };
+        let _ = writeln!(out, "{indent}{}  {joint}", b.name);
+    }
+}
+
+fn muscles(model: &Model, out: &mut String) {
+    let s = &model.subject;
+    let _ =
+        writeln!(
+        out,
+        "\nMuscles ({}), for the subject: age {}, sex {}, height {:.3} m{}, length scale {:.4}{}:",
+        model.muscles.len(),
+        s.age.as_deref().unwrap_or("-"),
+        s.sex.as_deref().unwrap_or("-"),
+        s.height,
+        s.mass.map(|m| format!(", mass {m:.2} kg")).unwrap_or_default(),
+        s.length_scale,
+        model
+            .variant
+            .as_deref()
+            .map(|v| format!(", variant `{v}`"))
+            .unwrap_or_default(),
+    );
+    let bodies = model.tree.bodies();
+    for u in &model.muscles {
+        let p = &u.muscle.params;
+        let _ = writeln!(
+            out,
+            "  {}: F0 {:.1} N, L0 {:.4} m, Ls {:.4} m ({:.3} L0), pennation {:.2} deg, vmax {} L0/s",
+            u.muscle.name,
+            p.f0,
+            p.l0,
+            p.tendon_slack,
+            p.tendon_slack / p.l0,
+            p.pennation.to_degrees(),
+            p.vmax
+        );
+        let _ = writeln!(
+            out,
+            "    tau_act {} s, tau_deact {} s, eps0_muscle {}, flen {}, k_pe {}, gamma {}, a_f {}, eps0_tendon {}, f_toe {}, k_toe {}",
+            p.tau_act, p.tau_deact, p.eps0_muscle, p.flen, p.k_pe, p.gamma, p.a_f, p.eps0_tendon,
+            p.f_toe, p.k_toe
+        );
+        let crosses: Vec<&str> = u
+            .path
+            .coordinates
+            .iter()
+            .map(|c| model.coordinates[*c].name.as_str())
+            .collect();
+        let points: Vec<String> = u
+            .path
+            .points
+            .iter()
+            .map(|pt| {
+                let link = bodies.get(pt.body).map(|b| b.name.as_str()).unwrap_or("?");
+                let cond = pt
+                    .condition
+                    .map(|c| {
+                        format!(
+                            " while {} in [{}, {}] deg",
+                            model.coordinates[c.coordinate].name,
+                            deg(c.min),
+                            deg(c.max)
+                        )
+                    })
+                    .unwrap_or_default();
+                format!(
+                    "{link} ({:.4}, {:.4}, {:.4}){cond}",
+                    pt.local[0], pt.local[1], pt.local[2]
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "    crosses {}; path: {}",
+            crosses.join(", "),
+            points.join(" -> ")
+        );
+        if !u.acknowledged.is_empty() {
+            let _ = writeln!(out, "    acknowledges: {}", u.acknowledged.join(", "));
+        }
+    }
+}
+
+/// The sweep angles (deg) from `from` to `to` in `step` steps, both ends included.
+fn angles(from: f64, to: f64, step: f64) -> Vec<f64> {
+    let n = (((to - from).abs() / step) - 1e-9).ceil().max(0.0) as usize;
+    if n == 0 {
+        return vec![from];
+    }
+    let h = (to - from) / n as f64;
+    (0..=n).map(|i| from + h * i as f64).collect()
+}
+
+type Sweep = Vec<(f64, Vec<MuscleSample>)>;
+
+fn sweep(model: &Model, joint: usize, posture: &[f64], degs: &[f64]) -> Sweep {
+    let mut data = Data::new(&model.tree);
+    let mut q = posture.to_vec();
+    degs.iter()
+        .filter_map(|d| {
+            q[joint] = d.to_radians();
+            check::sample_muscles(model, &mut data, &q).map(|s| (*d, s))
+        })
+        .collect()
+}
+
+fn fiber(s: &Result<check::StaticState, musclesim::muscle::MuscleError>) -> f64 {
+    s.as_ref().map(|s| s.fiber_length).unwrap_or(f64::NAN)
+}
+
+fn parse_map(text: Option<&str>) -> Result<BTreeMap<String, String>, CliError> {
+    let mut map = BTreeMap::new();
+    for item in text
+        .unwrap_or("")
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+    {
+        let (ours, theirs) = item
+            .split_once('=')
+            .ok_or_else(|| CliError::Usage(format!("--map: `{item}` is not `ours=theirs`")))?;
+        map.insert(ours.trim().to_string(), theirs.trim().to_string());
+    }
+    Ok(map)
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    write_file_atomic(path, bytes).map_err(|e| CliError::Io(e.to_string()))
+}
+
+pub fn run(a: InspectArgs) -> Result<i32, CliError> {
+    if !(a.step_deg.is_finite() && a.step_deg > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--step-deg must be a positive number, found {}",
+            a.step_deg
+        )));
+    }
+    let opts = load_options(&a.subject, &a.model)?;
+    let model = load_model(&a.muscles, Some(&a.urdf), &opts)?;
+    let names = model.coordinate_names();
+    let posture = parse_joint_list(a.posture.as_deref(), &names, "--posture")?;
+    let map = parse_map(a.map.as_deref())?;
+    for ours in map.keys() {
+        if model.muscle(ours).is_none() {
+            return Err(CliError::Usage(format!(
+                "--map: the model has no muscle `{ours}`; its muscles are {}",
+                model.muscle_names().join(", ")
+            )));
+        }
+    }
+    let joint = match &a.joint {
+        Some(j) => {
+            let c = model.coordinate(j).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "--joint: no moving joint `{j}`; the joints are {}",
+                    names.join(", ")
+                ))
+            })?;
+            if !model.coordinates[c.0].revolute {
+                return Err(CliError::Usage(format!(
+                    "--joint: `{j}` is prismatic; inspect sweeps revolute joints"
+                )));
+            }
+            Some(c.0)
+        }
+        None => model
+            .muscles
+            .iter()
+            .flat_map(|u| u.path.coordinates.iter().copied())
+            .find(|c| model.coordinates[*c].revolute),
+    };
+
+    let mut out = String::new();
+    let _ = writeln!(out, "Model `{}`", model.name);
+    body_tree(&model, &mut out);
+    muscles(&model, &mut out);
+
+    let Some(joint) = joint else {
+        print!("{out}");
+        if a.csv.is_some() || a.svg.is_some() || a.compare.is_some() {
+            return Err(CliError::Usage(
+                "no muscle crosses a revolute joint: nothing to sweep".into(),
+            ));
+        }
+        return Ok(0);
+    };
+    let jname = model.coordinates[joint].name.clone();
+    let (lo, hi) = model.coordinates[joint]
+        .limits
+        .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+    let from = a.from_deg.unwrap_or(lo.to_degrees());
+    let to = a.to_deg.unwrap_or(hi.to_degrees());
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(CliError::Usage(
+            "--from-deg and --to-deg must be finite".into(),
+        ));
+    }
+    let posture_text: Vec<String> = names
+        .iter()
+        .zip(&posture)
+        .filter(|(n, _)| **n != jname)
+        .map(|(n, v)| {
+            if model.coordinates[model.coordinate(n).map(|c| c.0).unwrap_or(0)].revolute {
+                format!("{n} = {} deg", deg(*v))
+            } else {
+                format!("{n} = {v:.4} m")
+            }
+        })
+        .collect();
+    let table = sweep(&model, joint, &posture, &angles(from, to, a.step_deg));
+    let _ = writeln!(
+        out,
+        "\nOver {jname} from {from} to {to} deg (other joints: {}):",
+        if posture_text.is_empty() {
+            "none".to_string()
+        } else {
+            posture_text.join(", ")
+        }
+    );
+    let _ = writeln!(
+        out,
+        "  L^MT = musculotendon length; r = moment arm (> 0 moves {jname} positive); L^M rest / active = normalised fiber length in static equilibrium at the minimum activation / at a = 1; M_max = maximum isometric moment r F^T(a = 1)"
+    );
+    for (m, u) in model.muscles.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "\n  {}\n  {:>9} {:>10} {:>10} {:>12} {:>14} {:>12}",
+            u.muscle.name,
+            "angle deg",
+            "L^MT m",
+            "r m",
+            "L^M rest L0",
+            "L^M active L0",
+            "M_max N m"
+        );
+        for (d, s) in &table {
+            let s = &s[m];
+            let _ = writeln!(
+                out,
+                "  {:>9.1} {:>10.5} {:>10.5} {:>12.4} {:>14.4} {:>12.3}",
+                d,
+                s.lmt,
+                s.arms[joint],
+                fiber(&s.rest),
+                fiber(&s.active),
+                s.max_isometric_moment(joint)
+            );
+        }
+    }
+
+    let mut reference = None;
+    if let Some(path) = &a.compare {
+        let text = musclesim::compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?;
+        let rows = check::parse_moment_arm_reference(&text)
+            .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
+        let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map);
+        let _ = writeln!(
+            out,
+            "\nMoment arms about {jname} against {} (largest |ours - reference|):",
+            path.display()
+        );
+        let _ = writeln!(
+            out,
+            "  {:<24} {:<24} {:>6} {:>14} {:>10} {:>12}",
+            "muscle", "reference", "points", "max diff m", "at deg", "max |ref| m"
+        );
+        for c in &cmp {
+            let _ = writeln!(
+                out,
+                "  {:<24} {:<24} {:>6} {:>14.3e} {:>10.1} {:>12.5}",
+                c.muscle,
+                c.reference,
+                c.points,
+                c.max_difference,
+                c.at.to_degrees(),
+                c.max_reference
+            );
+        }
+        let missing: Vec<&str> = model
+            .muscles
+            .iter()
+            .map(|u| u.muscle.name.as_str())
+            .filter(|n| !cmp.iter().any(|c| c.muscle == *n))
+            .collect();
+        if !missing.is_empty() {
+            let _ = writeln!(
+                out,
+                "  not in the reference (use --map ours=theirs): {}",
+                missing.join(", ")
+            );
+        }
+        reference = Some(rows);
+    }
+    print!("{out}");
+
+    if let Some(path) = &a.csv {
+        let mut csv = format!(
+            "# musclesim inspect: model {}, joint {jname}, posture {}\nangle_deg,muscle,mt_length_m,moment_arm_m,fiber_length_rest_norm,fiber_length_active_norm,max_isometric_moment_Nm\n",
+            model.name,
+            posture_text.join("; ")
+        );
+        for (d, s) in &table {
+            for (m, u) in model.muscles.iter().enumerate() {
+                let s = &s[m];
+                let _ = writeln!(
+                    csv,
+                    "{d},{},{},{},{},{},{}",
+                    u.muscle.name,
+                    s.lmt,
+                    s.arms[joint],
+                    fiber(&s.rest),
+                    fiber(&s.active),
+                    s.max_isometric_moment(joint)
+                );
+            }
+        }
+        write(path, csv.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.svg {
+        let fine = sweep(&model, joint, &posture, &angles(from, to, 1.0));
+        let x_label = format!("{jname} (deg)");
+        let mut arms = Chart::new(
+            format!("Moment arms about {jname}"),
+            x_label.clone(),
+            "moment arm (m)",
+        );
+        let mut moments = Chart::new(
+            format!("Maximum isometric moment about {jname}"),
+            x_label,
+            "moment (N·m)",
+        );
+        for (m, u) in model.muscles.iter().enumerate() {
+            let name = &u.muscle.name;
+            arms.series.push(Series::line(
+                name.clone(),
+                fine.iter().map(|(d, s)| (*d, s[m].arms[joint])).collect(),
+                palette(m),
+            ));
+            moments.series.push(Series::line(
+                name.clone(),
+                fine.iter()
+                    .map(|(d, s)| (*d, s[m].max_isometric_moment(joint)))
+                    .collect(),
+                palette(m),
+            ));
+            if let Some(rows) = &reference {
+                let theirs = map.get(name).unwrap_or(name);
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| &r.muscle == theirs)
+                    .map(|r| (r.angle.to_degrees(), r.moment_arm))
+                    .collect();
+                if !pts.is_empty() {
+                    arms.series.push(Series::dashed(
+                        format!("{theirs} (reference)"),
+                        pts,
+                        palette(m),
+                    ));
+                }
+            }
+        }
+        arms.hlines.push((0.0, String::new()));
+        let svg = render_svg(&Figure::row(vec![arms, moments], 900, 600))
+            .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        write(path, svg.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(0)
+}

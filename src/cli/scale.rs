@@ -1,0 +1,89 @@
+//! `musclesim scale URDF MUSCLES --age A --sex S [--height H] [--mass M] --out DIR`: write the
+//! URDF and the muscle file of one subject with every parameter resolved.
+
+use std::path::{Path, PathBuf};
+
+use musclesim::compile::{self, TextSource};
+use musclesim::report::output::write_file_atomic;
+use musclesim::scale::scale_files;
+
+use super::args::{load_options, CliError};
+use super::{ModelArgs, SubjectArgs};
+
+/// The name of the written muscle file inside the output folder.
+pub const MUSCLES_FILE: &str = "muscles.xml";
+
+pub struct Options {
+    pub urdf: PathBuf,
+    pub muscles: PathBuf,
+    pub subject: SubjectArgs,
+    pub variant: Option<String>,
+    pub sets: Vec<String>,
+    pub out: PathBuf,
+}
+
+fn read(path: &Path) -> Result<TextSource, CliError> {
+    Ok(TextSource {
+        name: path.display().to_string(),
+        text: compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?,
+    })
+}
+
+pub fn run(o: Options) -> Result<i32, CliError> {
+    if o.subject.age.is_none() || o.subject.sex.is_none() {
+        return Err(CliError::Usage(
+            "scale needs the subject: give both --age and --sex (for example --age old --sex female)"
+                .into(),
+        ));
+    }
+    let opts = load_options(
+        &o.subject,
+        &ModelArgs {
+            variant: o.variant.clone(),
+            sets: o.sets.clone(),
+        },
+    )?;
+    let urdf_name = o
+        .urdf
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .filter(|n| !n.is_empty())
+        .ok_or_else(|| CliError::Usage(format!("`{}` does not name a file", o.urdf.display())))?;
+    if urdf_name == MUSCLES_FILE {
+        return Err(CliError::Usage(format!(
+            "the URDF is called `{MUSCLES_FILE}`, the name of the written muscle file: rename it"
+        )));
+    }
+    let urdf = read(&o.urdf)?;
+    let muscles = read(&o.muscles)?;
+    let files = scale_files(&urdf, &muscles, &opts, &urdf_name).map_err(CliError::Invalid)?;
+
+    std::fs::create_dir_all(&o.out)
+        .map_err(|e| CliError::Io(format!("cannot create `{}`: {e}", o.out.display())))?;
+    let urdf_out = o.out.join(&urdf_name);
+    let muscles_out = o.out.join(MUSCLES_FILE);
+    let io = |e: musclesim::report::output::OutputError| CliError::Io(e.to_string());
+    write_file_atomic(&urdf_out, files.urdf_text.as_bytes()).map_err(io)?;
+    write_file_atomic(&muscles_out, files.muscles_text.as_bytes()).map_err(io)?;
+    println!(
+        "wrote {} and {} ({})",
+        urdf_out.display(),
+        muscles_out.display(),
+        files.subject.label()
+    );
+    if files.variants.is_empty() {
+        println!(
+            "variants: {}",
+            match &o.variant {
+                Some(v) => format!("`{v}` applied, none kept"),
+                None => "none in the source".into(),
+            }
+        );
+    } else {
+        println!(
+            "variants kept (re-expressed for this subject): {}",
+            files.variants.join(", ")
+        );
+    }
+    Ok(0)
+}

@@ -1,0 +1,947 @@
+//! One subject written out: a URDF and a muscle file with every parameter resolved.
+//!
+//! Implements, as files, the subject groups of Thelen (2003): the age adjustments of Table 1,
+//! the sex rule of the Table 2 caption and the height scaling of the Methods ("Ankle
+//! Simulations"). Nothing is computed here that [`crate::subject::resolve`] and
+//! [`crate::compile::scale_robot`] do not already compute for an in-memory model: this module
+//! only prints their results, with every number in Rust's shortest round-trip form (`{:?}`),
+//! so the written files load into a model that is bit-for-bit the in-memory one. That is
+//! checked before anything is returned (see [`scale_files`]).
+//!
+//! | Paper / file symbol        | Rust name                         | Unit          |
+//! |----------------------------|-----------------------------------|---------------|
+//! | k = height / ref. height   | `Subject::length_scale`           | 1             |
+//! | mass ratio (k^3 or m/m_ref)| `Subject::mass_scale`             | 1             |
+//! | L0^M (scaled by k)         | `Param::L0`                       | m             |
+//! | L_s^T / L0^M (invariant)   | `Param::TendonSlackRatio`         | 1             |
+//! | F0^M (after age, sex)      | `Param::F0`                       | N             |
+//! | tau_deact, V_max, ...      | `Param::TauDeact`, `Param::Vmax`  | s, L0/s       |
+//! | path point                 | `<point xyz>` (scaled by k)       | m             |
+//! | segment mass, inertia      | `<mass>`, `<inertia>`             | kg, kg m^2    |
+//!
+//! What the written files hold, and how they depart from the sources:
+//! - The muscle file has a `<subject>` record and no `<subjects>` rules: loading it with
+//!   subject options is the `no-subject-rules` error, so nothing is ever scaled twice.
+//!   `<defaults>` is not written: every muscle carries all fifteen parameters.
+//! - A muscle whose tendon slack length was given in metres (`tendon_slack`) and stays
+//!   absolute after the overrides is written with `tendon_slack` (scaled), not a ratio:
+//!   `ratio x L0` would not always reproduce the same metres to the last bit.
+//! - Variants are kept with each override re-expressed as the value it resolves to for this
+//!   subject (a variant's `f0` override becomes the F0 after the age and sex rules), so
+//!   `--variant V` on the written file equals `--variant V` on the source for this subject.
+//!   An override of every muscle becomes one override per muscle. When a variant is chosen
+//!   for scaling, it is applied to the written values and no variants are written.
+//! - Conditional path points keep their joint ranges unscaled (as the in-memory model does).
+//! - The URDF keeps links' `<inertial>` and joints' type, origin, parent, child, axis,
+//!   `<limit>` (only where the source had one; prismatic bounds scaled) and `<mimic>` (the
+//!   offset of a prismatic joint scaled). Visual and collision geometry, materials,
+//!   `<dynamics>`, calibration and safety controllers are dropped (musclesim reads none of
+//!   them; mesh file names would not resolve from the output folder anyway), and the file's
+//!   header comment says how many were dropped.
+//! - No date is written: the same inputs give the same bytes.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use crate::compile::{self, scale_robot, sha256_hex, LoadOptions, TextSource};
+use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex};
+use crate::model::Model;
+use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
+use crate::spec::params::{OverrideTarget, Param, Setting, SettingValue};
+use crate::subject::{self, Resolved, Subject};
+use crate::urdf_text::{self, UrdfIndex};
+use crate::xml;
+
+/// The two files written for one subject.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScaledFiles {
+    /// The scaled URDF.
+    pub urdf_text: String,
+    /// The muscle file (it names the URDF as `out_urdf_name`).
+    pub muscles_text: String,
+    /// The subject they describe.
+    pub subject: Subject,
+    /// The variants kept in the muscle file (empty when a variant was applied).
+    pub variants: Vec<String>,
+}
+
+/// Write the URDF and the muscle file of the subject `opts` asks for.
+///
+/// `opts.subject` picks the subject (the file's defaults where `None`); `opts.overrides`
+/// (`--set`) are applied to the written values; `opts.variant`: `None` keeps every variant of
+/// the file (re-expressed for this subject) and writes the file's own values (variant `none`)
+/// as the base, `Some(v)` applies variant `v` (or `none`) to the written values and keeps no
+/// variants. `out_urdf_name` is the `urdf` attribute of the written muscle file.
+///
+/// Errors: every diagnostic of loading the sources (as [`compile::compile`] reports them);
+/// `no-subject-rules` when the muscle file has no subject rules (it already describes one
+/// subject); `scale-mismatch` if the written files would not load into the same model as the
+/// sources (a bug, never expected).
+pub fn scale_files(
+    urdf: &TextSource,
+    muscles: &TextSource,
+    opts: &LoadOptions,
+    out_urdf_name: &str,
+) -> Result<ScaledFiles, Diagnostics> {
+    // The sources as the simulator sees them; every problem of theirs is reported from here.
+    let (original, _) = compile::compile(urdf, muscles, opts)?;
+    let (spec, _) = muscle_spec::parse(&muscles.name, &muscles.text)?;
+    let Some(rules) = &spec.subjects else {
+        let mut d = Diagnostics::new();
+        d.push(
+            Diagnostic::error(
+                "no-subject-rules",
+                None,
+                format!(
+                    "{} describes one subject and has no subject rules: there is nothing to scale",
+                    muscles.name
+                ),
+            )
+            .with_hint("scale the original model file instead"),
+        );
+        return Err(d);
+    };
+    let reference_height = rules.reference_height.value;
+    let base_variant = opts.variant.clone().unwrap_or_else(|| "none".into());
+    let base = subject::resolve(&spec, &opts.subject, Some(&base_variant), &opts.overrides)?;
+    let mut kept: Vec<(usize, Resolved)> = Vec::new();
+    if opts.variant.is_none() {
+        for (i, v) in spec.variants.iter().enumerate() {
+            let r = subject::resolve(&spec, &opts.subject, Some(&v.name.value), &opts.overrides)?;
+            kept.push((i, r));
+        }
+    }
+
+    let header = Header {
+        urdf,
+        muscles,
+        subject: &base.subject,
+        reference_height,
+        overrides: &opts.overrides,
+        variant: opts.variant.as_deref(),
+        kept: kept
+            .iter()
+            .map(|(i, _)| spec.variants[*i].name.value.as_str())
+            .collect(),
+    };
+    let urdf_text = write_urdf(urdf, &base.subject, &header)?;
+    let muscles_text = write_muscles(&spec, &base, &kept, out_urdf_name, &header);
+
+    // The written files must load, without subject options, into the same model.
+    let scaled_urdf = TextSource {
+        name: out_urdf_name.to_string(),
+        text: urdf_text.clone(),
+    };
+    let scaled_muscles = TextSource {
+        name: format!("{} (scaled)", muscles.name),
+        text: muscles_text.clone(),
+    };
+    let (scaled, _) = compile::compile(&scaled_urdf, &scaled_muscles, &LoadOptions::default())?;
+    same_model(&original, &scaled, "the default variant")?;
+    for (i, _) in &kept {
+        let name = &spec.variants[*i].name.value;
+        let with = |o: &LoadOptions| LoadOptions {
+            variant: Some(name.clone()),
+            ..o.clone()
+        };
+        let (a, _) = compile::compile(urdf, muscles, &with(opts))?;
+        let (b, _) = compile::compile(
+            &scaled_urdf,
+            &scaled_muscles,
+            &with(&LoadOptions::default()),
+        )?;
+        same_model(&a, &b, &format!("variant `{name}`"))?;
+    }
+    let variants = header.kept.iter().map(|s| s.to_string()).collect();
+    Ok(ScaledFiles {
+        urdf_text,
+        muscles_text,
+        subject: base.subject.clone(),
+        variants,
+    })
+}
+
+/// Whether two models are the same to the last bit in everything a simulation reads.
+fn same_model(a: &Model, b: &Model, what: &str) -> Result<(), Diagnostics> {
+    let parts = |m: &Model| {
+        [
+            ("the body tree", format!("{:?}", m.tree)),
+            ("the coordinates", format!("{:?}", m.coordinates)),
+            ("gravity", format!("{:?}", m.gravity)),
+            ("the muscles", format!("{:?}", m.muscles)),
+            ("the settings", format!("{:?}", m.settings)),
+        ]
+    };
+    let (pa, pb) = (parts(a), parts(b));
+    for ((name, x), (_, y)) in pa.iter().zip(&pb) {
+        if x != y {
+            let mut d = Diagnostics::new();
+            d.push(Diagnostic::error(
+                "scale-mismatch",
+                None,
+                format!(
+                    "internal error: with {what}, the written files load into a model whose \
+                     {name} differ from the source model's"
+                ),
+            ));
+            return Err(d);
+        }
+    }
+    Ok(())
+}
+
+/// What the header comments of both files say.
+struct Header<'a> {
+    urdf: &'a TextSource,
+    muscles: &'a TextSource,
+    subject: &'a Subject,
+    reference_height: f64,
+    overrides: &'a [Override],
+    variant: Option<&'a str>,
+    kept: Vec<&'a str>,
+}
+
+impl Header<'_> {
+    fn lines(&self) -> Vec<String> {
+        let s = self.subject;
+        let mut out = vec![
+            format!(
+                "Written by musclesim {} (`musclesim scale`) for one subject, every parameter resolved.",
+                env!("CARGO_PKG_VERSION")
+            ),
+            "Sources:".to_string(),
+            format!(
+                "  urdf    {}  sha256 {}",
+                self.urdf.name,
+                sha256_hex(&self.urdf.text)
+            ),
+            format!(
+                "  muscles {}  sha256 {}",
+                self.muscles.name,
+                sha256_hex(&self.muscles.text)
+            ),
+        ];
+        let mass = s
+            .mass
+            .map(|m| format!(", body mass {m:?} kg"))
+            .unwrap_or_default();
+        out.push(format!(
+            "Subject: age group {}, sex {}, height {:?} m{mass}.",
+            s.age.as_deref().unwrap_or("(none)"),
+            s.sex.as_deref().unwrap_or("(none)"),
+            s.height
+        ));
+        out.push(format!(
+            "  Lengths scaled by k = {:?} / {:?} = {:?}; masses by {:?}; inertias by the mass ratio x k^2.",
+            s.height, self.reference_height, s.length_scale, s.mass_scale
+        ));
+        if self.overrides.is_empty() {
+            out.push("Command-line overrides: none.".into());
+        } else {
+            let list: Vec<String> = self
+                .overrides
+                .iter()
+                .map(|o| format!("{}={}", override_name(&o.target), o.value))
+                .collect();
+            out.push(format!(
+                "Command-line overrides (applied to the values below): {}.",
+                list.join(", ")
+            ));
+        }
+        match self.variant {
+            Some(v) => out.push(format!(
+                "Variant `{v}` applied to the values below; no variants are kept."
+            )),
+            None if self.kept.is_empty() => {
+                out.push("The source defines no variants.".into());
+            }
+            None => {
+                out.push(format!(
+                    "Values below: the source as written (variant `none`). Variants kept: {}, each",
+                    self.kept.join(", ")
+                ));
+                out.push(
+                    "  override re-expressed as the value it resolves to for this subject.".into(),
+                );
+            }
+        }
+        out.push(
+            "This file has no subject rules: loading it with subject options is an error.".into(),
+        );
+        out
+    }
+}
+
+/// `minimum_activation`, `f0`, `soleus.f0`.
+fn override_name(t: &OverrideTarget) -> String {
+    match t {
+        OverrideTarget::Setting(s) => s.name().to_string(),
+        OverrideTarget::Param {
+            muscle: None,
+            param,
+        } => param.name().to_string(),
+        OverrideTarget::Param {
+            muscle: Some(m),
+            param,
+        } => format!("{m}.{}", param.name()),
+    }
+}
+
+/// A number in Rust's shortest form that parses back to the same `f64`.
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+fn vec3(v: &[f64; 3]) -> String {
+    format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
+}
+
+/// Text escaped for a double-quoted XML attribute value.
+fn attr(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            '\t' => out.push_str("&#9;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// An XML comment holding `lines` (`--` cannot appear inside a comment: it is split).
+fn comment(lines: &[String], indent: &str) -> String {
+    let mut out = format!("{indent}<!--\n");
+    for l in lines {
+        let mut t = l.replace("--", "- -");
+        while t.contains("--") {
+            t = t.replace("--", "- -");
+        }
+        let _ = writeln!(out, "{indent}  {}", t.trim_end().trim_end_matches('-'));
+    }
+    let _ = writeln!(out, "{indent}-->");
+    out
+}
+
+fn write_urdf(
+    urdf: &TextSource,
+    subject: &Subject,
+    header: &Header,
+) -> Result<String, Diagnostics> {
+    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
+    let (spans, d) = urdf_text::scan(&uindex, &xml::Limits::default());
+    let Some(spans) = spans else {
+        return Err(d);
+    };
+    let robot = urdf_rs::read_from_string(&urdf.text).map_err(|e| {
+        let mut d = Diagnostics::new();
+        d.push(Diagnostic::error(
+            "urdf-error",
+            Some(spans.robot.clone()),
+            format!("the URDF reader failed: {e}"),
+        ));
+        d
+    })?;
+    let dropped = Dropped::of(&robot);
+    // The same scaling, in the same arithmetic, as the in-memory model.
+    let robot = scale_robot(robot, subject.length_scale, subject.mass_scale);
+    Ok(urdf_xml(
+        &robot,
+        &spans,
+        subject.length_scale,
+        header,
+        &dropped,
+    ))
+}
+
+/// Counts of what the written URDF leaves out.
+struct Dropped {
+    visual: usize,
+    collision: usize,
+    materials: usize,
+    other: usize,
+}
+
+impl Dropped {
+    fn of(robot: &urdf_rs::Robot) -> Self {
+        Dropped {
+            visual: robot.links.iter().map(|l| l.visual.len()).sum(),
+            collision: robot.links.iter().map(|l| l.collision.len()).sum(),
+            materials: robot.materials.len(),
+            other: robot
+                .joints
+                .iter()
+                .map(|j| {
+                    usize::from(j.dynamics.is_some())
+                        + usize::from(j.calibration.is_some())
+                        + usize::from(j.safety_controller.is_some())
+                })
+                .sum(),
+        }
+    }
+
+    fn line(&self) -> String {
+        format!(
+            "Not written (musclesim reads none of them): {} visual and {} collision element(s), \
+             {} material(s), {} joint dynamics/calibration/safety element(s).",
+            self.visual, self.collision, self.materials, self.other
+        )
+    }
+}
+
+fn urdf_xml(
+    robot: &urdf_rs::Robot,
+    spans: &UrdfIndex,
+    k: f64,
+    header: &Header,
+    dropped: &Dropped,
+) -> String {
+    let mut out = String::from("<?xml version=\"1.0\"?>\n");
+    let mut lines = header.lines();
+    lines.push(dropped.line());
+    lines.push(
+        "Links keep their <inertial>; joints their type, origin, parent, child, axis, <limit> \
+         (where the source had one) and <mimic>."
+            .into(),
+    );
+    out.push_str(&comment(&lines, ""));
+    let version = robot
+        .version
+        .as_ref()
+        .map(|v| format!(" version=\"{}\"", attr(v)))
+        .unwrap_or_default();
+    let _ = writeln!(out, "<robot name=\"{}\"{version}>", attr(&robot.name));
+    for l in &robot.links {
+        let has_inertial = spans
+            .link(&l.name)
+            .map(|s| s.inertial.is_some())
+            .unwrap_or(true);
+        if !has_inertial {
+            let _ = writeln!(out, "  <link name=\"{}\"/>", attr(&l.name));
+            continue;
+        }
+        let i = &l.inertial;
+        let m = &i.inertia;
+        let _ = writeln!(out, "  <link name=\"{}\">", attr(&l.name));
+        out.push_str("    <inertial>\n");
+        let _ = writeln!(
+            out,
+            "      <origin xyz=\"{}\" rpy=\"{}\"/>",
+            vec3(&i.origin.xyz.0),
+            vec3(&i.origin.rpy.0)
+        );
+        let _ = writeln!(out, "      <mass value=\"{}\"/>", num(i.mass.value));
+        let _ = writeln!(
+            out,
+            "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
+            num(m.ixx),
+            num(m.ixy),
+            num(m.ixz),
+            num(m.iyy),
+            num(m.iyz),
+            num(m.izz)
+        );
+        out.push_str("    </inertial>\n  </link>\n");
+    }
+    for j in &robot.joints {
+        let ty = match j.joint_type {
+            urdf_rs::JointType::Revolute => "revolute",
+            urdf_rs::JointType::Continuous => "continuous",
+            urdf_rs::JointType::Prismatic => "prismatic",
+            urdf_rs::JointType::Fixed => "fixed",
+            urdf_rs::JointType::Floating => "floating",
+            urdf_rs::JointType::Planar => "planar",
+            urdf_rs::JointType::Spherical => "spherical",
+        };
+        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{ty}\">", attr(&j.name));
+        let _ = writeln!(
+            out,
+            "    <origin xyz=\"{}\" rpy=\"{}\"/>",
+            vec3(&j.origin.xyz.0),
+            vec3(&j.origin.rpy.0)
+        );
+        let _ = writeln!(out, "    <parent link=\"{}\"/>", attr(&j.parent.link));
+        let _ = writeln!(out, "    <child link=\"{}\"/>", attr(&j.child.link));
+        let _ = writeln!(out, "    <axis xyz=\"{}\"/>", vec3(&j.axis.xyz.0));
+        let has_limit = spans.joint(&j.name).map(|s| s.has_limit).unwrap_or(false);
+        if has_limit {
+            let lim = &j.limit;
+            let mut a = String::new();
+            for (name, v) in [
+                ("lower", lim.lower),
+                ("upper", lim.upper),
+                ("effort", lim.effort),
+                ("velocity", lim.velocity),
+                ("acceleration", lim.acceleration),
+                ("deceleration", lim.deceleration),
+                ("jerk", lim.jerk),
+            ] {
+                // Omitted bounds are infinite (URDF >= 1.2); they stay omitted.
+                if v.is_finite() {
+                    let _ = write!(a, " {name}=\"{}\"", num(v));
+                }
+            }
+            let _ = writeln!(out, "    <limit{a}/>");
+        }
+        if let Some(mm) = &j.mimic {
+            let mut a = format!(" joint=\"{}\"", attr(&mm.joint));
+            if let Some(x) = mm.multiplier {
+                let _ = write!(a, " multiplier=\"{}\"", num(x));
+            }
+            if let Some(x) = mm.offset {
+                let x = if matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
+                    x * k
+                } else {
+                    x
+                };
+                let _ = write!(a, " offset=\"{}\"", num(x));
+            }
+            let _ = writeln!(out, "    <mimic{a}/>");
+        }
+        out.push_str("  </joint>\n");
+    }
+    out.push_str("</robot>\n");
+    out
+}
+
+/// A setting's value as the file spells it (numbers in round-trip form).
+fn setting_text(v: &SettingValue) -> String {
+    match v {
+        SettingValue::Number(x) => num(*x),
+        other => other.to_string(),
+    }
+}
+
+/// Whether the resolved tendon slack length is written as `tendon_slack` (metres) rather than
+/// as `tendon_slack_ratio`: only when `ratio x L0` does not reproduce it exactly.
+fn slack_as_length(m: &subject::ResolvedMuscle) -> bool {
+    m.get(Param::TendonSlackRatio) * m.get(Param::L0) != m.tendon_slack
+}
+
+fn write_muscles(
+    spec: &MuscleFile,
+    base: &Resolved,
+    kept: &[(usize, Resolved)],
+    out_urdf_name: &str,
+    header: &Header,
+) -> String {
+    let k = base.subject.length_scale;
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    out.push_str(&comment(&header.lines(), ""));
+    let name = spec
+        .name
+        .as_ref()
+        .map(|n| format!(" name=\"{}\"", attr(n)))
+        .unwrap_or_default();
+    let _ = writeln!(
+        out,
+        "<musclesim-model format=\"{}\"{name} urdf=\"{}\">",
+        muscle_spec::FORMAT_VERSION,
+        attr(out_urdf_name)
+    );
+    let g = spec
+        .gravity
+        .as_ref()
+        .map(|g| g.value)
+        .unwrap_or([0.0, 0.0, -9.81]);
+    let _ = writeln!(out, "  <gravity xyz=\"{}\"/>", vec3(&g));
+    out.push_str("  <settings");
+    for s in Setting::ALL {
+        let v = base
+            .settings
+            .get(&s)
+            .copied()
+            .unwrap_or_else(|| subject::default_setting(s));
+        let _ = write!(out, "\n            {}=\"{}\"", s.name(), setting_text(&v));
+    }
+    out.push_str("/>\n");
+    let s = &base.subject;
+    let mut rec = String::new();
+    if let Some(a) = &s.age {
+        let _ = write!(rec, " age=\"{}\"", attr(a));
+    }
+    if let Some(x) = &s.sex {
+        let _ = write!(rec, " sex=\"{}\"", attr(x));
+    }
+    if s.height.is_finite() {
+        let _ = write!(rec, " height=\"{}\"", num(s.height));
+    }
+    if let Some(m) = s.mass.filter(|m| m.is_finite()) {
+        let _ = write!(rec, " mass=\"{}\"", num(m));
+    }
+    let _ = writeln!(out, "  <subject{rec}/>");
+
+    for (ms, rm) in spec.muscles.iter().zip(&base.muscles) {
+        let _ = write!(out, "  <muscle name=\"{}\"", attr(&ms.name.value));
+        let as_length = slack_as_length(rm);
+        for p in Param::ALL {
+            if p == Param::TendonSlackRatio && as_length {
+                let _ = write!(out, " tendon_slack=\"{}\"", num(rm.tendon_slack));
+            } else {
+                let _ = write!(out, " {}=\"{}\"", p.name(), num(rm.get(p)));
+            }
+        }
+        if !ms.acknowledge.is_empty() {
+            let _ = write!(out, " acknowledge=\"{}\"", attr(&ms.acknowledge.join(" ")));
+        }
+        out.push_str(">\n");
+        for p in &ms.points {
+            let [x, y, z] = p.xyz.value;
+            let xyz = [x * k, y * k, z * k];
+            let _ = write!(
+                out,
+                "    <point link=\"{}\" xyz=\"{}\"",
+                attr(&p.link.value),
+                vec3(&xyz)
+            );
+            if let Some(c) = &p.condition {
+                let _ = write!(
+                    out,
+                    " joint=\"{}\" min=\"{}\" max=\"{}\"",
+                    attr(&c.joint.value),
+                    num(c.min.value),
+                    num(c.max.value)
+                );
+            }
+            out.push_str("/>\n");
+        }
+        out.push_str("  </muscle>\n");
+    }
+
+    if !kept.is_empty() {
+        let default = spec
+            .default_variant
+            .as_ref()
+            .map(|d| format!(" default=\"{}\"", attr(&d.value)))
+            .unwrap_or_default();
+        let _ = writeln!(out, "  <variants{default}>");
+        for (i, r) in kept {
+            let v = &spec.variants[*i];
+            let desc = v
+                .description
+                .as_ref()
+                .map(|d| format!(" description=\"{}\"", attr(d)))
+                .unwrap_or_default();
+            let _ = writeln!(out, "    <variant name=\"{}\"{desc}>", attr(&v.name.value));
+            for (n, val) in variant_sets(spec, &v.sets, r) {
+                let _ = writeln!(
+                    out,
+                    "      <set name=\"{}\" value=\"{}\"/>",
+                    attr(&n),
+                    attr(&val)
+                );
+            }
+            out.push_str("    </variant>\n");
+        }
+        out.push_str("  </variants>\n");
+    }
+    out.push_str("</musclesim-model>\n");
+    out
+}
+
+/// A variant's overrides as the values they resolve to (`resolved` = the source resolved with
+/// the variant for this subject): one entry per setting and per (muscle, parameter) it
+/// touches, in first-mention order.
+fn variant_sets(
+    spec: &MuscleFile,
+    sets: &[Override],
+    resolved: &Resolved,
+) -> Vec<(String, String)> {
+    let mut seen: BTreeMap<String, ()> = BTreeMap::new();
+    let mut out = Vec::new();
+    let mut push = |n: String, v: String, out: &mut Vec<(String, String)>| {
+        if seen.insert(n.clone(), ()).is_none() {
+            out.push((n, v));
+        }
+    };
+    for o in sets {
+        match &o.target {
+            OverrideTarget::Setting(s) => {
+                let v = resolved
+                    .settings
+                    .get(s)
+                    .copied()
+                    .unwrap_or_else(|| subject::default_setting(*s));
+                push(s.name().to_string(), setting_text(&v), &mut out);
+            }
+            OverrideTarget::Param { muscle, param } => {
+                for (ms, rm) in spec.muscles.iter().zip(&resolved.muscles) {
+                    if muscle.as_ref().is_some_and(|m| m != &ms.name.value) {
+                        continue;
+                    }
+                    push(
+                        format!("{}.{}", ms.name.value, param.name()),
+                        num(rm.get(*param)),
+                        &mut out,
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subject::SubjectRequest;
+
+    const URDF: &str = include_str!("../models/thelen2003/ankle.urdf");
+    const MUSCLES: &str = include_str!("../models/thelen2003/muscles.xml");
+
+    fn sources() -> (TextSource, TextSource) {
+        (
+            TextSource {
+                name: "ankle.urdf".into(),
+                text: URDF.into(),
+            },
+            TextSource {
+                name: "muscles.xml".into(),
+                text: MUSCLES.into(),
+            },
+        )
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for v in [
+            0.09 * 1.62 / 1.75,
+            1e-300,
+            -0.0,
+            1.0 / 3.0,
+            123456789.123,
+            f64::MIN_POSITIVE,
+        ] {
+            let t = num(v);
+            assert_eq!(t.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{t}");
+        }
+        assert_eq!(num(1050.0), "1050.0");
+    }
+
+    #[test]
+    fn attributes_and_comments_are_escaped() {
+        assert_eq!(attr("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
+        let c = comment(&["x --- y--".to_string()], "");
+        let body = &c["<!--".len()..c.len() - "-->\n".len()];
+        assert!(!body.contains("--"), "{c}");
+    }
+
+    #[test]
+    fn young_female_values_and_determinism() {
+        let (u, m) = sources();
+        let opts = LoadOptions {
+            subject: SubjectRequest::new("young", "female"),
+            ..Default::default()
+        };
+        let a = scale_files(&u, &m, &opts, "ankle.urdf").unwrap();
+        let b = scale_files(&u, &m, &opts, "ankle.urdf").unwrap();
+        assert_eq!(a, b);
+        assert!((a.subject.length_scale - 1.62 / 1.75).abs() < 1e-15);
+        assert_eq!(a.variants, ["literal", "best-fit", "opensim"]);
+        assert!(!a.muscles_text.contains("<subjects"));
+        assert!(a
+            .muscles_text
+            .contains("<subject age=\"young\" sex=\"female\" height=\"1.62\""));
+        let l0 = num(0.09 * (1.62 / 1.75));
+        assert!(a.muscles_text.contains(&format!("l0=\"{l0}\"")), "{l0}");
+        assert!(a.muscles_text.contains("f0=\"1050.0\""));
+        // The gastrocnemius override of best-fit is a ratio: invariant with height.
+        assert!(a
+            .muscles_text
+            .contains("<set name=\"gastrocnemius.tendon_slack_ratio\" value=\"8.051\"/>"));
+        // Joints keep their limits; the fixed joints have none in the source.
+        assert_eq!(a.urdf_text.matches("<limit ").count(), 2);
+    }
+
+    #[test]
+    fn one_subject_file_cannot_be_scaled() {
+        let (u, m) = sources();
+        let opts = LoadOptions {
+            subject: SubjectRequest::new("old", "male"),
+            ..Default::default()
+        };
+        let a = scale_files(&u, &m, &opts, "ankle.urdf").unwrap();
+        let again = scale_files(
+            &TextSource {
+                name: "ankle.urdf".into(),
+                text: a.urdf_text.clone(),
+            },
+            &TextSource {
+                name: "scaled.xml".into(),
+                text: a.muscles_text.clone(),
+            },
+            &LoadOptions::default(),
+            "ankle.urdf",
+        )
+        .unwrap_err();
+        assert!(again.iter().any(|d| d.code == "no-subject-rules"));
+    }
+
+    const ODD_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="odd &amp; ends">
+  <material name="grey"><color rgba="0.5 0.5 0.5 1"/></material>
+  <link name="base">
+    <inertial><origin xyz="0 0 0.1" rpy="0.1 0 0"/><mass value="2"/>
+      <inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.03" iyz="0" izz="0.04"/></inertial>
+    <visual><geometry><mesh filename="base.stl" scale="1 1 1"/></geometry></visual>
+  </link>
+  <link name="slider">
+    <inertial><origin xyz="0.05 0 0" rpy="0 0 0"/><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
+  </link>
+  <link name="arm">
+    <inertial><origin xyz="0.2 0 0" rpy="0 0 0"/><mass value="1.5"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
+  </link>
+  <link name="tip">
+    <inertial><origin xyz="0.01 0 0" rpy="0 0 0"/><mass value="0.3"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <joint name="slide" type="prismatic">
+    <parent link="base"/><child link="slider"/><origin xyz="0 0 0.3" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/><limit lower="-0.1" upper="0.2" effort="10" velocity="1"/>
+    <dynamics damping="0.1"/>
+  </joint>
+  <joint name="swing" type="revolute">
+    <parent link="slider"/><child link="arm"/><origin xyz="0.1 0 0" rpy="0 0 0.2"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="spin" type="continuous">
+    <parent link="arm"/><child link="tip"/><origin xyz="0.4 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+  </joint>
+</robot>
+"#;
+
+    const ODD_MUSCLES: &str = r#"<musclesim-model format="1" name="odd" urdf="odd.urdf">
+  <defaults tau_act="0.015" tau_deact="0.05" vmax="10" eps0_muscle="0.6" flen="1.4" k_pe="5"
+            gamma="0.45" a_f="0.25" eps0_tendon="0.04" f_toe="0.33" k_toe="3"/>
+  <muscle name="a" f0="500" l0="0.1" tendon_slack="0.13" pennation_deg="5" acknowledge="moment-arm-sign">
+    <point link="base" xyz="0.02 0.03 0.05"/>
+    <point link="arm" xyz="0.25 0.02 0" joint="swing" min="-1" max="1"/>
+    <point link="arm" xyz="0.3 0.03 0"/>
+  </muscle>
+  <muscle name="b" f0="300" l0="0.07" tendon_slack_ratio="1.5" pennation_deg="0">
+    <point link="slider" xyz="0.0 0.04 0"/>
+    <point link="arm" xyz="0.2 0.04 0"/>
+  </muscle>
+  <subjects reference_height="1.8" reference_mass="80" default_age="young" default_sex="m">
+    <age name="young"/>
+    <age name="old"><scale param="f0" factor="0.7"/><scale param="tendon_slack_ratio" factor="1.1"/></age>
+    <sex name="m" height="1.8"/>
+    <sex name="f" height="1.6"><scale param="f0" factor="0.75"/></sex>
+  </subjects>
+  <variants default="strong">
+    <variant name="strong"><set name="f0" value="900"/><set name="minimum_activation" value="0.01"/></variant>
+    <variant name="ratio"><set name="a.tendon_slack_ratio" value="1.2"/></variant>
+  </variants>
+</musclesim-model>
+"#;
+
+    #[test]
+    fn odd_urdf_and_absolute_slack_survive_scaling() {
+        let u = TextSource {
+            name: "odd.urdf".into(),
+            text: ODD_URDF.into(),
+        };
+        let m = TextSource {
+            name: "odd.xml".into(),
+            text: ODD_MUSCLES.into(),
+        };
+        for request in [
+            SubjectRequest::new("old", "f"),
+            SubjectRequest {
+                age: Some("old".into()),
+                sex: Some("m".into()),
+                height: Some(1.93),
+                mass: Some(91.0),
+            },
+        ] {
+            let opts = LoadOptions {
+                subject: request,
+                ..Default::default()
+            }
+            .with_sets(&[
+                "b.f0=350".to_string(),
+                "minimum_activation=0.02".to_string(),
+            ])
+            .unwrap();
+            // scale_files itself checks that every variant loads into the source's model.
+            let f = scale_files(&u, &m, &opts, "odd.urdf").unwrap_or_else(|d| panic!("{d}"));
+            let k = f.subject.length_scale;
+            assert_eq!(f.variants, ["strong", "ratio"]);
+            // The slack length given in metres: 0.13 m x 1.1 (old) x k, exactly as in memory.
+            let (mem, _) = compile::compile(&u, &m, &opts).unwrap();
+            let (written, _) = compile::compile(
+                &TextSource {
+                    name: "odd.urdf".into(),
+                    text: f.urdf_text.clone(),
+                },
+                &TextSource {
+                    name: "scaled.xml".into(),
+                    text: f.muscles_text.clone(),
+                },
+                &LoadOptions::default(),
+            )
+            .unwrap();
+            let slack = |x: &Model| x.muscles[0].muscle.params.tendon_slack;
+            assert_eq!(slack(&written).to_bits(), slack(&mem).to_bits());
+            assert!((slack(&written) - 0.13 * 1.1 * k).abs() < 1e-15);
+            assert!(f.muscles_text.contains("acknowledge=\"moment-arm-sign\""));
+            assert!(f
+                .muscles_text
+                .contains("joint=\"swing\" min=\"-1.0\" max=\"1.0\""));
+            // Only the prismatic joint had a limit; its bounds scale with k.
+            assert_eq!(f.urdf_text.matches("<limit ").count(), 1);
+            assert!(f
+                .urdf_text
+                .contains(&format!("lower=\"{}\"", num(-0.1 * k))));
+            assert!(f
+                .urdf_text
+                .contains("1 visual and 1 collision element(s), 1 material(s)"));
+            assert!(f.urdf_text.contains("<robot name=\"odd &amp; ends\">"));
+            assert!(!f.urdf_text.contains("<visual"));
+            // An override of every muscle is re-expressed per muscle (the old rule scales it,
+            // and `--set b.f0` wins over the variant for b).
+            let female = f.subject.sex.as_deref() == Some("f");
+            let rules = |x: f64| if female { x * 0.7 * 0.75 } else { x * 0.7 };
+            assert!(f.muscles_text.contains(&format!(
+                "<set name=\"a.f0\" value=\"{}\"/>",
+                num(rules(900.0))
+            )));
+            assert!(f.muscles_text.contains(&format!(
+                "<set name=\"b.f0\" value=\"{}\"/>",
+                num(rules(350.0))
+            )));
+            assert!(f
+                .muscles_text
+                .contains("<set name=\"minimum_activation\" value=\"0.02\"/>"));
+        }
+    }
+
+    #[test]
+    fn the_self_check_sees_a_different_model() {
+        let (u, m) = sources();
+        let young = compile::compile(&u, &m, &LoadOptions::default()).unwrap().0;
+        let old = compile::compile(
+            &u,
+            &m,
+            &LoadOptions {
+                subject: SubjectRequest::new("old", "male"),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .0;
+        assert!(same_model(&young, &young.clone(), "x").is_ok());
+        let e = same_model(&young, &old, "x").unwrap_err();
+        assert!(e.iter().any(|d| d.code == "scale-mismatch"));
+    }
+}
