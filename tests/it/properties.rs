@@ -95,8 +95,11 @@ fn urdf(links: &[Link]) -> String {
     s
 }
 
+/// A muscle between two links (indices taken modulo the link count) with its two points.
+type Pick = (usize, usize, [f64; 3], [f64; 3]);
+
 /// Muscles between random pairs of links that a moving joint separates.
-fn muscles(links: &[Link], picks: &[(usize, usize, [f64; 3], [f64; 3])]) -> String {
+fn muscles(links: &[Link], picks: &[Pick]) -> String {
     let n = links.len() + 1;
     let ancestors = |mut b: usize| {
         let mut v = vec![b];
@@ -137,7 +140,7 @@ fn muscles(links: &[Link], picks: &[(usize, usize, [f64; 3], [f64; 3])]) -> Stri
     s
 }
 
-fn model_strategy() -> impl Strategy<Value = (Vec<Link>, Vec<(usize, usize, [f64; 3], [f64; 3])>)> {
+fn model_strategy() -> impl Strategy<Value = (Vec<Link>, Vec<Pick>)> {
     (
         tree(),
         prop::collection::vec(
