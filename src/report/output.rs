@@ -7,7 +7,8 @@
 //! previous results intact.
 //!
 //! Fault injection for tests: with `MUSCLESIM_FAIL_AFTER_FILES=N` in the environment the
-//! writer fails after writing N files, as a crash would.
+//! writer fails after writing N files, as a crash would; `MUSCLESIM_SLOW_WRITE_MS=M` sleeps M
+//! milliseconds before each file, so that a test can kill the process mid-write.
 
 use std::fs;
 use std::io::Write;
@@ -62,6 +63,7 @@ pub struct FolderWriter {
     staging: PathBuf,
     written: usize,
     fail_after: Option<usize>,
+    slow_ms: u64,
     committed: bool,
 }
 
@@ -79,11 +81,16 @@ impl FolderWriter {
         let fail_after = std::env::var("MUSCLESIM_FAIL_AFTER_FILES")
             .ok()
             .and_then(|s| s.parse().ok());
+        let slow_ms = std::env::var("MUSCLESIM_SLOW_WRITE_MS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0);
         Ok(FolderWriter {
             target: target.to_path_buf(),
             staging,
             written: 0,
             fail_after,
+            slow_ms,
             committed: false,
         })
     }
@@ -97,6 +104,9 @@ impl FolderWriter {
                     format!("fault injected after {n} files (MUSCLESIM_FAIL_AFTER_FILES)"),
                 ));
             }
+        }
+        if self.slow_ms > 0 {
+            std::thread::sleep(std::time::Duration::from_millis(self.slow_ms));
         }
         let p = self.staging.join(rel);
         if let Some(parent) = p.parent() {

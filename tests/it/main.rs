@@ -1,5 +1,6 @@
 mod bad_inputs;
 mod cli;
+mod faults;
 mod inspect;
 mod model_files;
 mod muscle_opensim;

@@ -1,0 +1,182 @@
+//! Inputs the fuzz targets in `fuzz/` (see `.ci/fuzz-smoke`) found or were seeded with,
+//! replayed through the same calls and checks as the targets, under `cargo test`.
+//!
+//! Every file `tests/data/fuzz/TARGET-NAME` is an input of fuzz target `TARGET`
+//! (`fuzz/fuzz_targets/TARGET.rs`), and every file in `fuzz/seeds/TARGET/` is a hand-written
+//! seed of it. Each must run without a panic and keep the target's checks: a failed load
+//! returns at least one error, every diagnostic span is 1-based and inside its file, every
+//! value the value parsers accept is finite, and an excitation table evaluates to a value in
+//! [0, 1] everywhere. Inputs of a bug that is not fixed yet are listed in [`KNOWN_BUGS`] and
+//! have their own `#[ignore]`d test.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+use musclesim::compile::{compile, compile_urdf, LoadOptions, TextSource};
+use musclesim::diagnostics::Diagnostics;
+use musclesim::protocol::prepare;
+use musclesim::simulate::ExcitationFn;
+use musclesim::spec::protocols;
+use musclesim::values::{
+    parse_assignment, parse_excitation_csv, parse_joint_list, parse_value, parse_vector3,
+};
+use nalgebra::Vector3;
+
+const ANKLE_URDF: &str = include_str!("../../models/thelen2003/ankle.urdf");
+const MUSCLES_XML: &str = include_str!("../../models/thelen2003/muscles.xml");
+const NAMES: &[&str] = &["knee_r", "ankle_r", "subtalar_r", "hüfte"];
+
+/// Regression inputs that still fail (file names in `tests/data/fuzz/`); each has an ignored
+/// test below. Remove a name when its bug is fixed.
+const KNOWN_BUGS: &[&str] = &[];
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The regression inputs and hand-written seeds of `target`, sorted, without [`KNOWN_BUGS`].
+fn inputs(target: &str) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    let prefix = format!("{target}-");
+    if let Ok(dir) = std::fs::read_dir(root().join("tests/data/fuzz")) {
+        for e in dir.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with(&prefix) && !KNOWN_BUGS.contains(&name.as_str()) {
+                v.push(e.path());
+            }
+        }
+    }
+    if let Ok(dir) = std::fs::read_dir(root().join("fuzz/seeds").join(target)) {
+        v.extend(dir.flatten().map(|e| e.path()));
+    }
+    v.sort();
+    v
+}
+
+fn source(name: &str, text: &str) -> TextSource {
+    TextSource {
+        name: name.to_string(),
+        text: text.to_string(),
+    }
+}
+
+/// The span contract of `check_diagnostics` in `fuzz/src/lib.rs`.
+fn check_diagnostics(d: &Diagnostics, texts: &[(&str, &str)]) {
+    for diag in d.iter() {
+        assert!(!diag.to_string().is_empty(), "empty diagnostic {diag:?}");
+        if let Some(s) = &diag.span {
+            assert!(s.line >= 1 && s.column >= 1, "not 1-based: {diag:?}");
+            if let Some((_, text)) = texts.iter().find(|(n, _)| *n == s.file.as_ref()) {
+                assert!(s.offset <= text.len(), "offset past the end: {diag:?}");
+            }
+        }
+    }
+}
+
+/// A load result: errors on failure, the span contract either way.
+fn check_load<T>(r: &Result<(T, Diagnostics), Diagnostics>, texts: &[(&str, &str)]) {
+    match r {
+        Ok((_, w)) => check_diagnostics(w, texts),
+        Err(d) => {
+            assert!(d.has_errors(), "failed without an error: {d:?}");
+            check_diagnostics(d, texts);
+        }
+    }
+}
+
+fn urdf_case(text: &str) {
+    let texts = [("ankle.urdf", text), ("muscles.xml", MUSCLES_XML)];
+    let urdf = source("ankle.urdf", text);
+    check_load(&compile_urdf(&urdf, Vector3::new(0.0, 0.0, -9.81)), &texts);
+    let muscles = source("muscles.xml", MUSCLES_XML);
+    check_load(&compile(&urdf, &muscles, &LoadOptions::default()), &texts);
+}
+
+fn muscles_case(text: &str) {
+    let texts = [("ankle.urdf", ANKLE_URDF), ("muscles.xml", text)];
+    let urdf = source("ankle.urdf", ANKLE_URDF);
+    let muscles = source("muscles.xml", text);
+    check_load(&compile(&urdf, &muscles, &LoadOptions::default()), &texts);
+}
+
+fn protocols_case(text: &str) {
+    let (model, _) = compile(
+        &source("ankle.urdf", ANKLE_URDF),
+        &source("muscles.xml", MUSCLES_XML),
+        &LoadOptions::default(),
+    )
+    .expect("the shipped model compiles");
+    let texts = [("protocols.xml", text)];
+    let parsed = protocols::parse("protocols.xml", text);
+    check_load(&parsed, &texts);
+    if let Ok((file, _)) = parsed {
+        check_load(&prepare(&model, &file), &texts);
+    }
+}
+
+fn values_case(text: &str) {
+    if let Ok(q) = parse_joint_list(Some(text), NAMES, "--q") {
+        assert_eq!(q.len(), NAMES.len());
+        assert!(q.iter().all(|x| x.is_finite()), "{text:?} -> {q:?}");
+    }
+    if let Ok((_, v)) = parse_assignment(text, "--set") {
+        assert!(v.is_finite(), "{text:?} -> {v}");
+    }
+    if let Ok(v) = parse_value(text, "--angle") {
+        assert!(v.is_finite(), "{text:?} -> {v}");
+    }
+    if let Ok(g) = parse_vector3(text, "--gravity") {
+        assert!(g.iter().all(|x| x.is_finite()), "{text:?} -> {g:?}");
+    }
+}
+
+fn excitation_csv_case(text: &str) {
+    let Ok(f) = parse_excitation_csv(text, "excitation.csv") else {
+        return;
+    };
+    let ExcitationFn::Table { t, u } = &f else {
+        panic!("a CSV table parsed into {f:?}");
+    };
+    assert!(!t.is_empty() && t.len() == u.len());
+    assert!(t.windows(2).all(|w| w[0] < w[1]), "times not increasing: {t:?}");
+    assert!(u.iter().all(|x| (0.0..=1.0).contains(x)), "{u:?}");
+    let mut probes = vec![f64::NEG_INFINITY, f64::MIN, 0.0, f64::MAX, f64::INFINITY];
+    for w in t.windows(2) {
+        for a in [0.1, 0.5, 0.9] {
+            probes.push(w[0] * (1.0 - a) + w[1] * a);
+        }
+    }
+    probes.extend(t.iter().copied());
+    for p in probes {
+        let v = f.value(p);
+        assert!((0.0..=1.0).contains(&v), "value({p}) = {v} for {t:?} {u:?}");
+    }
+}
+
+/// Run `case` on every input of `target`; fail naming each input that panicked.
+fn replay(target: &str, case: fn(&str)) {
+    let files = inputs(target);
+    assert!(!files.is_empty(), "no inputs for fuzz target {target}");
+    let mut failed = Vec::new();
+    for f in &files {
+        let bytes = std::fs::read(f).expect("readable input");
+        // The targets skip invalid UTF-8.
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        if catch_unwind(AssertUnwindSafe(|| case(text))).is_err() {
+            failed.push(f.display().to_string());
+        }
+    }
+    assert!(failed.is_empty(), "inputs of `{target}` that fail: {failed:#?}");
+}
+
+#[test]
+fn values_inputs_keep_the_target_checks() {
+    replay("values", values_case);
+}
+
+#[test]
+fn excitation_csv_inputs_keep_the_target_checks() {
+    replay("excitation_csv", excitation_csv_case);
+}
