@@ -286,8 +286,11 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
     let (lo, hi) = model.coordinates[joint]
         .limits
         .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-    let from = a.from_deg.unwrap_or(lo.to_degrees());
-    let to = a.to_deg.unwrap_or(hi.to_degrees());
+    // Limits in the file are radians: show and sweep them as the degrees they were meant to be
+    // (rounded to 1e-6 deg, so -1.57079633 rad is -90 deg).
+    let round = |x: f64| (x * 1e6).round() / 1e6;
+    let from = a.from_deg.unwrap_or(round(lo.to_degrees()));
+    let to = a.to_deg.unwrap_or(round(hi.to_degrees()));
     if !(from.is_finite() && to.is_finite()) {
         return Err(CliError::Usage(
             "--from-deg and --to-deg must be finite".into(),
