@@ -98,6 +98,38 @@ pub fn load_model(
     Ok(m)
 }
 
+/// A URDF alone (gravity from `--gravity`, else (0, 0, -9.81)) or a URDF with a muscle file
+/// (gravity from the muscle file unless `--gravity` says otherwise), printing warnings.
+pub fn load_urdf_or_model(
+    urdf: &Path,
+    muscles: Option<&Path>,
+    opts: &LoadOptions,
+    gravity: Option<[f64; 3]>,
+) -> Result<Model, CliError> {
+    match muscles {
+        Some(m) => {
+            let mut model = load_model(m, Some(urdf), opts)?;
+            if let Some(g) = gravity {
+                model.gravity = nalgebra::Vector3::from(g);
+            }
+            Ok(model)
+        }
+        None => {
+            let text = compile::read_text(urdf).map_err(|d| CliError::Io(d.to_string()))?;
+            let src = compile::TextSource {
+                name: urdf.display().to_string(),
+                text,
+            };
+            let g = nalgebra::Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81]));
+            let (m, w) = compile::compile_urdf(&src, g).map_err(CliError::Invalid)?;
+            for d in w.iter() {
+                eprintln!("{d}");
+            }
+            Ok(m)
+        }
+    }
+}
+
 /// `joint=value,...` against the model's coordinate names (see [`values::parse_joint_list`]).
 pub fn parse_joint_list(
     text: Option<&str>,

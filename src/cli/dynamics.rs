@@ -3,14 +3,13 @@
 
 use std::path::PathBuf;
 
-use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
 
-use musclesim::compile::{self, LoadOptions, TextSource};
+use musclesim::compile::LoadOptions;
 use musclesim::dynamics::{self, Data};
 use musclesim::model::Model;
 
-use super::args::{load_model, parse_joint_list, parse_vector3, CliError};
+use super::args::{load_urdf_or_model, parse_joint_list, parse_vector3, CliError};
 use super::SubjectArgs;
 
 pub struct Options {
@@ -39,33 +38,11 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         .as_deref()
         .map(|g| parse_vector3(g, "--gravity"))
         .transpose()?;
-    let model: Model = match &o.muscles {
-        Some(m) => {
-            let opts = LoadOptions {
-                subject: o.subject.request()?,
-                ..Default::default()
-            };
-            let mut model = load_model(m, Some(&o.urdf), &opts)?;
-            if let Some(g) = gravity_arg {
-                model.gravity = Vector3::from(g);
-            }
-            model
-        }
-        None => {
-            let text = compile::read_text(&o.urdf).map_err(|d| CliError::Io(d.to_string()))?;
-            let g = gravity_arg.unwrap_or([0.0, 0.0, -9.81]);
-            let src = TextSource {
-                name: o.urdf.display().to_string(),
-                text,
-            };
-            let (m, w) =
-                compile::compile_urdf(&src, Vector3::from(g)).map_err(CliError::Invalid)?;
-            for d in w.iter() {
-                eprintln!("{d}");
-            }
-            m
-        }
+    let opts = LoadOptions {
+        subject: o.subject.request()?,
+        ..Default::default()
     };
+    let model: Model = load_urdf_or_model(&o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;
     let names = model.coordinate_names();
     let q = parse_joint_list(o.q.as_deref(), &names, "--q")?;
     let v = parse_joint_list(o.v.as_deref(), &names, "--v")?;

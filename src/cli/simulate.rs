@@ -3,9 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use nalgebra::Vector3;
 
-use musclesim::compile::{self, LoadOptions, TextSource};
+use musclesim::compile::{self, LoadOptions};
 use musclesim::integrate::{ObserverAction, StepView};
 use musclesim::model::Model;
 use musclesim::report::output::write_file_atomic;
@@ -14,7 +13,9 @@ use musclesim::report::timeseries::record_outputs;
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
 use musclesim::trajectory::Trajectory;
 
-use super::args::{load_options, parse_assignment, parse_value, parse_vector3, CliError};
+use super::args::{
+    load_options, load_urdf_or_model, parse_assignment, parse_value, parse_vector3, CliError,
+};
 use super::{ModelArgs, SubjectArgs};
 
 #[derive(Args, Debug)]
@@ -112,33 +113,8 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
         .as_deref()
         .map(|g| parse_vector3(g, "--gravity"))
         .transpose()?;
-    let model: Model = match &a.muscles {
-        Some(m) => {
-            let opts: LoadOptions = load_options(&a.subject, &a.model)?;
-            let (mut model, w) = compile::load_files(m, Some(&a.urdf), &opts)?;
-            for d in w.iter() {
-                eprintln!("{d}");
-            }
-            if let Some(g) = gravity {
-                model.gravity = Vector3::from(g);
-            }
-            model
-        }
-        None => {
-            let text = compile::read_text(&a.urdf).map_err(|d| CliError::Io(d.to_string()))?;
-            let src = TextSource {
-                name: a.urdf.display().to_string(),
-                text,
-            };
-            let (m, w) =
-                compile::compile_urdf(&src, Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81])))
-                    .map_err(CliError::Invalid)?;
-            for d in w.iter() {
-                eprintln!("{d}");
-            }
-            m
-        }
-    };
+    let opts: LoadOptions = load_options(&a.subject, &a.model)?;
+    let model: Model = load_urdf_or_model(&a.urdf, a.muscles.as_deref(), &opts, gravity)?;
     let mut cfg = RunConfig::new(&model, a.t_end);
     cfg.motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
     for s in &a.lock {
