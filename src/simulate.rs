@@ -103,8 +103,11 @@ impl ExcitationFn {
                 }
                 let i = ts.partition_point(|x| *x <= t).saturating_sub(1);
                 let (t0, t1) = (ts[i], ts[i + 1]);
-                if t1 > t0 {
-                    u[i] + (u[i + 1] - u[i]) * (t - t0) / (t1 - t0)
+                // Halved differences cannot overflow even for times near f64::MAX.
+                let span = 0.5 * t1 - 0.5 * t0;
+                if span > 0.0 {
+                    let frac = ((0.5 * t - 0.5 * t0) / span).clamp(0.0, 1.0);
+                    u[i] + (u[i + 1] - u[i]) * frac
                 } else {
                     u[i + 1]
                 }

@@ -3,11 +3,12 @@
 //!
 //! Every file `tests/data/fuzz/TARGET-NAME` is an input of fuzz target `TARGET`
 //! (`fuzz/fuzz_targets/TARGET.rs`), and every file in `fuzz/seeds/TARGET/` is a hand-written
-//! seed of it. Each must run without a panic and keep the target's checks: a failed load
+//! seed of it; the XML targets also replay the bad-input corpus they are seeded with. Each must run without a panic and keep the target's checks: a failed load
 //! returns at least one error, every diagnostic span is 1-based and inside its file, every
 //! value the value parsers accept is finite, and an excitation table evaluates to a value in
-//! [0, 1] everywhere. Inputs of a bug that is not fixed yet are listed in [`KNOWN_BUGS`] and
-//! have their own `#[ignore]`d test.
+//! [0, 1] everywhere. Inputs of a bug that is not fixed yet are listed in
+//! `tests/data/fuzz/KNOWN_BUGS` (which `.ci/fuzz-smoke` also reads) and have their own
+//! `#[ignore]`d test here.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -26,28 +27,51 @@ const ANKLE_URDF: &str = include_str!("../../models/thelen2003/ankle.urdf");
 const MUSCLES_XML: &str = include_str!("../../models/thelen2003/muscles.xml");
 const NAMES: &[&str] = &["knee_r", "ankle_r", "subtalar_r", "hüfte"];
 
-/// Regression inputs that still fail (file names in `tests/data/fuzz/`); each has an ignored
-/// test below. Remove a name when its bug is fixed.
-const KNOWN_BUGS: &[&str] = &[];
-
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The regression inputs and hand-written seeds of `target`, sorted, without [`KNOWN_BUGS`].
+/// The regression inputs that still fail: the names in `tests/data/fuzz/KNOWN_BUGS`.
+fn known_bugs() -> Vec<String> {
+    std::fs::read_to_string(root().join("tests/data/fuzz/KNOWN_BUGS"))
+        .unwrap_or_default()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The regression inputs and hand-written seeds of `target`, sorted, without the known bugs.
 fn inputs(target: &str) -> Vec<PathBuf> {
+    let known = known_bugs();
     let mut v = Vec::new();
     let prefix = format!("{target}-");
     if let Ok(dir) = std::fs::read_dir(root().join("tests/data/fuzz")) {
         for e in dir.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with(&prefix) && !KNOWN_BUGS.contains(&name.as_str()) {
+            if name.starts_with(&prefix) && !known.contains(&name) {
                 v.push(e.path());
             }
         }
     }
     if let Ok(dir) = std::fs::read_dir(root().join("fuzz/seeds").join(target)) {
         v.extend(dir.flatten().map(|e| e.path()));
+    }
+    let corpus = match target {
+        "urdf" => Some(("tests/data/urdf_bad", "urdf")),
+        "muscles" => Some(("tests/data/muscles_bad", "xml")),
+        "protocols" => Some(("tests/data/protocols_bad", "xml")),
+        _ => None,
+    };
+    if let Some((dir, ext)) = corpus {
+        if let Ok(dir) = std::fs::read_dir(root().join(dir)) {
+            v.extend(
+                dir.flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|e| e == ext)),
+            );
+        }
     }
     v.sort();
     v
@@ -138,7 +162,10 @@ fn excitation_csv_case(text: &str) {
         panic!("a CSV table parsed into {f:?}");
     };
     assert!(!t.is_empty() && t.len() == u.len());
-    assert!(t.windows(2).all(|w| w[0] < w[1]), "times not increasing: {t:?}");
+    assert!(
+        t.windows(2).all(|w| w[0] < w[1]),
+        "times not increasing: {t:?}"
+    );
     assert!(u.iter().all(|x| (0.0..=1.0).contains(x)), "{u:?}");
     let mut probes = vec![f64::NEG_INFINITY, f64::MIN, 0.0, f64::MAX, f64::INFINITY];
     for w in t.windows(2) {
@@ -168,7 +195,25 @@ fn replay(target: &str, case: fn(&str)) {
             failed.push(f.display().to_string());
         }
     }
-    assert!(failed.is_empty(), "inputs of `{target}` that fail: {failed:#?}");
+    assert!(
+        failed.is_empty(),
+        "inputs of `{target}` that fail: {failed:#?}"
+    );
+}
+
+#[test]
+fn urdf_inputs_keep_the_target_checks() {
+    replay("urdf", urdf_case);
+}
+
+#[test]
+fn muscles_inputs_keep_the_target_checks() {
+    replay("muscles", muscles_case);
+}
+
+#[test]
+fn protocols_inputs_keep_the_target_checks() {
+    replay("protocols", protocols_case);
 }
 
 #[test]
@@ -179,4 +224,37 @@ fn values_inputs_keep_the_target_checks() {
 #[test]
 fn excitation_csv_inputs_keep_the_target_checks() {
     replay("excitation_csv", excitation_csv_case);
+}
+
+fn data_text(name: &str) -> String {
+    std::fs::read_to_string(root().join("tests/data/fuzz").join(name)).expect("readable input")
+}
+
+#[test]
+fn known_bugs_name_existing_inputs() {
+    for name in known_bugs() {
+        assert!(
+            root().join("tests/data/fuzz").join(&name).is_file(),
+            "tests/data/fuzz/KNOWN_BUGS names a missing file `{name}`"
+        );
+    }
+}
+
+/// Regression: the table `-1e308,0` / `1.7e308,1` parsed, and `ExcitationFn::value` at
+/// t = 1.43e308 computed `(t - t0) / (t1 - t0)` = inf / inf = NaN (an excitation outside [0, 1]
+/// that would reach the activation dynamics). Found by reading the interpolation and confirmed
+/// with the `excitation_csv` target's checks. Fixed: the interpolation works on halved
+/// differences, which cannot overflow.
+fn excitation_table_with_overflowing_interval_stays_in_range() {
+    let text = data_text("excitation_csv-overflowing_interval.csv");
+    match parse_excitation_csv(&text, "excitation.csv") {
+        // Rejecting the table is a fix too.
+        Err(e) => assert!(e.contains("excitation.csv"), "{e}"),
+        Ok(f) => {
+            let t = -1e308 * 0.1 + 1.7e308 * 0.9;
+            let v = f.value(t);
+            assert!((0.0..=1.0).contains(&v), "value({t}) = {v}");
+            excitation_csv_case(&text);
+        }
+    }
 }

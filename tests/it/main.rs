@@ -1,6 +1,7 @@
 mod bad_inputs;
 mod cli;
 mod faults;
+mod fuzz_regressions;
 mod inspect;
 mod model_files;
 mod muscle_opensim;

@@ -59,6 +59,7 @@ fn double_pendulum_conserves_energy() {
         k_max = k_max.max(k);
     }
     let drift = (e_max - e_min) / (k_max - k_min);
+    eprintln!("double pendulum, 10 s at rtol 1e-9: energy drift {drift:e} of the kinetic-energy range");
     assert!(k_max - k_min > 0.1, "the pendulum hardly moved");
     assert!(
         drift < 1e-6,
