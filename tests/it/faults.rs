@@ -205,6 +205,46 @@ fn a_killed_reproduce_leaves_the_previous_results_intact() {
     child.kill().unwrap(); // SIGKILL
     let _ = child.wait();
     assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
+    // SIGINT: the same.
+    let child = Command::new(bin())
+        .args([
+            "reproduce",
+            "--quiet",
+            "--no-choices",
+            "--variant",
+            "best-fit",
+            "--out",
+        ])
+        .arg(&out)
+        .env("MUSCLESIM_SLOW_WRITE_MS", "200")
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| {
+            e.file_name().to_string_lossy().contains(".new.")
+                && std::fs::read_dir(e.path())
+                    .map(|r| r.count() > 0)
+                    .unwrap_or(false)
+        })
+    {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the slowed run never started writing"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let pid = child.id() as i32;
+    // SAFETY: sending a signal to our own child process.
+    unsafe {
+        libc::kill(pid, libc::SIGINT);
+    }
+    let status = child.wait_with_output().unwrap().status;
+    assert!(!status.success());
+    assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
     let _ = std::fs::remove_dir_all(&d);
 }
 

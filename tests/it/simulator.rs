@@ -59,7 +59,9 @@ fn double_pendulum_conserves_energy() {
         k_max = k_max.max(k);
     }
     let drift = (e_max - e_min) / (k_max - k_min);
-    eprintln!("double pendulum, 10 s at rtol 1e-9: energy drift {drift:e} of the kinetic-energy range");
+    eprintln!(
+        "double pendulum, 10 s at rtol 1e-9: energy drift {drift:e} of the kinetic-energy range"
+    );
     assert!(k_max - k_min > 0.1, "the pendulum hardly moved");
     assert!(
         drift < 1e-6,
@@ -229,4 +231,63 @@ fn bad_setups_are_errors_not_panics() {
     };
     let e = Simulator::new(&m, cfg).err().unwrap().to_string();
     assert!(e.contains("ankle_r"), "{e}");
+}
+
+/// Real URDFs written by others simulate, not only load: every robot of the Pinocchio
+/// fixtures falls passively under gravity for 0.2 s with energy conserved.
+#[test]
+fn real_robots_simulate_passively() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/dynamics/robots");
+    let mut n = 0;
+    for robot in [
+        "panda/panda_arm7.urdf",
+        "ur5/ur5.urdf",
+        "solo12/solo12.urdf",
+        "talos_reduced/talos_reduced.urdf",
+    ] {
+        let path = root.join(robot);
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        let src = TextSource {
+            name: path.display().to_string(),
+            text,
+        };
+        let g = nalgebra::Vector3::new(0.0, 0.0, -9.81);
+        let (m, _) = compile_urdf(&src, g).unwrap_or_else(|d| panic!("{robot}: {d}"));
+        let mut cfg = RunConfig::new(&m, 0.2);
+        cfg.motions = (0..m.nq())
+            .map(|i| Motion::Free {
+                q0: 0.1 * (i as f64).sin(),
+                v0: 0.0,
+            })
+            .collect();
+        cfg.integrator.rtol = 1e-10;
+        cfg.integrator.atol = 1e-12;
+        let mut sim = Simulator::new(&m, cfg).unwrap_or_else(|e| panic!("{robot}: {e}"));
+        let traj = run(&mut sim);
+        let nf = m.nq();
+        let mut data = Data::new(&m.tree);
+        let mut y = vec![0.0; traj.dim()];
+        let mut energies = Vec::new();
+        for i in 0..=20 {
+            traj.state_at(i as f64 * 0.01, &mut y);
+            let (q, v) = (&y[..nf], &y[nf..2 * nf]);
+            energies.push(
+                dynamics::kinetic_energy(&m.tree, &mut data, q, v).unwrap()
+                    + dynamics::potential_energy(&m.tree, &mut data, q, &g).unwrap(),
+            );
+        }
+        traj.state_at(0.2, &mut y);
+        let ke = dynamics::kinetic_energy(&m.tree, &mut data, &y[..nf], &y[nf..2 * nf]).unwrap();
+        let spread = energies.iter().cloned().fold(f64::MIN, f64::max)
+            - energies.iter().cloned().fold(f64::MAX, f64::min);
+        assert!(ke > 1e-3, "{robot} did not move");
+        assert!(
+            spread < 1e-6 * ke.max(1.0),
+            "{robot}: energy spread {spread:e} J, kinetic energy {ke} J"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 4, "robots missing");
 }
