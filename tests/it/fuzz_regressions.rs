@@ -245,6 +245,7 @@ fn known_bugs_name_existing_inputs() {
 /// that would reach the activation dynamics). Found by reading the interpolation and confirmed
 /// with the `excitation_csv` target's checks. Fixed: the interpolation works on halved
 /// differences, which cannot overflow.
+#[test]
 fn excitation_table_with_overflowing_interval_stays_in_range() {
     let text = data_text("excitation_csv-overflowing_interval.csv");
     match parse_excitation_csv(&text, "excitation.csv") {
