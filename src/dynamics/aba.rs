@@ -3,9 +3,9 @@
 
 use super::data::{check_input, check_vector, Data};
 use super::error::DynamicsError;
-use super::spatial::Motion;
+use super::spatial::{mat_vec, rotate_symmetric, skew, Force, Motion, SpatialInertia, Transform};
 use super::tree::{JointMotion, Tree};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Forward dynamics: the accelerations `q̈ = M(q)⁻¹ (τ − h(q, v))` (rad/s² or m/s²) produced by
 /// generalised forces `tau` (N·m or N) at positions `q` and velocities `v`, under gravity
@@ -80,6 +80,10 @@ pub fn hybrid_dynamics<'d>(
 }
 
 /// The articulated-body algorithm; `prescribed = Some((q̈_known, free))` makes it hybrid.
+///
+/// Every spatial quantity is held in world coordinates about the world origin (as Pinocchio
+/// does): the articulated inertias and bias forces then pass to the parent without a frame
+/// change, and only the rigid inertia of each segment is rotated (once per call).
 fn articulated_body(
     tree: &Tree,
     data: &mut Data,
@@ -97,35 +101,58 @@ fn articulated_body(
     let nq = q.len();
     let is_free = |c: usize| prescribed.is_none_or(|(_, free)| free[c]);
 
-    // Pass 1, root to leaves: velocities, velocity-product accelerations, rigid inertias and
-    // bias forces pᵢ = vᵢ ×* Iᵢ vᵢ.
+    // Pass 1, root to leaves: world poses and axes, velocities, velocity-product accelerations
+    // cᵢ = vᵢ × Sᵢ q̇ᵢ, rigid inertias and bias forces pᵢ = vᵢ ×* Iᵢ vᵢ.
     data.velocity[0] = Motion::zero();
+    data.segment_world[0] = Transform::identity();
     for (i, b) in tree.segments.iter().enumerate().skip(1) {
         let c = b.coordinate;
-        let x = b.joint_transform(if c < nq { q[c] } else { 0.0 });
-        data.segment_transform[i] = x;
-        let mut vel = x.motion_to_child(&data.velocity[b.parent]);
-        if c < nq {
-            let s_qd = b.subspace_times(v[c]);
+        let moving = c < nq;
+        let local = b.joint_transform(if moving { q[c] } else { 0.0 });
+        let w = data.segment_world[b.parent].compose(&local);
+        let s = b.world_axis(&w);
+        let mut vel = data.velocity[b.parent];
+        if moving {
+            let s_qd = s.scale(v[c]);
             data.bias_acceleration[i] = vel.cross_motion(&s_qd);
             vel = vel.add(&s_qd);
         } else {
             data.bias_acceleration[i] = Motion::zero();
         }
+        // Rigid inertia about the world origin: A = I_c + m (|c|² 1 − c cᵀ), B = m [c]×, C = m 1.
+        let r = &w.rotation;
+        let m = b.mass;
+        let com = mat_vec(r, &b.com) + w.translation;
+        let ic = rotate_symmetric(r, &b.inertia_com);
+        let mc = com * m;
+        let inertia = SpatialInertia {
+            angular: ic + Matrix3::from_diagonal_element(mc.dot(&com)) - mc * com.transpose(),
+            coupling: skew(&mc),
+            linear: Matrix3::from_diagonal_element(m),
+        };
+        // Momentum (h, l) about the origin: l = m (v + ω × c), h = I_c ω + c × l.
+        let l = (vel.linear + vel.angular.cross(&com)) * m;
+        let h = mat_vec(&ic, &vel.angular) + com.cross(&l);
+        data.bias_force[i] = Force {
+            moment: vel.angular.cross(&h) + vel.linear.cross(&l),
+            force: vel.angular.cross(&l),
+        };
+        data.articulated[i] = inertia;
         data.velocity[i] = vel;
-        data.articulated[i] = b.inertia;
-        data.bias_force[i] = vel.cross_force(&b.inertia.mul_motion(&vel));
+        data.segment_world[i] = w;
+        data.axis_world[i] = s;
     }
 
     // Pass 2, leaves to root: articulated inertias and bias forces.
     for (i, b) in tree.segments.iter().enumerate().skip(1).rev() {
         let c = b.coordinate;
-        let ia = data.articulated[i];
-        let pa = data.bias_force[i];
+        let s = data.axis_world[i];
         let cb = data.bias_acceleration[i];
-        let (ia_passed, pa_passed) = if c < nq && is_free(c) {
-            let u = b.inertia_times_axis(&ia);
-            let d = b.project(&u);
+        let mut ia = data.articulated[i];
+        let mut pa = data.bias_force[i];
+        if c < nq && is_free(c) {
+            let u = ia.mul_motion(&s);
+            let d = s.dot(&u);
             let trace = match b.motion {
                 JointMotion::Prismatic(_) => ia.linear.trace(),
                 _ => ia.angular.trace(),
@@ -138,17 +165,15 @@ fn articulated_body(
                 });
             }
             let inv_d = 1.0 / d;
-            let u_s = tau[c] - b.project(&pa);
+            let u_s = tau[c] - s.dot(&pa);
             data.u_force[i] = u;
             data.inv_d[i] = inv_d;
             data.u_scalar[i] = u_s;
             if b.parent == 0 {
                 continue;
             }
-            let mut ia_a = ia;
-            ia_a.sub_rank_one(&u, inv_d);
-            let pa_a = pa.add(&ia_a.mul_motion(&cb)).add(&u.scale(u_s * inv_d));
-            (ia_a, pa_a)
+            ia.sub_rank_one(&u, inv_d);
+            pa = pa.add(&ia.mul_motion(&cb)).add(&u.scale(u_s * inv_d));
         } else {
             if b.parent == 0 {
                 continue;
@@ -158,16 +183,13 @@ fn articulated_body(
             let mut acc = cb;
             if c < nq {
                 if let Some((known, _)) = prescribed {
-                    acc = acc.add(&b.subspace_times(known[c]));
+                    acc = acc.add(&s.scale(known[c]));
                 }
             }
-            (ia, pa.add(&ia.mul_motion(&acc)))
-        };
-        let x = &data.segment_transform[i];
-        let moved = ia_passed.to_parent(x);
-        data.articulated[b.parent].add_assign(&moved);
-        let pf = x.force_to_parent(&pa_passed);
-        data.bias_force[b.parent] = data.bias_force[b.parent].add(&pf);
+            pa = pa.add(&ia.mul_motion(&acc));
+        }
+        data.articulated[b.parent].add_assign(&ia);
+        data.bias_force[b.parent] = data.bias_force[b.parent].add(&pa);
     }
 
     // Pass 3, root to leaves: accelerations.
@@ -177,24 +199,23 @@ fn articulated_body(
     };
     for (i, b) in tree.segments.iter().enumerate().skip(1) {
         let c = b.coordinate;
-        let mut acc = data.segment_transform[i]
-            .motion_to_child(&data.acceleration[b.parent])
-            .add(&data.bias_acceleration[i]);
+        let s = &data.axis_world[i];
+        let mut acc = data.acceleration[b.parent].add(&data.bias_acceleration[i]);
         if c < nq {
             if is_free(c) {
                 let qdd = (data.u_scalar[i] - acc.dot(&data.u_force[i])) * data.inv_d[i];
                 data.qdd[c] = qdd;
                 data.tau_required[c] = tau[c];
-                acc = acc.add(&b.subspace_times(qdd));
+                acc = acc.add(&s.scale(qdd));
             } else if let Some((known, _)) = prescribed {
                 let qdd = known[c];
                 data.qdd[c] = qdd;
-                acc = acc.add(&b.subspace_times(qdd));
+                acc = acc.add(&s.scale(qdd));
                 // The force the joint transmits: fᵢ = Iᵃᵢ aᵢ + pᵃᵢ (RBDA Eq. 7.36).
                 let f = data.articulated[i]
                     .mul_motion(&acc)
                     .add(&data.bias_force[i]);
-                data.tau_required[c] = b.project(&f);
+                data.tau_required[c] = s.dot(&f);
             }
         }
         data.acceleration[i] = acc;

@@ -17,6 +17,10 @@ pub struct Data {
     /// Parent-from-segment transforms at the last `q` (segments = moving joints with the
     /// fixed-joint bodies welded to them; scratch of the dynamics algorithms).
     pub(crate) segment_transform: Vec<Transform>,
+    /// `aba`: world-from-segment transforms (scratch).
+    pub(crate) segment_world: Vec<Transform>,
+    /// `aba`: joint motion subspace of every segment in world coordinates (scratch).
+    pub(crate) axis_world: Vec<Motion>,
     /// World-from-body transforms as matrices (set with `world_pose`).
     pub world: Vec<Transform>,
     /// Segment spatial velocity in the segment frame (rad/s, m/s) (scratch).
@@ -59,6 +63,8 @@ impl Data {
         Data {
             world_pose: vec![Isometry3::identity(); nb],
             segment_transform: vec![Transform::identity(); n],
+            segment_world: vec![Transform::identity(); n],
+            axis_world: vec![Motion::zero(); n],
             world: vec![Transform::identity(); nb],
             velocity: vec![Motion::zero(); n],
             acceleration: vec![Motion::zero(); n],

@@ -35,8 +35,13 @@
 //!   `Sᵀ (Iᵃ a + pᵃ)`. This equals solving the free block of the partitioned mass matrix.
 //! - Bodies welded by fixed joints are merged into one segment when the tree is built (as
 //!   Pinocchio does), so the dynamics loop over moving joints only.
+//! - `aba` and `hybrid_dynamics` hold every spatial quantity in world coordinates about the world
+//!   origin (as Pinocchio does), not in body frames: articulated inertias then pass to the parent
+//!   without the `X* Iᵃ X⁻¹` change of frame, and only each segment's rigid inertia is rotated.
+//!   RNEA and CRBA stay in body frames, where they need fewer operations.
 //! - Singular articulated inertia of a free coordinate is an error naming the joint (relative
-//!   threshold 1e-12 of the block trace), not a NaN.
+//!   threshold 1e-12 of the trace of the world-frame block about the world origin, angular for
+//!   revolute, linear for prismatic joints), not a NaN.
 //! - URDF `<dynamics damping friction>`, `<mimic>` coupling, safety controllers, calibration,
 //!   visual and collision geometry (mesh files are never opened) are ignored; mimic joints
 //!   become independent coordinates with a warning.

@@ -90,10 +90,9 @@ fn rnea_impl(
         }
         data.velocity[i] = vel;
         data.acceleration[i] = acc;
-        let inertia = &b.inertia;
-        data.joint_force[i] = inertia
-            .mul_motion(&acc)
-            .add(&vel.cross_force(&inertia.mul_motion(&vel)));
+        data.joint_force[i] = b
+            .rigid_times(&acc)
+            .add(&vel.cross_force(&b.rigid_times(&vel)));
     }
     for (i, b) in tree.segments.iter().enumerate().skip(1).rev() {
         let f = data.joint_force[i];

@@ -15,6 +15,47 @@ pub(crate) fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `m v`, written out element by element (nalgebra's generic product is not always inlined
+/// in the hot loops).
+#[inline(always)]
+pub(crate) fn mat_vec(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        m[(0, 0)] * v.x + m[(0, 1)] * v.y + m[(0, 2)] * v.z,
+        m[(1, 0)] * v.x + m[(1, 1)] * v.y + m[(1, 2)] * v.z,
+        m[(2, 0)] * v.x + m[(2, 1)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// `mᵀ v`, written out element by element.
+#[inline(always)]
+pub(crate) fn mat_tr_vec(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        m[(0, 0)] * v.x + m[(1, 0)] * v.y + m[(2, 0)] * v.z,
+        m[(0, 1)] * v.x + m[(1, 1)] * v.y + m[(2, 1)] * v.z,
+        m[(0, 2)] * v.x + m[(1, 2)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// `a b`, written out column by column.
+#[inline(always)]
+pub(crate) fn mat_mul(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let c0 = mat_vec(a, &Vector3::new(b[(0, 0)], b[(1, 0)], b[(2, 0)]));
+    let c1 = mat_vec(a, &Vector3::new(b[(0, 1)], b[(1, 1)], b[(2, 1)]));
+    let c2 = mat_vec(a, &Vector3::new(b[(0, 2)], b[(1, 2)], b[(2, 2)]));
+    Matrix3::from_columns(&[c0, c1, c2])
+}
+
+/// `r s rᵀ` for a symmetric `s` (only the upper triangle of the result is computed).
+#[inline(always)]
+pub(crate) fn rotate_symmetric(r: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    // t = r s, then (t rᵀ)_ij = t_i · r_j (rows).
+    let t = mat_mul(r, s);
+    let e =
+        |i: usize, j: usize| t[(i, 0)] * r[(j, 0)] + t[(i, 1)] * r[(j, 1)] + t[(i, 2)] * r[(j, 2)];
+    let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+}
+
 /// A spatial motion vector (velocity or acceleration) in some body frame.
 ///
 /// `angular` in rad/s (rad/s² for accelerations); `linear` in m/s (m/s²): the velocity of the
@@ -39,7 +80,7 @@ impl Motion {
 
     /// Spatial cross product of motions `self ×ₘ m` (Featherstone Eq. 2.31):
     /// `(ω × ω₂, ω × v₂ + v × ω₂)`.
-    #[inline]
+    #[inline(always)]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
         Motion {
             angular: self.angular.cross(&m.angular),
@@ -49,7 +90,7 @@ impl Motion {
 
     /// Spatial cross product of a motion with a force `self ×* f` (Featherstone Eq. 2.32):
     /// `(ω × n + v × f, ω × f)`.
-    #[inline]
+    #[inline(always)]
     pub fn cross_force(&self, f: &Force) -> Force {
         Force {
             moment: self.angular.cross(&f.moment) + self.linear.cross(&f.force),
@@ -58,7 +99,7 @@ impl Motion {
     }
 
     /// Component-wise sum.
-    #[inline]
+    #[inline(always)]
     pub fn add(&self, m: &Motion) -> Motion {
         Motion {
             angular: self.angular + m.angular,
@@ -67,7 +108,7 @@ impl Motion {
     }
 
     /// Scales both parts by `s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, s: f64) -> Motion {
         Motion {
             angular: self.angular * s,
@@ -76,7 +117,7 @@ impl Motion {
     }
 
     /// The power pairing `m · f = ω·n + v·f` (W for velocity and force).
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, f: &Force) -> f64 {
         self.angular.dot(&f.moment) + self.linear.dot(&f.force)
     }
@@ -102,7 +143,7 @@ impl Force {
     }
 
     /// Component-wise sum.
-    #[inline]
+    #[inline(always)]
     pub fn add(&self, f: &Force) -> Force {
         Force {
             moment: self.moment + f.moment,
@@ -111,7 +152,7 @@ impl Force {
     }
 
     /// Component-wise difference.
-    #[inline]
+    #[inline(always)]
     pub fn sub(&self, f: &Force) -> Force {
         Force {
             moment: self.moment - f.moment,
@@ -120,7 +161,7 @@ impl Force {
     }
 
     /// Scales both parts by `s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, s: f64) -> Force {
         Force {
             moment: self.moment * s,
@@ -149,59 +190,61 @@ impl Transform {
     }
 
     /// Composition `self ∘ other` (other maps c→b, self maps b→a; result maps c→a).
-    #[inline]
+    #[inline(always)]
     pub fn compose(&self, other: &Transform) -> Transform {
         Transform {
-            rotation: self.rotation * other.rotation,
-            translation: self.rotation * other.translation + self.translation,
+            rotation: mat_mul(&self.rotation, &other.rotation),
+            translation: mat_vec(&self.rotation, &other.translation) + self.translation,
         }
     }
 
     /// Maps a point from child to parent coordinates.
-    #[inline]
+    #[inline(always)]
     pub fn point(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        self.rotation * p + self.translation
+        mat_vec(&self.rotation, p) + self.translation
     }
 
     /// Motion from child to parent coordinates: `ω_p = R ω`, `v_p = R v + p × ω_p`.
-    #[inline]
+    #[inline(always)]
     pub fn motion_to_parent(&self, m: &Motion) -> Motion {
-        let angular = self.rotation * m.angular;
+        let angular = mat_vec(&self.rotation, &m.angular);
         Motion {
             angular,
-            linear: self.rotation * m.linear + self.translation.cross(&angular),
+            linear: mat_vec(&self.rotation, &m.linear) + self.translation.cross(&angular),
         }
     }
 
     /// Motion from parent to child coordinates: `ω = Rᵀ ω_p`, `v = Rᵀ (v_p − p × ω_p)`.
-    #[inline]
+    #[inline(always)]
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
         Motion {
-            angular: self.rotation.tr_mul(&m.angular),
-            linear: self
-                .rotation
-                .tr_mul(&(m.linear - self.translation.cross(&m.angular))),
+            angular: mat_tr_vec(&self.rotation, &m.angular),
+            linear: mat_tr_vec(
+                &self.rotation,
+                &(m.linear - self.translation.cross(&m.angular)),
+            ),
         }
     }
 
     /// Force from child to parent coordinates: `f_p = R f`, `n_p = R n + p × f_p`.
-    #[inline]
+    #[inline(always)]
     pub fn force_to_parent(&self, f: &Force) -> Force {
-        let force = self.rotation * f.force;
+        let force = mat_vec(&self.rotation, &f.force);
         Force {
-            moment: self.rotation * f.moment + self.translation.cross(&force),
+            moment: mat_vec(&self.rotation, &f.moment) + self.translation.cross(&force),
             force,
         }
     }
 
     /// Force from parent to child coordinates: `f = Rᵀ f_p`, `n = Rᵀ (n_p − p × f_p)`.
-    #[inline]
+    #[inline(always)]
     pub fn force_to_child(&self, f: &Force) -> Force {
         Force {
-            moment: self
-                .rotation
-                .tr_mul(&(f.moment - self.translation.cross(&f.force))),
-            force: self.rotation.tr_mul(&f.force),
+            moment: mat_tr_vec(
+                &self.rotation,
+                &(f.moment - self.translation.cross(&f.force)),
+            ),
+            force: mat_tr_vec(&self.rotation, &f.force),
         }
     }
 }
@@ -244,16 +287,16 @@ impl SpatialInertia {
     }
 
     /// `I · m`: the momentum (or force) of motion `m`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, m: &Motion) -> Force {
         Force {
-            moment: self.angular * m.angular + self.coupling * m.linear,
-            force: self.coupling.tr_mul(&m.angular) + self.linear * m.linear,
+            moment: mat_vec(&self.angular, &m.angular) + mat_vec(&self.coupling, &m.linear),
+            force: mat_tr_vec(&self.coupling, &m.angular) + mat_vec(&self.linear, &m.linear),
         }
     }
 
     /// Component-wise sum.
-    #[inline]
+    #[inline(always)]
     pub fn add_assign(&mut self, o: &SpatialInertia) {
         self.angular += o.angular;
         self.coupling += o.coupling;
@@ -262,7 +305,7 @@ impl SpatialInertia {
 
     /// Subtracts the rank-one term `u uᵀ / d` for a force-like `u` (ABA Eq. 7.43 update
     /// `Iᵃ = I − U D⁻¹ Uᵀ`).
-    #[inline]
+    #[inline(always)]
     pub fn sub_rank_one(&mut self, u: &Force, inv_d: f64) {
         let un = u.moment * inv_d;
         let uf = u.force * inv_d;
@@ -274,12 +317,12 @@ impl SpatialInertia {
     /// The inertia expressed in the parent frame of transform `x` (child → parent):
     /// `X* I X⁻¹`, first rotating every block, then shifting the origin by `p`:
     /// `A' = A − B[p] + [p]Bᵀ − [p]C[p]` (and `[p]Bᵀ = −(B[p])ᵀ`), `B' = B + [p]C`, `C' = C`.
-    #[inline]
+    #[inline(always)]
     pub fn to_parent(&self, x: &Transform) -> SpatialInertia {
         let r = &x.rotation;
-        let a = r * self.angular * r.transpose();
-        let b = r * self.coupling * r.transpose();
-        let c = r * self.linear * r.transpose();
+        let a = rotate_symmetric(r, &self.angular);
+        let b = mat_mul(&mat_mul(r, &self.coupling), &r.transpose());
+        let c = rotate_symmetric(r, &self.linear);
         let p = skew(&x.translation);
         let pc = p * c;
         let bp = b * p;

@@ -1,7 +1,7 @@
 //! The kinematic tree: bodies in parent-first order, each with the joint that connects it to its
 //! parent, its placement and its inertia.
 
-use super::spatial::{Force, Motion, SpatialInertia, Transform};
+use super::spatial::{mat_vec, skew, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 use std::collections::HashMap;
 use std::fmt;
@@ -304,11 +304,72 @@ pub(crate) struct BodyConstants {
     pub(crate) coordinate: usize,
     /// The body this joint moves (for segments: the body at the segment's root).
     pub(crate) body: usize,
+    /// `Some(k)` when the joint axis is exactly the unit vector `e_k` (fast paths).
+    pub(crate) aligned: Option<usize>,
+    /// Mass of `inertia`, kg.
+    pub(crate) mass: f64,
+    /// Centre of mass of `inertia` in this frame, m (zero when massless).
+    pub(crate) com: Vector3<f64>,
+    /// Inertia of `inertia` about its centre of mass, frame axes, kg·m².
+    pub(crate) inertia_com: Matrix3<f64>,
 }
 
 impl BodyConstants {
+    /// Constants with the derived fields (`aligned`, `mass`, `com`, `inertia_com`) filled from
+    /// `motion` and `inertia`.
+    fn new(
+        parent: usize,
+        placement: Transform,
+        inertia: SpatialInertia,
+        motion: JointMotion,
+        coordinate: usize,
+        body: usize,
+    ) -> BodyConstants {
+        let mut b = BodyConstants {
+            parent,
+            placement,
+            inertia,
+            motion,
+            coordinate,
+            body,
+            aligned: None,
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::zeros(),
+        };
+        b.derive();
+        b
+    }
+
+    /// Recomputes the derived fields after `inertia` or `motion` changed.
+    fn derive(&mut self) {
+        let axis = match self.motion {
+            JointMotion::Fixed => None,
+            JointMotion::Revolute(a) | JointMotion::Prismatic(a) => Some(a),
+        };
+        self.aligned = axis.and_then(|a| {
+            (0..3).find(|&k| a[k] == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0)
+        });
+        // A rigid inertia has C = m 1, B = m [c]×, A = I_c − m [c]×².
+        let i = &self.inertia;
+        let m = i.linear.trace() / 3.0;
+        self.mass = m;
+        self.com = if m > 0.0 {
+            let b = &i.coupling;
+            Vector3::new(
+                b[(2, 1)] - b[(1, 2)],
+                b[(0, 2)] - b[(2, 0)],
+                b[(1, 0)] - b[(0, 1)],
+            ) / (2.0 * m)
+        } else {
+            Vector3::zeros()
+        };
+        let c = skew(&self.com);
+        self.inertia_com = i.angular + c * c * m;
+    }
+
     /// Parent-from-child transform at joint position `q` (rad or m; ignored for fixed joints).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joint_transform(&self, q: f64) -> Transform {
         match self.motion {
             JointMotion::Fixed => self.placement,
@@ -316,9 +377,7 @@ impl BodyConstants {
                 let (s, c) = q.sin_cos();
                 let p = &self.placement.rotation;
                 // Axis along a coordinate axis (most URDFs): rotate two columns of the placement.
-                let aligned =
-                    |k: usize| a[k] == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0;
-                let rotation = if let Some(k) = (0..3).find(|&k| aligned(k)) {
+                let rotation = if let Some(k) = self.aligned {
                     let (i, j) = ((k + 1) % 3, (k + 2) % 3);
                     let (ci, cj) = (p.column(i).into_owned(), p.column(j).into_owned());
                     let mut r = *p;
@@ -353,8 +412,44 @@ impl BodyConstants {
         }
     }
 
+    /// The joint's motion subspace `S` in world coordinates about the world origin, for the
+    /// segment at world pose `w` (child → world): revolute `(a, o × a)`, prismatic `(0, a)`,
+    /// with `a` the world axis and `o` the joint origin; zero for fixed joints.
+    #[inline(always)]
+    pub(crate) fn world_axis(&self, w: &Transform) -> Motion {
+        let axis = |a: &Vector3<f64>| match self.aligned {
+            Some(k) => w.rotation.column(k).into_owned(),
+            None => mat_vec(&w.rotation, a),
+        };
+        match self.motion {
+            JointMotion::Fixed => Motion::zero(),
+            JointMotion::Revolute(a) => {
+                let a = axis(&a);
+                Motion {
+                    angular: a,
+                    linear: w.translation.cross(&a),
+                }
+            }
+            JointMotion::Prismatic(a) => Motion {
+                angular: Vector3::zeros(),
+                linear: axis(&a),
+            },
+        }
+    }
+
+    /// `I v` for this frame's rigid inertia (momentum of motion `v`, or `I a` for an
+    /// acceleration): `f = m (v + ω × c)`, `n = I_c ω + c × f`.
+    #[inline(always)]
+    pub(crate) fn rigid_times(&self, v: &Motion) -> Force {
+        let force = (v.linear + v.angular.cross(&self.com)) * self.mass;
+        Force {
+            moment: mat_vec(&self.inertia_com, &v.angular) + self.com.cross(&force),
+            force,
+        }
+    }
+
     /// `I S`: the inertia applied to the unit motion of this joint (force-like).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn inertia_times_axis(&self, i: &SpatialInertia) -> Force {
         match self.motion {
             JointMotion::Fixed => Force::zero(),
@@ -370,7 +465,7 @@ impl BodyConstants {
     }
 
     /// `Sᵀ f`: the component of a force along this joint's motion.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn project(&self, f: &Force) -> f64 {
         match self.motion {
             JointMotion::Fixed => 0.0,
@@ -380,7 +475,7 @@ impl BodyConstants {
     }
 
     /// The joint motion subspace times a rate, `S · qd`, in the child frame.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn subspace_times(&self, qd: f64) -> Motion {
         match self.motion {
             JointMotion::Fixed => Motion::zero(),
@@ -548,20 +643,22 @@ impl Tree {
         let constants: Vec<BodyConstants> = bodies
             .iter()
             .enumerate()
-            .map(|(i, b)| BodyConstants {
-                body: i,
-                parent: b.parent.unwrap_or(0),
-                placement: Transform {
-                    rotation: *b.placement.rotation.to_rotation_matrix().matrix(),
-                    translation: b.placement.translation.vector,
-                },
-                inertia: SpatialInertia::rigid(b.mass, &b.com, &b.inertia_com),
-                motion: match &b.joint {
-                    JointKind::Fixed => JointMotion::Fixed,
-                    JointKind::Revolute { axis } => JointMotion::Revolute(axis.into_inner()),
-                    JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
-                },
-                coordinate: b.coordinate.unwrap_or(usize::MAX),
+            .map(|(i, b)| {
+                BodyConstants::new(
+                    b.parent.unwrap_or(0),
+                    Transform {
+                        rotation: *b.placement.rotation.to_rotation_matrix().matrix(),
+                        translation: b.placement.translation.vector,
+                    },
+                    SpatialInertia::rigid(b.mass, &b.com, &b.inertia_com),
+                    match &b.joint {
+                        JointKind::Fixed => JointMotion::Fixed,
+                        JointKind::Revolute { axis } => JointMotion::Revolute(axis.into_inner()),
+                        JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
+                    },
+                    b.coordinate.unwrap_or(usize::MAX),
+                    i,
+                )
             })
             .collect();
         let segments = merge_fixed(&constants);
@@ -630,14 +727,14 @@ fn merge_fixed(constants: &[BodyConstants]) -> Vec<BodyConstants> {
     let mut frame_in_segment = vec![Transform::identity(); constants.len()];
     for (i, b) in constants.iter().enumerate() {
         if i == 0 {
-            segments.push(BodyConstants {
-                parent: 0,
-                placement: Transform::identity(),
-                inertia: b.inertia,
-                motion: JointMotion::Fixed,
-                coordinate: usize::MAX,
-                body: 0,
-            });
+            segments.push(BodyConstants::new(
+                0,
+                Transform::identity(),
+                b.inertia,
+                JointMotion::Fixed,
+                usize::MAX,
+                0,
+            ));
             continue;
         }
         let parent_segment = segment_of[b.parent];
@@ -651,16 +748,18 @@ fn merge_fixed(constants: &[BodyConstants]) -> Vec<BodyConstants> {
             }
             _ => {
                 segment_of[i] = segments.len();
-                segments.push(BodyConstants {
-                    parent: parent_segment,
+                segments.push(BodyConstants::new(
+                    parent_segment,
                     placement,
-                    inertia: b.inertia,
-                    motion: b.motion,
-                    coordinate: b.coordinate,
-                    body: i,
-                });
+                    b.inertia,
+                    b.motion,
+                    b.coordinate,
+                    i,
+                ));
             }
         }
     }
+    // The welded inertias changed the segments' rigid parameters.
+    segments.iter_mut().for_each(BodyConstants::derive);
     segments
 }

@@ -41,7 +41,10 @@ fn lengths_and_moment_arms_match_opensim_to_1e9() {
         n += 1;
     }
     assert_eq!(n, 4 * 61);
-    eprintln!("against OpenSim: largest length difference {:e} m, moment arm {:e} m", worst.0, worst.1);
+    eprintln!(
+        "against OpenSim: largest length difference {:e} m, moment arm {:e} m",
+        worst.0, worst.1
+    );
     assert!(
         worst.0 < 1e-9 && worst.1 < 1e-9,
         "largest differences: length {:e} m, moment arm {:e} m",
