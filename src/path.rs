@@ -52,9 +52,35 @@ impl Condition {
 /// The path of one musculotendon unit, with what it needs precomputed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
+    /// The points, in order. The segment table below is built from their bodies and
+    /// conditions by [`Path::new`]: build a new path rather than change those.
     pub points: Vec<PathPoint>,
     /// Coordinates that can change this path's length (sorted).
     pub coordinates: Vec<usize>,
+    /// For every pair (i, j) of points that can be consecutive (only conditional points
+    /// between them), `segment_terms[i * n + j]` is the range of `terms` holding the joints
+    /// between their bodies; other entries are empty. Precomputed so that evaluation does not
+    /// walk the tree.
+    segment_terms: Vec<(u32, u32)>,
+    /// Joint terms of all segments, in the order the tree walk visits them.
+    terms: Vec<JointTerm>,
+}
+
+/// One joint between the two ends of a segment: the end's point moves with `body`'s joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct JointTerm {
+    /// The body below the joint (its world frame carries the joint axis and origin).
+    body: usize,
+    /// The joint's coordinate.
+    coordinate: usize,
+    /// Revolute (else prismatic).
+    revolute: bool,
+    /// Joint axis in the body frame (unit).
+    axis: Vector3<f64>,
+    /// +1 for the segment's end point, -1 for its start point.
+    sign: f64,
+    /// The term belongs to the end point (else to the start point).
+    at_end: bool,
 }
 
 /// Length and speed of a path at one state.
@@ -116,29 +142,18 @@ impl TreeTopology {
         }
     }
 
-    /// Add u . dp/dq_j to `grad[j]` for every joint j between `body` and the common ancestor
-    /// `stop`, for the world point `p` on `body`, times `sign`.
-    #[allow(clippy::too_many_arguments)]
-    fn add_gradient(
-        &self,
-        data: &Data,
-        mut body: usize,
-        stop: usize,
-        p: &Vector3<f64>,
-        u: &Vector3<f64>,
-        sign: f64,
-        grad: &mut [f64],
-    ) {
+    /// Push the joint terms between `body` and the common ancestor `stop`, walking up.
+    fn push_terms(&self, mut body: usize, stop: usize, at_end: bool, out: &mut Vec<JointTerm>) {
         while body != stop {
-            if let Some((c, revolute, axis)) = self.joint[body] {
-                let w = &data.world[body];
-                let a = w.rotation * axis;
-                let dp = if revolute {
-                    a.cross(&(p - w.translation))
-                } else {
-                    a
-                };
-                grad[c] += sign * u.dot(&dp);
+            if let Some((coordinate, revolute, axis)) = self.joint[body] {
+                out.push(JointTerm {
+                    body,
+                    coordinate,
+                    revolute,
+                    axis,
+                    sign: if at_end { 1.0 } else { -1.0 },
+                    at_end,
+                });
             }
             body = self.parent[body];
         }
@@ -157,13 +172,22 @@ impl TreeTopology {
 }
 
 impl Path {
-    /// A path over `points`; `coordinates` is filled from the topology.
+    /// A path over `points`; `coordinates` and the segment table are filled from the topology.
     pub fn new(points: Vec<PathPoint>, topo: &TreeTopology) -> Path {
+        let n = points.len();
         let mut coords = Vec::new();
+        let mut segment_terms = vec![(0u32, 0u32); n * n];
+        let mut terms = Vec::new();
         for (i, a) in points.iter().enumerate() {
             // Any later point may follow `a` when the points between are conditional.
-            for b in &points[i + 1..] {
+            for (j, b) in points.iter().enumerate().skip(i + 1) {
                 topo.coordinates_between(a.body, b.body, &mut coords);
+                let start = terms.len();
+                let stop = topo.common_ancestor(a.body, b.body);
+                // Same order as the gradient sums: the end point's joints, then the start's.
+                topo.push_terms(b.body, stop, true, &mut terms);
+                topo.push_terms(a.body, stop, false, &mut terms);
+                segment_terms[i * n + j] = (start as u32, terms.len() as u32);
                 if b.condition.is_none() {
                     break;
                 }
@@ -177,43 +201,61 @@ impl Path {
         Path {
             points,
             coordinates: coords,
+            segment_terms,
+            terms,
         }
     }
 
     /// Length, speed and the moment arms `arms[j] = -dL/dq_j` for every coordinate
     /// (`arms.len()` = nq; entries of coordinates the path does not cross are set to 0).
-    /// `data` must hold the world poses of `q` (forward kinematics done).
+    /// `data` must hold the world poses of `q` (forward kinematics done). `_topo` is the
+    /// topology the path was built with (its joints are already in the path's segment table).
     pub fn evaluate(
         &self,
-        topo: &TreeTopology,
+        _topo: &TreeTopology,
         data: &Data,
         q: &[f64],
         v: &[f64],
         arms: &mut [f64],
     ) -> PathEval {
         arms.iter_mut().for_each(|a| *a = 0.0);
+        let n = self.points.len();
         let mut length = 0.0;
+        // (point index, world position) of the last active point.
         let mut prev: Option<(usize, Vector3<f64>)> = None;
-        for p in &self.points {
+        for (i, p) in self.points.iter().enumerate() {
             if let Some(c) = &p.condition {
                 if !c.active(q) {
                     continue;
                 }
             }
             let w = data.world[p.body].point(&p.local);
-            if let Some((pb, pw)) = prev {
+            if let Some((ia, pw)) = prev {
                 let d = w - pw;
                 let l = d.norm();
                 length += l;
                 if l > 0.0 {
                     let u = d / l;
-                    let stop = topo.common_ancestor(pb, p.body);
+                    let (t0, t1) = self
+                        .segment_terms
+                        .get(ia * n + i)
+                        .copied()
+                        .unwrap_or((0, 0));
                     // dL/dq accumulated in `arms`, negated below.
-                    topo.add_gradient(data, p.body, stop, &w, &u, 1.0, arms);
-                    topo.add_gradient(data, pb, stop, &pw, &u, -1.0, arms);
+                    for t in &self.terms[t0 as usize..t1 as usize] {
+                        let f = &data.world[t.body];
+                        let a = f.rotation * t.axis;
+                        let dp = if t.revolute {
+                            let x = if t.at_end { &w } else { &pw };
+                            a.cross(&(x - f.translation))
+                        } else {
+                            a
+                        };
+                        arms[t.coordinate] += t.sign * u.dot(&dp);
+                    }
                 }
             }
-            prev = Some((p.body, w));
+            prev = Some((i, w));
         }
         let mut speed = 0.0;
         for c in &self.coordinates {

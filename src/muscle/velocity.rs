@@ -49,15 +49,18 @@ pub fn fiber_velocity_from_force(
     // Work in x = F / (a f_l): Eq. 6 is homogeneous of degree 0 in (F, a f_l). The clamp only
     // keeps absurd inputs from overflowing.
     let x = (active_force / afl).clamp(-MAX_FORCE_RATIO, MAX_FORCE_RATIO);
-    // (2 + 2/A_f) / (F_len - 1): d b / d F = -k_len a f_l on the lengthening branch.
-    let k_len = (2.0 + 2.0 / shape.a_f) / (shape.f_len - 1.0);
-    let x_high = shape.extrapolation_threshold * shape.f_len;
     if x <= 0.0 {
         // Tangent of the shortening branch at F = 0 (b = a f_l, db/dF = 1/A_f).
-        -c + c * (1.0 + 1.0 / shape.a_f) * x
-    } else if x <= 1.0 {
-        c * (x - 1.0) / (1.0 + x / shape.a_f)
-    } else if x < x_high {
+        return -c + c * (1.0 + 1.0 / shape.a_f) * x;
+    }
+    if x <= 1.0 {
+        return c * (x - 1.0) / (1.0 + x / shape.a_f);
+    }
+    // (2 + 2/A_f) / (F_len - 1): d b / d F = -k_len a f_l on the lengthening branch (computed
+    // only here: the shortening branches above are the common case).
+    let k_len = (2.0 + 2.0 / shape.a_f) / (shape.f_len - 1.0);
+    let x_high = shape.extrapolation_threshold * shape.f_len;
+    if x < x_high {
         c * (x - 1.0) / (k_len * (shape.f_len - x))
     } else {
         let b = k_len * (shape.f_len - x_high);

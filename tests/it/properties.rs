@@ -211,6 +211,39 @@ proptest! {
     }
 
     #[test]
+    fn passive_random_trees_conserve_energy(links in tree()) {
+        use musclesim::integrate::ObserverAction;
+        use musclesim::simulate::{Motion, RunConfig, Simulator};
+        let u = TextSource { name: "random.urdf".into(), text: urdf(&links) };
+        let g = Vector3::new(0.0, 0.0, -9.81);
+        let (model, _) = musclesim::compile::compile_urdf(&u, g).unwrap();
+        let nq = model.nq();
+        prop_assume!(nq > 0);
+        let mut cfg = RunConfig::new(&model, 0.1);
+        cfg.motions = (0..nq).map(|i| Motion::Free { q0: 0.3 * (i as f64).cos(), v0: 0.0 }).collect();
+        cfg.integrator.rtol = 1e-10;
+        cfg.integrator.atol = 1e-12;
+        let mut sim = Simulator::new(&model, cfg).unwrap();
+        let mut y = sim.initial_state().unwrap();
+        let mut data = Data::new(&model.tree);
+        let mut energies = Vec::new();
+        let tree = &model.tree;
+        sim.run(&mut y, |v| {
+            let s = v.y_new();
+            let (q, qd) = (&s[..nq], &s[nq..2 * nq]);
+            let k = musclesim::dynamics::kinetic_energy(tree, &mut data, q, qd).unwrap();
+            let p = musclesim::dynamics::potential_energy(tree, &mut data, q, &g).unwrap();
+            energies.push((k + p, k));
+            ObserverAction::Continue
+        })
+        .unwrap();
+        let e_max = energies.iter().map(|e| e.0).fold(f64::MIN, f64::max);
+        let e_min = energies.iter().map(|e| e.0).fold(f64::MAX, f64::min);
+        let k_max = energies.iter().map(|e| e.1).fold(0.0, f64::max);
+        prop_assert!(e_max - e_min <= 1e-6 * k_max.max(1e-3), "energy spread {:e} J, largest kinetic energy {k_max} J", e_max - e_min);
+    }
+
+    #[test]
     fn csv_tables_round_trip(rows in prop::collection::vec(prop::collection::vec(-1e12f64..1e12, 3), 1..20)) {
         let t = Table { columns: vec!["time".into(), "a".into(), "b".into()], rows };
         let back = Table::from_csv(&t.to_csv(&["header".into()])).unwrap();
