@@ -210,6 +210,8 @@ pub struct RunOptions {
     pub twitch_lag: Option<f64>,
     /// Override the torque reference of every protocol.
     pub torque: Option<TorqueReference>,
+    /// Multiply every protocol's tolerances by this (for convergence checks).
+    pub tolerance_factor: Option<f64>,
     /// Keep only the outcome values, not the sampled series behind the figures.
     pub skip_series: bool,
     /// Initial state of slack muscles (see [`RunConfig::literal_start_slack_strain`]).
@@ -274,13 +276,22 @@ pub fn run_study(
     Ok(out)
 }
 
-fn integrator_for(study: &Study, opts: &RunOptions) -> IntegratorSpec {
-    let mut s = study.integrator.clone();
+/// The protocol's integrator settings (its own, else the file's), with the run's overrides:
+/// absolute `rtol`/`atol`, then `tolerance_factor` on both.
+fn integrator_for(study: &Study, p: &ProtocolSpec, opts: &RunOptions) -> IntegratorSpec {
+    let mut s = p
+        .integrator
+        .clone()
+        .unwrap_or_else(|| study.integrator.clone());
     if let Some(r) = opts.rtol {
         s.rtol = r;
     }
     if let Some(a) = opts.atol {
         s.atol = a;
+    }
+    if let Some(f) = opts.tolerance_factor {
+        s.rtol *= f;
+        s.atol *= f;
     }
     s
 }
@@ -432,7 +443,7 @@ fn isometric(
     let mut cfg = RunConfig::new(model, duration);
     cfg.motions = q.iter().map(|v| Motion::Locked(*v)).collect();
     cfg.excitations = excitations(p, &roles, opts);
-    cfg.integrator = integrator_for(study, opts);
+    cfg.integrator = integrator_for(study, p, opts);
     cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let agonist_exc = cfg
         .excitations
@@ -629,7 +640,7 @@ fn isokinetic(
         .collect();
     cfg.motions[dir.coordinate] = Motion::Ramp { from, to, speed };
     cfg.excitations = excitations(p, &roles, opts);
-    cfg.integrator = integrator_for(study, opts);
+    cfg.integrator = integrator_for(study, p, opts);
     cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let mut sim = Simulator::new(model, cfg)?;
     let (traj, y0, stats) = simulate(&mut sim)?;

@@ -286,6 +286,8 @@ pub struct Reproduction {
     pub warnings: Diagnostics,
     /// Joints the protocols hold, with their values (rad): the posture of moment-arm figures.
     pub holds: Vec<(String, f64)>,
+    /// Protocols with their own integrator settings (after the run's overrides).
+    pub protocol_integrators: Vec<(String, IntegratorSpec)>,
 }
 
 impl Reproduction {
@@ -324,6 +326,8 @@ pub struct ReproduceOptions {
     pub sets: Vec<String>,
     /// Compute the cells only, not the series behind the figures (`--json`).
     pub skip_series: bool,
+    /// Multiply every protocol's tolerances by this (convergence checks).
+    pub tolerance_factor: Option<f64>,
 }
 
 /// Why a reproduction failed.
@@ -369,6 +373,7 @@ pub fn reproduce(
         rtol: opts.rtol,
         atol: opts.atol,
         skip_series: opts.skip_series,
+        tolerance_factor: opts.tolerance_factor,
         ..Default::default()
     };
     let mut configs: Vec<Config> = Vec::new();
@@ -482,10 +487,32 @@ pub fn reproduce(
             if let Some(a) = opts.atol {
                 i.atol = a;
             }
+            if let Some(f) = opts.tolerance_factor {
+                i.rtol *= f;
+                i.atol *= f;
+            }
             i
         },
         sources,
         warnings,
+        protocol_integrators: pfile
+            .protocols
+            .iter()
+            .filter_map(|p| {
+                let mut i = p.integrator.clone()?;
+                if let Some(r) = opts.rtol {
+                    i.rtol = r;
+                }
+                if let Some(a) = opts.atol {
+                    i.atol = a;
+                }
+                if let Some(f) = opts.tolerance_factor {
+                    i.rtol *= f;
+                    i.atol *= f;
+                }
+                Some((p.name.value.clone(), i))
+            })
+            .collect(),
         holds: pfile
             .holds
             .iter()

@@ -53,6 +53,9 @@
             speeds_deg_s="30 60 120 180 240" modes="shortening lengthening" torque="raw">
     <test direction="df"/>
     <test direction="pf"/>
+    <!-- Peak torques and mean power are well conditioned (unlike the time of a flat twitch
+         peak): tightening this tenfold changes no cell by more than 0.1 %. -->
+    <integrator rtol="1e-7" atol="1e-9"/>
     <agonists><filtered_step start="0" tau="0.040" amplitude="1"/></agonists>
     <antagonists><filtered_step start="0" tau="0.040" amplitude="0.05"/></antagonists>
     <!-- Table 5: mean power between 5 deg DF and 25 deg PF of the 120 deg/s shortening runs. -->

@@ -106,6 +106,9 @@ pub enum Command {
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
+        /// Multiply every protocol's tolerances by this factor (0.1 = ten times tighter).
+        #[arg(long)]
+        tolerance_factor: Option<f64>,
     },
     /// Run one or all protocols of a protocol file on one subject; write the time series and
     /// the outcome table.
@@ -224,6 +227,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             jobs,
             sets,
             quiet,
+            tolerance_factor,
         } => reproduce::run(reproduce::Options {
             model,
             out,
@@ -235,6 +239,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             jobs,
             sets,
             quiet,
+            tolerance_factor,
         }),
         Command::Run {
             protocols,

@@ -19,12 +19,17 @@ pub struct Options {
     pub jobs: Option<usize>,
     pub sets: Vec<String>,
     pub quiet: bool,
+    pub tolerance_factor: Option<f64>,
 }
 
 pub fn run(o: Options) -> Result<i32, CliError> {
     let start = Instant::now();
     set_jobs(o.jobs)?;
-    for (name, v) in [("--rtol", o.rtol), ("--atol", o.atol)] {
+    for (name, v) in [
+        ("--rtol", o.rtol),
+        ("--atol", o.atol),
+        ("--tolerance-factor", o.tolerance_factor),
+    ] {
         if let Some(v) = v {
             if !(v > 0.0 && v < 1.0) {
                 return Err(CliError::Usage(format!(
@@ -61,6 +66,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         parallel: o.jobs != Some(1),
         sets: o.sets.clone(),
         skip_series: o.json,
+        tolerance_factor: o.tolerance_factor,
     };
     let rep = reproduce::reproduce(&files, &ropts).map_err(|e| match e {
         ReproduceError::Load(d) => CliError::Invalid(d),

@@ -39,6 +39,12 @@ pub fn provenance(rep: &Reproduction) -> Vec<String> {
         rep.integrator.atol,
         rep.integrator.output_interval
     ));
+    for (name, i) in &rep.protocol_integrators {
+        v.push(format!(
+            "integrator of protocol {name}: {:?} rtol {:e} atol {:e}",
+            i.method, i.rtol, i.atol
+        ));
+    }
     v.push(format!(
         "default variant {}",
         rep.default_variant.as_deref().unwrap_or("none")

@@ -243,6 +243,11 @@ pub struct ProtocolSpec {
     pub speeds: Vec<f64>,
     pub modes: Vec<Mode>,
     pub power: Option<PowerSpec>,
+    /// This protocol's integrator settings, when it gives its own `<integrator>` (its
+    /// attributes override the file-level ones).
+    pub integrator: Option<IntegratorSpec>,
+    /// The element, resolved against the file-level settings once the file is read.
+    integrator_element: Option<Element>,
 }
 
 pub fn parse(file: &str, text: &str) -> Result<(ProtocolFile, Diagnostics), Diagnostics> {
@@ -254,6 +259,57 @@ pub fn parse(file: &str, text: &str) -> Result<(ProtocolFile, Diagnostics), Diag
         Some(s) if !d.has_errors() => Ok((s, d)),
         _ => Err(d),
     }
+}
+
+/// An `<integrator>` element: the settings of `base` with the attributes it gives.
+fn read_integrator(c: &Element, base: &IntegratorSpec, d: &mut Diagnostics) -> IntegratorSpec {
+    let mut integrator = base.clone();
+    let mut r = AttrReader::new(c);
+    if let Some(m) = r.string("method") {
+        integrator.method = match m.value.as_str() {
+            "dopri5" => IntegratorMethod::Dopri5,
+            "rosenbrock" => IntegratorMethod::Rosenbrock,
+            _ => {
+                d.push(
+                    err(
+                        "bad-setting",
+                        &m.span,
+                        format!("unknown integrator `{}`", m.value),
+                    )
+                    .with_expected("`dopri5` or `rosenbrock`"),
+                );
+                integrator.method
+            }
+        }
+    }
+    for (name, slot) in [
+        ("rtol", &mut integrator.rtol),
+        ("atol", &mut integrator.atol),
+        ("output_interval", &mut integrator.output_interval),
+        ("max_step", &mut integrator.max_step),
+    ] {
+        if let Some(v) = r.number(name, d) {
+            if v.value > 0.0 {
+                *slot = v.value;
+            } else {
+                d.push(
+                    err(
+                        "out-of-range",
+                        &v.span,
+                        format!("`{name}` must be positive"),
+                    )
+                    .with_expected("a positive number"),
+                );
+            }
+        }
+    }
+    integrator.span = Some(c.span.clone());
+    r.finish(
+        &["method", "rtol", "atol", "output_interval", "max_step"],
+        d,
+    );
+    check_children(c, &[], d);
+    integrator
 }
 
 fn err(code: &'static str, span: &Span, msg: impl Into<String>) -> Diagnostic {
@@ -296,51 +352,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
     for c in &root.children {
         match c.name.as_str() {
             "integrator" => {
-                let mut r = AttrReader::new(c);
-                if let Some(m) = r.string("method") {
-                    integrator.method = match m.value.as_str() {
-                        "dopri5" => IntegratorMethod::Dopri5,
-                        "rosenbrock" => IntegratorMethod::Rosenbrock,
-                        _ => {
-                            d.push(
-                                err(
-                                    "bad-setting",
-                                    &m.span,
-                                    format!("unknown integrator `{}`", m.value),
-                                )
-                                .with_expected("`dopri5` or `rosenbrock`"),
-                            );
-                            integrator.method
-                        }
-                    }
-                }
-                for (name, slot) in [
-                    ("rtol", &mut integrator.rtol),
-                    ("atol", &mut integrator.atol),
-                    ("output_interval", &mut integrator.output_interval),
-                    ("max_step", &mut integrator.max_step),
-                ] {
-                    if let Some(v) = r.number(name, d) {
-                        if v.value > 0.0 {
-                            *slot = v.value;
-                        } else {
-                            d.push(
-                                err(
-                                    "out-of-range",
-                                    &v.span,
-                                    format!("`{name}` must be positive"),
-                                )
-                                .with_expected("a positive number"),
-                            );
-                        }
-                    }
-                }
-                integrator.span = Some(c.span.clone());
-                r.finish(
-                    &["method", "rtol", "atol", "output_interval", "max_step"],
-                    d,
-                );
-                check_children(c, &[], d);
+                integrator = read_integrator(c, &integrator, d);
             }
             "hold" => {
                 let mut r = AttrReader::new(c);
@@ -428,6 +440,11 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
             _ => {}
         }
     }
+    for p in &mut protocols {
+        if let Some(el) = p.integrator_element.take() {
+            p.integrator = Some(read_integrator(&el, &integrator, d));
+        }
+    }
     // Tests must name defined directions.
     let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
     for p in &protocols {
@@ -485,7 +502,11 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     let speeds_s = r.string("speeds_deg_s");
     let modes_s = r.string("modes");
     r.finish(PROTOCOL_ATTRS, d);
-    check_children(c, &["test", "agonists", "antagonists", "power"], d);
+    check_children(
+        c,
+        &["test", "agonists", "antagonists", "power", "integrator"],
+        d,
+    );
 
     let kind = kind_s.as_ref().and_then(|k| {
         let v = ProtocolKind::from_name(&k.value);
@@ -700,6 +721,8 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
         speeds,
         modes,
         power,
+        integrator: None,
+        integrator_element: c.child("integrator").cloned(),
     })
 }
 

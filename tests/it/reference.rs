@@ -13,14 +13,13 @@ fn files() -> ModelFiles {
     ModelFiles::from_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("models/thelen2003")).unwrap()
 }
 
-fn run(variant: &str, rtol: Option<f64>, atol: Option<f64>) -> Reproduction {
+fn run(variant: &str, tolerance_factor: Option<f64>) -> Reproduction {
     reproduce::reproduce(
         &files(),
         &ReproduceOptions {
             only_variant: Some(variant.into()),
             skip_choices: true,
-            rtol,
-            atol,
+            tolerance_factor,
             parallel: true,
             ..Default::default()
         },
@@ -32,8 +31,8 @@ fn cached(variant: &'static str) -> &'static Reproduction {
     static LITERAL: OnceLock<Reproduction> = OnceLock::new();
     static BEST: OnceLock<Reproduction> = OnceLock::new();
     match variant {
-        "literal" => LITERAL.get_or_init(|| run("literal", None, None)),
-        _ => BEST.get_or_init(|| run("best-fit", None, None)),
+        "literal" => LITERAL.get_or_init(|| run("literal", None)),
+        _ => BEST.get_or_init(|| run("best-fit", None)),
     }
 }
 
@@ -199,10 +198,10 @@ fn females_follow_males_exactly() {
 
 #[test]
 fn tightening_the_tolerances_tenfold_changes_no_cell_beyond_the_limits() {
+    // Every protocol's own tolerances, tightened tenfold.
     let base = cached("best-fit");
     let rtol = base.integrator.rtol;
-    let atol = base.integrator.atol;
-    let tight = run("best-fit", Some(rtol / 10.0), Some(atol / 10.0));
+    let tight = run("best-fit", Some(0.1));
     for ((c, a), b) in base
         .paper
         .cell
