@@ -56,6 +56,34 @@ impl Table {
         out
     }
 
+    /// Read back an OpenSim storage file written by [`Table::to_sto`] (header up to
+    /// `endheader`, then tab-separated columns).
+    pub fn from_sto(text: &str) -> Result<Table, String> {
+        let mut lines = text.lines();
+        for l in lines.by_ref() {
+            if l.trim() == "endheader" {
+                break;
+            }
+        }
+        let head = lines.next().ok_or("no column header after `endheader`")?;
+        let columns: Vec<String> = head.split('\t').map(|s| s.trim().to_string()).collect();
+        let mut rows = Vec::new();
+        for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let r: Result<Vec<f64>, _> = l.split('\t').map(|s| s.trim().parse::<f64>()).collect();
+            let r = r.map_err(|e| format!("row {}: {e}", i + 1))?;
+            if r.len() != columns.len() {
+                return Err(format!(
+                    "row {} has {} values, the header {}",
+                    i + 1,
+                    r.len(),
+                    columns.len()
+                ));
+            }
+            rows.push(r);
+        }
+        Ok(Table { columns, rows })
+    }
+
     /// Read back a CSV written by [`Table::to_csv`] (comments skipped).
     pub fn from_csv(text: &str) -> Result<Table, String> {
         let mut lines = text

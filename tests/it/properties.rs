@@ -247,6 +247,18 @@ proptest! {
     fn csv_tables_round_trip(rows in prop::collection::vec(prop::collection::vec(-1e12f64..1e12, 3), 1..20)) {
         let t = Table { columns: vec!["time".into(), "a".into(), "b".into()], rows };
         let back = Table::from_csv(&t.to_csv(&["header".into()])).unwrap();
-        prop_assert_eq!(back, t);
+        prop_assert_eq!(&back, &t);
+        let back = Table::from_sto(&t.to_sto("run", &["header".into()], false)).unwrap();
+        prop_assert_eq!(&back, &t);
+    }
+
+    #[test]
+    fn outcome_json_round_trips(values in prop::collection::btree_map("[a-z_.]{1,20}", -1e12f64..1e12, 0..20)) {
+        let o = musclesim::protocol::Outcome { values, ..Default::default() };
+        let text = serde_json::to_string(&o).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for (k, x) in &o.values {
+            prop_assert_eq!(v["values"][k].as_f64(), Some(*x));
+        }
     }
 }
