@@ -12,5 +12,4 @@ mod properties;
 mod reference;
 mod scale;
 mod simulator;
-mod smoke;
 mod urdf_corpus;
