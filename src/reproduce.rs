@@ -479,37 +479,14 @@ pub fn reproduce(
         variants: per_config,
         choices,
         stats,
-        integrator: {
-            let mut i = pfile.integrator.clone();
-            if let Some(r) = opts.rtol {
-                i.rtol = r;
-            }
-            if let Some(a) = opts.atol {
-                i.atol = a;
-            }
-            if let Some(f) = opts.tolerance_factor {
-                i.rtol *= f;
-                i.atol *= f;
-            }
-            i
-        },
+        integrator: with_overrides(pfile.integrator.clone(), opts),
         sources,
         warnings,
         protocol_integrators: pfile
             .protocols
             .iter()
             .filter_map(|p| {
-                let mut i = p.integrator.clone()?;
-                if let Some(r) = opts.rtol {
-                    i.rtol = r;
-                }
-                if let Some(a) = opts.atol {
-                    i.atol = a;
-                }
-                if let Some(f) = opts.tolerance_factor {
-                    i.rtol *= f;
-                    i.atol *= f;
-                }
+                let i = with_overrides(p.integrator.clone()?, opts);
                 Some((p.name.value.clone(), i))
             })
             .collect(),
@@ -519,6 +496,21 @@ pub fn reproduce(
             .map(|h| (h.joint.value.clone(), h.value))
             .collect(),
     })
+}
+
+/// Integrator settings with the run's tolerance overrides (absolute, then the factor).
+fn with_overrides(mut i: IntegratorSpec, opts: &ReproduceOptions) -> IntegratorSpec {
+    if let Some(r) = opts.rtol {
+        i.rtol = r;
+    }
+    if let Some(a) = opts.atol {
+        i.atol = a;
+    }
+    if let Some(f) = opts.tolerance_factor {
+        i.rtol *= f;
+        i.atol *= f;
+    }
+    i
 }
 
 fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, String> {

@@ -66,22 +66,7 @@ impl Table {
             }
         }
         let head = lines.next().ok_or("no column header after `endheader`")?;
-        let columns: Vec<String> = head.split('\t').map(|s| s.trim().to_string()).collect();
-        let mut rows = Vec::new();
-        for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-            let r: Result<Vec<f64>, _> = l.split('\t').map(|s| s.trim().parse::<f64>()).collect();
-            let r = r.map_err(|e| format!("row {}: {e}", i + 1))?;
-            if r.len() != columns.len() {
-                return Err(format!(
-                    "row {} has {} values, the header {}",
-                    i + 1,
-                    r.len(),
-                    columns.len()
-                ));
-            }
-            rows.push(r);
-        }
-        Ok(Table { columns, rows })
+        parse_rows(head, lines, '\t')
     }
 
     /// Read back a CSV written by [`Table::to_csv`] (comments skipped).
@@ -90,23 +75,32 @@ impl Table {
             .lines()
             .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
         let head = lines.next().ok_or("empty CSV")?;
-        let columns: Vec<String> = head.split(',').map(|s| s.trim().to_string()).collect();
-        let mut rows = Vec::new();
-        for (i, l) in lines.enumerate() {
-            let r: Result<Vec<f64>, _> = l.split(',').map(|s| s.trim().parse::<f64>()).collect();
-            let r = r.map_err(|e| format!("row {}: {e}", i + 1))?;
-            if r.len() != columns.len() {
-                return Err(format!(
-                    "row {} has {} values, the header {}",
-                    i + 1,
-                    r.len(),
-                    columns.len()
-                ));
-            }
-            rows.push(r);
-        }
-        Ok(Table { columns, rows })
+        parse_rows(head, lines, ',')
     }
+}
+
+/// A header line and rows of numbers separated by `sep` (blank lines skipped).
+fn parse_rows<'a>(
+    head: &str,
+    lines: impl Iterator<Item = &'a str>,
+    sep: char,
+) -> Result<Table, String> {
+    let columns: Vec<String> = head.split(sep).map(|s| s.trim().to_string()).collect();
+    let mut rows = Vec::new();
+    for (i, l) in lines.filter(|l| !l.trim().is_empty()).enumerate() {
+        let r: Result<Vec<f64>, _> = l.split(sep).map(|s| s.trim().parse::<f64>()).collect();
+        let r = r.map_err(|e| format!("row {}: {e}", i + 1))?;
+        if r.len() != columns.len() {
+            return Err(format!(
+                "row {} has {} values, the header {}",
+                i + 1,
+                r.len(),
+                columns.len()
+            ));
+        }
+        rows.push(r);
+    }
+    Ok(Table { columns, rows })
 }
 
 /// A protocol series as CSV.
