@@ -145,6 +145,43 @@ fn the_step_limit_is_an_error_that_says_so() {
     );
 }
 
+/// Start `reproduce` into `out` with every file write slowed, and return once its staging
+/// folder (in `dir`) holds a file: the process is then mid-write.
+fn slowed_reproduce_mid_write(dir: &Path, out: &Path) -> std::process::Child {
+    let child = Command::new(bin())
+        .args([
+            "reproduce",
+            "--quiet",
+            "--no-choices",
+            "--variant",
+            "best-fit",
+            "--out",
+        ])
+        .arg(out)
+        .env("MUSCLESIM_SLOW_WRITE_MS", "200")
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| {
+            e.file_name().to_string_lossy().contains(".new.")
+                && std::fs::read_dir(e.path())
+                    .map(|r| r.count() > 0)
+                    .unwrap_or(false)
+        })
+    {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the slowed run never started writing"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child
+}
+
 #[test]
 fn a_killed_reproduce_leaves_the_previous_results_intact() {
     let d = tmp("kill");
@@ -167,76 +204,12 @@ fn a_killed_reproduce_leaves_the_previous_results_intact() {
         String::from_utf8_lossy(&ok.stderr)
     );
     let before = std::fs::read(out.join("report.md")).unwrap();
-    let mut child = Command::new(bin())
-        .args([
-            "reproduce",
-            "--quiet",
-            "--no-choices",
-            "--variant",
-            "best-fit",
-            "--out",
-        ])
-        .arg(&out)
-        .env("MUSCLESIM_SLOW_WRITE_MS", "200")
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // Wait until the staging folder holds a file, then kill the process mid-write.
-    let start = std::time::Instant::now();
-    loop {
-        let staging: Vec<_> = std::fs::read_dir(&d)
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .filter(|e| e.file_name().to_string_lossy().contains(".new."))
-            .collect();
-        if staging.iter().any(|s| {
-            std::fs::read_dir(s.path())
-                .map(|r| r.count() > 0)
-                .unwrap_or(false)
-        }) {
-            break;
-        }
-        assert!(
-            start.elapsed().as_secs() < 60,
-            "the slowed run never started writing"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let mut child = slowed_reproduce_mid_write(&d, &out);
     child.kill().unwrap(); // SIGKILL
     let _ = child.wait();
     assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
     // SIGINT: the same.
-    let child = Command::new(bin())
-        .args([
-            "reproduce",
-            "--quiet",
-            "--no-choices",
-            "--variant",
-            "best-fit",
-            "--out",
-        ])
-        .arg(&out)
-        .env("MUSCLESIM_SLOW_WRITE_MS", "200")
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let start = std::time::Instant::now();
-    while !std::fs::read_dir(&d)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .any(|e| {
-            e.file_name().to_string_lossy().contains(".new.")
-                && std::fs::read_dir(e.path())
-                    .map(|r| r.count() > 0)
-                    .unwrap_or(false)
-        })
-    {
-        assert!(
-            start.elapsed().as_secs() < 60,
-            "the slowed run never started writing"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let child = slowed_reproduce_mid_write(&d, &out);
     let pid = child.id() as i32;
     // SAFETY: sending a signal to our own child process.
     unsafe {
