@@ -269,7 +269,7 @@ pub fn sample_muscles(model: &Model, data: &mut Data, q: &[f64]) -> Option<Vec<M
             .muscles
             .iter()
             .map(|u| {
-                let e = u.path.evaluate(&model.topology, data, q, &zeros, &mut arms);
+                let e = u.path.evaluate(data, q, &zeros, &mut arms);
                 MuscleSample {
                     lmt: e.length,
                     arms: arms.clone(),
@@ -401,9 +401,7 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
                 if forward_kinematics(&model.tree, &mut data, &q).is_err() {
                     continue;
                 }
-                let e = unit
-                    .path
-                    .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+                let e = unit.path.evaluate(&data, &q, &zeros, &mut arms);
                 kept.push(x);
                 arm.push(arms[c]);
                 rest.push(static_state(unit, a_rest, e.length));
@@ -642,8 +640,7 @@ pub fn compare_moment_arms(
             if forward_kinematics(&model.tree, &mut data, &q).is_err() {
                 continue;
             }
-            unit.path
-                .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+            unit.path.evaluate(&data, &q, &zeros, &mut arms);
             let d = (arms[joint] - r.moment_arm).abs();
             cmp.points += 1;
             cmp.max_reference = cmp.max_reference.max(r.moment_arm.abs());

@@ -326,7 +326,6 @@ pub fn compile_urdf(
     let Some(tree) = tree_from_text(urdf, &uspans, 1.0, 1.0, &mut d) else {
         return Err(d);
     };
-    let topology = TreeTopology::new(&tree);
     let coordinates = coordinates_of(&tree);
     let model = Model {
         name: tree
@@ -334,7 +333,6 @@ pub fn compile_urdf(
             .first()
             .map(|b| b.name.clone())
             .unwrap_or_default(),
-        topology,
         coordinates,
         gravity,
         muscles: Vec::new(),
@@ -616,7 +614,6 @@ fn build(
     Some(Model {
         name: spec.name.clone().unwrap_or_else(|| "model".into()),
         tree: tree.clone(),
-        topology,
         coordinates,
         gravity,
         muscles: units,

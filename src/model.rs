@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use crate::diagnostics::Diagnostics;
 use crate::dynamics::Tree;
 use crate::muscle::Muscle;
-use crate::path::{Path, TreeTopology};
+use crate::path::Path;
 use crate::spec::params::{Setting, SettingValue};
 use crate::subject::Subject;
 
@@ -56,7 +56,6 @@ pub struct Coordinate {
 pub struct Model {
     pub name: String,
     pub tree: Tree,
-    pub topology: TreeTopology,
     pub coordinates: Vec<Coordinate>,
     /// m/s^2, in the root (world) frame.
     pub gravity: Vector3<f64>,

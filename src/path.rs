@@ -125,23 +125,6 @@ impl TreeTopology {
         }
     }
 
-    /// Coordinates on the tree path between bodies `a` and `b`.
-    pub fn coordinates_between(&self, mut a: usize, mut b: usize, out: &mut Vec<usize>) {
-        while a != b {
-            if self.depth[a] >= self.depth[b] {
-                if let Some((c, _, _)) = self.joint[a] {
-                    out.push(c);
-                }
-                a = self.parent[a];
-            } else {
-                if let Some((c, _, _)) = self.joint[b] {
-                    out.push(c);
-                }
-                b = self.parent[b];
-            }
-        }
-    }
-
     /// Push the joint terms between `body` and the common ancestor `stop`, walking up.
     fn push_terms(&self, mut body: usize, stop: usize, at_end: bool, out: &mut Vec<JointTerm>) {
         while body != stop {
@@ -181,7 +164,6 @@ impl Path {
         for (i, a) in points.iter().enumerate() {
             // Any later point may follow `a` when the points between are conditional.
             for (j, b) in points.iter().enumerate().skip(i + 1) {
-                topo.coordinates_between(a.body, b.body, &mut coords);
                 let start = terms.len();
                 let stop = topo.common_ancestor(a.body, b.body);
                 // Same order as the gradient sums: the end point's joints, then the start's.
@@ -196,6 +178,9 @@ impl Path {
                 coords.push(c.coordinate);
             }
         }
+        // The coordinates the path depends on: every joint between neighbouring points, and
+        // the coordinates of the conditions.
+        coords.extend(terms.iter().map(|t| t.coordinate));
         coords.sort_unstable();
         coords.dedup();
         Path {
@@ -208,16 +193,9 @@ impl Path {
 
     /// Length, speed and the moment arms `arms[j] = -dL/dq_j` for every coordinate
     /// (`arms.len()` = nq; entries of coordinates the path does not cross are set to 0).
-    /// `data` must hold the world poses of `q` (forward kinematics done). `_topo` is the
-    /// topology the path was built with (its joints are already in the path's segment table).
-    pub fn evaluate(
-        &self,
-        _topo: &TreeTopology,
-        data: &Data,
-        q: &[f64],
-        v: &[f64],
-        arms: &mut [f64],
-    ) -> PathEval {
+    /// `data` must hold the world poses of `q` (forward kinematics done); the joints between
+    /// neighbouring points come from the segment table built by [`Path::new`].
+    pub fn evaluate(&self, data: &Data, q: &[f64], v: &[f64], arms: &mut [f64]) -> PathEval {
         arms.iter_mut().for_each(|a| *a = 0.0);
         let n = self.points.len();
         let mut length = 0.0;

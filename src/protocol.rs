@@ -314,8 +314,7 @@ pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Vec<i8> {
         .muscles
         .iter()
         .map(|u| {
-            u.path
-                .evaluate(&model.topology, &data, q, &vec![0.0; nq], &mut arms);
+            u.path.evaluate(&data, q, &vec![0.0; nq], &mut arms);
             let r = arms[dir.coordinate] * dir.sign;
             if r > 0.0 {
                 1
@@ -562,9 +561,7 @@ fn torque_angle(
         })?;
         let mut tau = 0.0;
         for (m, unit) in model.muscles.iter().enumerate() {
-            let e = unit
-                .path
-                .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+            let e = unit.path.evaluate(&data, &q, &zeros, &mut arms);
             let u = match roles[m] {
                 1 => p.agonists.final_value(),
                 -1 => p.antagonists.final_value(),

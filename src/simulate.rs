@@ -373,13 +373,9 @@ impl<'m> Simulator<'m> {
         })?;
         let nq = self.model.nq();
         for (m, unit) in self.model.muscles.iter().enumerate() {
-            let e = unit.path.evaluate(
-                &self.model.topology,
-                &self.data,
-                &self.q,
-                &self.v,
-                &mut self.arm_scratch,
-            );
+            let e = unit
+                .path
+                .evaluate(&self.data, &self.q, &self.v, &mut self.arm_scratch);
             self.lmt[m] = e.length;
             self.vmt[m] = e.speed;
             self.arms[m * nq..(m + 1) * nq].copy_from_slice(&self.arm_scratch);

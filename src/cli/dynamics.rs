@@ -100,7 +100,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         let mut ms = Map::new();
         let mut arms = vec![0.0; names.len()];
         for u in &model.muscles {
-            let e = u.path.evaluate(&model.topology, &data, &q, &v, &mut arms);
+            let e = u.path.evaluate(&data, &q, &v, &mut arms);
             ms.insert(
                 u.muscle.name.clone(),
                 json!({"length": e.length, "lengthening_speed": e.speed, "moment_arms": by_name(&names, &arms)}),

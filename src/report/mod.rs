@@ -42,9 +42,7 @@ pub fn moment_arm_curves(
             continue;
         }
         for (m, unit) in model.muscles.iter().enumerate() {
-            let e = unit
-                .path
-                .evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+            let e = unit.path.evaluate(&data, &q, &zeros, &mut arms);
             out[m].1.push((deg, arms[joint], e.length));
         }
     }

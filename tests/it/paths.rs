@@ -31,9 +31,7 @@ fn lengths_and_moment_arms_match_opensim_to_1e9() {
         q[ankle] = r["ankle_angle_rad"].parse().unwrap();
         forward_kinematics(&m.tree, &mut data, &q).unwrap();
         let u = &m.muscles[m.muscle(ours).unwrap().0];
-        let e = u
-            .path
-            .evaluate(&m.topology, &data, &q, &vec![0.0; nq], &mut arms);
+        let e = u.path.evaluate(&data, &q, &vec![0.0; nq], &mut arms);
         let l: f64 = r["mt_length_m"].parse().unwrap();
         let ma: f64 = r["moment_arm_m"].parse().unwrap();
         worst.0 = worst.0.max((e.length - l).abs());
@@ -67,22 +65,16 @@ fn moment_arms_equal_minus_dl_dq_by_central_differences() {
             let q = [f64::to_radians(knee_deg), f64::to_radians(ankle_deg)];
             for (mi, u) in m.muscles.iter().enumerate() {
                 forward_kinematics(&m.tree, &mut data, &q).unwrap();
-                u.path.evaluate(&m.topology, &data, &q, &zeros, &mut arms);
+                u.path.evaluate(&data, &q, &zeros, &mut arms);
                 for j in 0..nq {
                     let mut qp = q;
                     qp[j] += h;
                     forward_kinematics(&m.tree, &mut data, &qp).unwrap();
-                    let lp = u
-                        .path
-                        .evaluate(&m.topology, &data, &qp, &zeros, &mut tmp)
-                        .length;
+                    let lp = u.path.evaluate(&data, &qp, &zeros, &mut tmp).length;
                     let mut qm = q;
                     qm[j] -= h;
                     forward_kinematics(&m.tree, &mut data, &qm).unwrap();
-                    let lm = u
-                        .path
-                        .evaluate(&m.topology, &data, &qm, &zeros, &mut tmp)
-                        .length;
+                    let lm = u.path.evaluate(&data, &qm, &zeros, &mut tmp).length;
                     let fd = -(lp - lm) / (2.0 * h);
                     assert!(
                         (arms[j] - fd).abs() < 1e-7,
@@ -105,7 +97,7 @@ fn path_speed_is_moment_arms_times_speeds() {
     let v = [0.7, -2.1];
     forward_kinematics(&m.tree, &mut data, &q).unwrap();
     for u in &m.muscles {
-        let e = u.path.evaluate(&m.topology, &data, &q, &v, &mut arms);
+        let e = u.path.evaluate(&data, &q, &v, &mut arms);
         let expect = -(arms[0] * v[0] + arms[1] * v[1]);
         assert!((e.speed - expect).abs() < 1e-15);
     }
@@ -123,8 +115,7 @@ fn tendon_forces_on_bodies_give_moment_arm_times_force() {
         let q = [(-20f64).to_radians(), f64::to_radians(ankle_deg)];
         forward_kinematics(&m.tree, &mut data, &q).unwrap();
         for u in &m.muscles {
-            u.path
-                .evaluate(&m.topology, &data, &q, &[0.0, 0.0], &mut arms);
+            u.path.evaluate(&data, &q, &[0.0, 0.0], &mut arms);
             let f = 1234.5;
             let mut tau = vec![0.0; nq];
             for (body, p, force) in u.path.body_forces(&data, &q, f) {

@@ -188,17 +188,17 @@ proptest! {
         let zeros = vec![0.0; nq];
         for u in &model.muscles {
             forward_kinematics(tree, &mut data, &q).unwrap();
-            let e = u.path.evaluate(&model.topology, &data, &q, &zeros, &mut arms);
+            let e = u.path.evaluate(&data, &q, &zeros, &mut arms);
             for j in 0..nq {
                 let h = 1e-6;
                 let mut qp = q.clone();
                 qp[j] += h;
                 forward_kinematics(tree, &mut data, &qp).unwrap();
-                let lp = u.path.evaluate(&model.topology, &data, &qp, &zeros, &mut tmp).length;
+                let lp = u.path.evaluate(&data, &qp, &zeros, &mut tmp).length;
                 let mut qm = q.clone();
                 qm[j] -= h;
                 forward_kinematics(tree, &mut data, &qm).unwrap();
-                let lm = u.path.evaluate(&model.topology, &data, &qm, &zeros, &mut tmp).length;
+                let lm = u.path.evaluate(&data, &qm, &zeros, &mut tmp).length;
                 let fd = -(lp - lm) / (2.0 * h);
                 prop_assert!((arms[j] - fd).abs() < 1e-6, "{}: arm {j} {} vs {fd}", u.muscle.name, arms[j]);
             }
