@@ -83,6 +83,22 @@ pub fn run(
         rtol.unwrap_or(integ.rtol),
         integ.atol
     ));
+    // Protocols with their own settings (only the ones this run includes).
+    for p in pf
+        .protocols
+        .iter()
+        .filter(|p| ropts.protocol.as_ref().is_none_or(|n| n == &p.name.value))
+    {
+        if let Some(i) = &p.integrator {
+            header.push(format!(
+                "integrator of protocol {}: {:?} rtol {:e} atol {:e}",
+                p.name.value,
+                i.method,
+                rtol.unwrap_or(i.rtol),
+                i.atol
+            ));
+        }
+    }
     let mut csv = String::new();
     for h in &header {
         csv.push_str(&format!("# {h}\n"));
