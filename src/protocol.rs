@@ -214,8 +214,6 @@ pub struct RunOptions {
     pub tolerance_factor: Option<f64>,
     /// Keep only the outcome values, not the sampled series behind the figures.
     pub skip_series: bool,
-    /// Initial state of slack muscles (see [`RunConfig::literal_start_slack_strain`]).
-    pub literal_start_slack_strain: Option<f64>,
 }
 
 /// Run every protocol of the study (or the one named) on the model.
@@ -443,7 +441,6 @@ fn isometric(
     cfg.motions = q.iter().map(|v| Motion::Locked(*v)).collect();
     cfg.excitations = excitations(p, &roles, opts);
     cfg.integrator = integrator_for(study, p, opts);
-    cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let agonist_exc = cfg
         .excitations
         .iter()
@@ -638,7 +635,6 @@ fn isokinetic(
     cfg.motions[dir.coordinate] = Motion::Ramp { from, to, speed };
     cfg.excitations = excitations(p, &roles, opts);
     cfg.integrator = integrator_for(study, p, opts);
-    cfg.literal_start_slack_strain = opts.literal_start_slack_strain;
     let mut sim = Simulator::new(model, cfg)?;
     let (traj, y0, stats) = simulate(&mut sim)?;
     let j = dir.coordinate;

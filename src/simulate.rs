@@ -136,14 +136,6 @@ pub struct RunConfig {
     pub initial_activation: Option<Vec<f64>>,
     /// Largest number of integrator step attempts.
     pub max_steps: usize,
-    /// `None` (default): every fiber starts at rest under the regularised force-velocity
-    /// relation (its static equilibrium with the activation floored at `fv_activation_floor`,
-    /// the only state with zero fiber velocity). `Some(strain)`: the literal static equilibrium
-    /// F^T = (a f_l + F^PE) cos(alpha) with no floor, and where that is not unique (activation
-    /// 0 and a fiber shorter than L0 when its tendon is just slack) the fiber that leaves the
-    /// tendon at `strain` (< 0). `Some(-0.001)` reproduces the independent implementation's
-    /// start state (tests/it/reference.rs).
-    pub literal_start_slack_strain: Option<f64>,
 }
 
 impl RunConfig {
@@ -156,7 +148,6 @@ impl RunConfig {
             integrator: IntegratorSpec::default(),
             initial_activation: None,
             max_steps: 200_000,
-            literal_start_slack_strain: None,
         }
     }
 }
@@ -404,32 +395,17 @@ impl<'m> Simulator<'m> {
             let off = self.layout.muscle_offset[m];
             y[off] = a0;
             if self.layout.compliant[m] {
-                let mut lm = muscle::equilibrium(&unit.muscle, a0, self.lmt[m]).map_err(|e| {
+                // Every fiber starts at rest under the regularised force-velocity relation:
+                // its static equilibrium with the activation floored at `fv_activation_floor`,
+                // the only state with zero fiber velocity (also for a slack tendon, where the
+                // unregularised equilibrium is not unique).
+                let lm = muscle::equilibrium(&unit.muscle, a0, self.lmt[m]).map_err(|e| {
                     SimError::Equilibrium {
                         muscle: unit.muscle.name.clone(),
                         t: 0.0,
                         detail: e.to_string(),
                     }
                 })?;
-                if let Some(strain) = self.config.literal_start_slack_strain {
-                    // The literal static equilibrium (F^T = (a f_l + F^PE) cos alpha, no
-                    // activation floor) ...
-                    let mut literal = unit.muscle.clone();
-                    literal.settings.fv_activation_floor = 1e-300;
-                    if let Ok(l) = muscle::equilibrium(&literal, a0, self.lmt[m]) {
-                        lm = l;
-                    }
-                    // ... is not unique with no activation when the fiber with a just-slack
-                    // tendon is shorter than L0 (no passive force anywhere between): pick the
-                    // fiber that leaves the tendon at `strain`.
-                    let mu = &unit.muscle;
-                    let at_slack = muscle::rigid_fiber_length(mu, self.lmt[m]) / mu.params.l0;
-                    if a0 == 0.0 && at_slack < 1.0 {
-                        let ls = mu.params.tendon_slack;
-                        lm = muscle::rigid_fiber_length(mu, self.lmt[m] - ls * strain)
-                            / mu.params.l0;
-                    }
-                }
                 y[off + 1] = lm;
             }
         }

@@ -78,11 +78,6 @@ fn tolerance(id: &str) -> (f64, f64) {
     }
 }
 
-/// Cells where musclesim and the reference differ for a shown reason: the reference starts the
-/// slack gastrocnemius 0.4 mm slack (tendon strain -0.001) instead of at rest; see
-/// `reference_twitch_start_explains_the_pf_contraction_times`.
-const REFERENCE_START_STATE: &[&str] = &["T3_PF_CT_young", "T3_PF_CT_old"];
-
 fn compare(variant: &'static str, col: usize) {
     let ours = cells(cached(variant));
     let mut bad = Vec::new();
@@ -91,8 +86,7 @@ fn compare(variant: &'static str, col: usize) {
         let v = ours[&id];
         let (abs, rel) = tolerance(&id);
         let tol = abs + rel * r.abs();
-        let ok = (v - r).abs() <= tol;
-        if !ok && !REFERENCE_START_STATE.contains(&id.as_str()) {
+        if (v - r).abs() > tol {
             bad.push(format!(
                 "{id}: musclesim {v:.3}, reference {r:.3}, tolerance {tol:.3}"
             ));
@@ -113,63 +107,6 @@ fn literal_agrees_with_the_independent_implementation() {
 #[test]
 fn best_fit_agrees_with_the_independent_implementation() {
     compare("best-fit", 1);
-}
-
-/// The reference's plantarflexion twitch contraction times (84.84, 81.81 ms for the young
-/// male) are reproduced when the slack gastrocnemius starts with tendon strain -0.001 instead of
-/// at rest: at 5 deg DF and activation 0 it is slack, so its fiber length is not unique, and the
-/// independent implementation's root finder returns that bracket end (found by a separate
-/// Python re-implementation). musclesim starts slack muscles at rest under the regularised
-/// force-velocity relation, the only start with zero fiber velocity.
-#[test]
-fn reference_twitch_start_explains_the_pf_contraction_times() {
-    use musclesim::compile::{self, LoadOptions};
-    use musclesim::protocol::{prepare, run_study, RunOptions};
-    use musclesim::subject::SubjectRequest;
-    let f = files();
-    let (pf, _) = musclesim::spec::protocols::parse(&f.protocols.name, &f.protocols.text).unwrap();
-    for (variant, expect_ct, expect_hrt) in [("literal", 84.84, 88.29), ("best-fit", 81.81, 85.08)]
-    {
-        let opts = LoadOptions {
-            subject: SubjectRequest::new("young", "male"),
-            variant: Some(variant.into()),
-            ..Default::default()
-        };
-        let (m, _) = compile::compile(&f.urdf, &f.muscles, &opts).unwrap();
-        let (study, _) = prepare(&m, &pf).unwrap();
-        let out = run_study(
-            &m,
-            &study,
-            &RunOptions {
-                protocol: Some("twitch".into()),
-                literal_start_slack_strain: Some(-0.001),
-                rtol: Some(1e-9),
-                atol: Some(1e-11),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let ct = out.values["twitch.pf.contraction_time"] * 1000.0;
-        let hrt = out.values["twitch.pf.half_relaxation_time"] * 1000.0;
-        assert!(
-            (ct - expect_ct).abs() < 0.1,
-            "{variant}: CT {ct} vs {expect_ct}"
-        );
-        assert!(
-            (hrt - expect_hrt).abs() < 0.2,
-            "{variant}: HRT {hrt} vs {expect_hrt}"
-        );
-        // ... while our own start differs by about 0.8-1.2 ms.
-        let ours = cells(cached(if variant == "literal" {
-            "literal"
-        } else {
-            "best-fit"
-        }))["T3_PF_CT_young"];
-        assert!(
-            (ours - expect_ct).abs() > 0.5 && (ours - expect_ct).abs() < 1.5,
-            "{variant}: {ours}"
-        );
-    }
 }
 
 #[test]
