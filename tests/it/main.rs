@@ -6,6 +6,7 @@ mod golden_cells;
 mod inspect;
 mod model_files;
 mod muscle_opensim;
+mod opensim_fixtures;
 mod opensim_protocol;
 mod paths;
 mod pinocchio;
