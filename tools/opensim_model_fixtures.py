@@ -112,6 +112,9 @@ def couplers(model):
         ind = c.getIndependentCoordinateNames()
         if ind.getSize() != 1:
             raise SystemExit(f"coupler {c.getName()}: {ind.getSize()} independent coordinates")
+        scale = float(c.getPropertyByName("scale_factor").toString())
+        if scale != 1.0:  # dependent = scale_factor * f(independent): not handled here
+            raise SystemExit(f"coupler {c.getName()}: scale_factor {scale}")
         out.append((c.getDependentCoordinateName(), ind.get(0), c.getFunction()))
     return out
 
@@ -861,11 +864,12 @@ def main():
             fixture_isometric(key)
     if "scan" in want:
         scan_arm26()
-    if disc:
-        name = "moment_arm_discrepancy.csv"
-        if not {"grid", "postures", "knee"} <= want:
-            name = "moment_arm_discrepancy_partial.csv"
-        write_csv(name, [
+    if disc and not {"grid", "postures", "knee"} <= want:
+        print("largest |computeMomentArm - (-dL/dq)| (not written: a partial run)")
+        for row in disc:
+            print("  " + " ".join(str(x) for x in row))
+    elif disc:
+        write_csv("moment_arm_discrepancy.csv", [
             "Per fixture, muscle and coordinate: the largest |computeMomentArm - (-dL/dq)| (m) over",
             f"the fixture's postures and where it is; the largest |fd(h) - fd(h/2)| (h = {FD_STEP} rad),",
             "the finite-difference error bound."], DISCREPANCY_COLUMNS, disc)

@@ -332,7 +332,7 @@ fn random_posture_moment_arm_methods_agree_without_wraps() {
 }
 
 #[test]
-fn knee_sweep_methods_agree_except_where_a_conditional_point_switches() {
+fn knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
     let t = Table::read("gait2392_knee_sweep.csv");
     let mut switches: BTreeMap<String, BTreeSet<i64>> = BTreeMap::new();
     let mut muscles = BTreeSet::new();
@@ -372,7 +372,9 @@ fn knee_sweep_methods_agree_except_where_a_conditional_point_switches() {
         muscles,
         expected_muscles.iter().map(|s| s.to_string()).collect()
     );
-    // The angles (half degrees) where a ConditionalPathPoint's range ends inside the stencil.
+    // The angles (half degrees) where the stencil straddles a switch: the quadriceps'
+    // MovingPathPoints clamp the knee to its range (-120, 10 deg); a ConditionalPathPoint's
+    // range_min - 1e-5 lies in [q - h, q + h] (gastrocnemii -45, semimem -32, grac -25 deg).
     let got: BTreeMap<&str, Vec<i64>> = switches
         .iter()
         .map(|(m, s)| (m.as_str(), s.iter().copied().collect()))
