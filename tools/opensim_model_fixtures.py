@@ -10,7 +10,9 @@ Usage:
     python3.11 -m venv /tmp/osim-fix && /tmp/osim-fix/bin/pip install opensim==4.6
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py            # every fixture
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py grid knee  # only some (names below)
-Fixture groups: grid (a), postures (b), knee (c), dynamics (d), swing (e), isometric (f).
+Fixture groups: grid (a, with the wrap tangent points), postures (b), knee (c), dynamics (d),
+swing (e), isometric (f), rules (conditional points at their range ends, moving points beyond
+their coordinate's range).
 `scan` (not in the default set) writes nothing: it prints the largest departure of OpenSim's
 moment arm from -dL/dq on arm26 over the full shoulder range at 2 deg steps.
 Runs headless (no visualizer is created). Deterministic: same OpenSim, same bytes.
@@ -284,7 +286,7 @@ def fixture_grid():
     model, state = load("arm26")
     muscles = [model.getMuscles().get(i) for i in range(model.getMuscles().getSize())]
     spans = {m.getName(): ["r_shoulder_elev", "r_elbow_flex"] for m in muscles}
-    rows, ma_all = [], {}
+    rows, wrows, ma_all = [], [], {}
     for sh in ARM_SHOULDER_DEG:
         for el in ARM_ELBOW_DEG:
             q = {"r_shoulder_elev": math.radians(sh), "r_elbow_flex": math.radians(el)}
@@ -294,6 +296,8 @@ def fixture_grid():
                 n = m.getName()
                 length = m.getLength(state)
                 wraps = engaged_wraps(m, state)
+                wrows += [[r(q["r_shoulder_elev"]), r(q["r_elbow_flex"]), n] + w
+                          for w in wrap_points(m, state)]
                 for c in spans[n]:
                     os_, fd, fdh = ma[(n, c)]
                     ma_all[(posture, n, c)] = (os_, fd, fdh)
@@ -307,7 +311,72 @@ def fixture_grid():
     ] + MA_CONVENTION,
         ["r_shoulder_elev", "r_elbow_flex", "muscle", "coordinate", "length_m", "opensim_m", "fd_m",
          "fd_half_m", "wraps"], rows)
+    write_csv("arm26_grid_wrap_points.csv", [
+        "arm26.osim, the postures of arm26_grid.csv (rad): for every wrap engaged on a muscle, the",
+        "two PathWrapPoints of getCurrentPath (where the path leaves the straight line and where it",
+        "rejoins it, in path order), each getLocation in the wrap object's body frame (m), and",
+        "wrap_length_m: PathWrapPoint.getWrapLength of the second, the length of the path on the",
+        "surface between them (m)."],
+        ["r_shoulder_elev", "r_elbow_flex", "muscle", "wrap", "body", "p1x", "p1y", "p1z", "p2x",
+         "p2y", "p2z", "wrap_length_m"], wrows)
+    write_wrap_objects(model, muscles)
     return discrepancy_rows("arm26_grid", {(p, m, c): v for (p, m, c), v in ma_all.items()})
+
+
+def write_wrap_objects(model, muscles):
+    seen = {}
+    for m in muscles:
+        ws = m.getGeometryPath().getWrapSet()
+        for k in range(ws.getSize()):
+            seen.setdefault(ws.get(k).getWrapObject().getName(), ws.get(k).getWrapObject())
+    rows = []
+    for name, wo in seen.items():
+        cls = wo.getConcreteClassName()
+        radius = length = ""
+        dims = ["", "", ""]
+        if cls == "WrapCylinder":
+            w = osim.WrapCylinder.safeDownCast(wo)
+            radius, length = r(w.get_radius()), r(w.get_length())
+        elif cls == "WrapEllipsoid":
+            d = osim.WrapEllipsoid.safeDownCast(wo).get_dimensions()
+            dims = [r(d.get(k)) for k in range(3)]
+        else:
+            raise SystemExit(f"{name}: {cls} not expected in arm26")
+        x = wo.getTransform()
+        rows.append([name, cls, parent_body_of(wo.getFrame()), wo.get_quadrant()]
+                    + [r(wo.get_translation().get(k)) for k in range(3)]
+                    + [r(wo.get_xyz_body_rotation().get(k)) for k in range(3)]
+                    + [r(x.R().get(i, j)) for i in range(3) for j in range(3)]
+                    + [radius, length] + dims)
+    write_csv("arm26_wrap_objects.csv", [
+        "arm26.osim's wrap objects as OpenSim 4.6 reads them: body, quadrant, translation t (m)",
+        "and xyz_body_rotation (rad, body-fixed X-Y-Z) of the wrap frame in the body frame;",
+        "r<i><j>: OpenSim's own WrapObject.getTransform rotation (body_from_wrap = Rx Ry Rz);",
+        "cylinders: radius and length (m, the z extent, centred); ellipsoids: radii a, b, c (m)."],
+        ["name", "class", "body", "quadrant", "tx", "ty", "tz", "rot_x", "rot_y", "rot_z"]
+        + [f"r{i}{j}" for i in range(3) for j in range(3)]
+        + ["radius", "length", "a", "b", "c"], rows)
+
+
+def wrap_points(muscle, state):
+    """[[wrap, body, p1 xyz, p2 xyz, wrap length]] of each engaged wrap, in path order."""
+    cp = muscle.getGeometryPath().getCurrentPath(state)
+    pts = []
+    for i in range(cp.getSize()):
+        w = osim.PathWrapPoint.safeDownCast(cp.get(i))
+        if w is not None:
+            pts.append(w)
+    if len(pts) % 2:
+        raise SystemExit(f"{muscle.getName()}: an odd number of wrap points")
+    out = []
+    for a, b in zip(pts[::2], pts[1::2]):
+        if a.getWrapObject().getName() != b.getWrapObject().getName():
+            raise SystemExit(f"{muscle.getName()}: wrap points of two surfaces interleave")
+        la, lb = a.getLocation(state), b.getLocation(state)
+        out.append([a.getWrapObject().getName(), parent_body_of(a.getParentFrame())]
+                   + [r(la.get(k)) for k in range(3)] + [r(lb.get(k)) for k in range(3)]
+                   + [r(b.getWrapLength(state))])
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -702,6 +771,15 @@ ISO = {
                      "med_gas_r", "lat_gas_r"],
         what="right knee extension at 60 deg flexion (knee_angle_r = -60 deg), hip_flexion_r "
              "90 deg, ankle neutral (0)"),
+    "leg6dof9musc": dict(
+        coordinate="knee_angle_r",
+        posture_deg={"knee_angle_r": -60.0, "knee_angle_pat_r": -60.0, "hip_flexion_r": 90.0,
+                     "ankle_angle_r": 0.0},
+        agonists=["rect_fem_r", "vas_int_r"],
+        antagonists=["bifemlh_r", "bifemsh_r", "med_gas_r"],
+        what="knee extension at 60 deg flexion (knee_angle_r = -60 deg; the patella coordinate "
+             "knee_angle_pat_r at its coupled value, also -60 deg), hip_flexion_r 90 deg, ankle "
+             "neutral (0)"),
 }
 
 
@@ -746,11 +824,12 @@ def iso_run(key, accuracy):
     coord = cs.get(spec["coordinate"])
     muscles = [osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(n)) for n in names]
     model.equilibrateMuscles(state)
-    free = osim.State(state)
-    for i in range(cs.getSize()):
-        cs.get(i).setLocked(free, False)
-    model.realizePosition(free)
-    arms = [m.computeMomentArm(free, coord) for m in muscles]
+    # Moment arms on a fresh, unlocked copy of the file at the same posture (constant: nothing
+    # moves). Unlocking the locked state instead gives NaN on leg6dof9musc (its coupler).
+    probe, pstate = load(key)
+    set_coupled(probe, pstate, {c: cs.get(c).getValue(state) for c in coord_names(model)})
+    arms = [probe.getMuscles().get(n).computeMomentArm(pstate, probe.getCoordinateSet().get(
+        spec["coordinate"])) for n in names]
     model.realizeDynamics(state)
     initial = [(m.getName(), m.get_default_activation(), m.getActivation(state),
                 m.getFiberLength(state), m.getTendonForce(state), m.getLength(state), a)
@@ -798,8 +877,8 @@ def fixture_isometric(key):
         f"{ISO_DT} s (Manager.integrate to each time) to {ISO_T} s; re-run at {ISO_ACCURACY[1]}:",
         f"max |d moment| = {dm!r} N m (peak |moment| {peak!r} N m).",
         f"moment_nm = sum_i r_i F_i (N m) over the kept muscles, r_i = computeMomentArm about "
-        f"{spec['coordinate']} (m) on an unlocked copy of the initial state (constant: nothing",
-        "moves), F_i = getTendonForce (N); positive = the direction of increasing "
+        f"{spec['coordinate']} (m) on a fresh unlocked copy of the file at the same posture",
+        "(constant: nothing moves), F_i = getTendonForce (N); positive = increasing "
         f"{spec['coordinate']}.",
     ]
     cols = ["t", "moment_nm"]
@@ -812,6 +891,76 @@ def fixture_isometric(key):
         ["muscle", "default_activation", "activation", "fiber_length_m", "tendon_force_n",
          "length_m", "moment_arm_m"], [[i[0]] + [r(x) for x in i[1:]] for i in initial])
     print(f"isometric {key}: peak {peak:.6f} N m, accuracy re-run max diff {dm:.3e} N m")
+
+
+# ---------------------------------------------------------------------------------------------
+# path rules: conditional points at their range ends, moving points beyond the coordinate range
+# ---------------------------------------------------------------------------------------------
+COND_PROBES = (-1.01e-5, -0.99e-5, 0.0, 0.99e-5, 1.01e-5)  # rad beyond (-) or inside (+) an end
+MOVING_PROBES = (-0.1, -1e-7, 0.0, 0.05)  # rad beyond (-) or inside (+) each end of the range
+
+
+def fixture_path_rules(key):
+    model, state = load(key)
+    cs = model.getCoordinateSet()
+    defaults = {c: cs.get(c).getDefaultValue() for c in coord_names(model)}
+    crow, mrow = [], []
+    for m in kept_muscles(model, key):
+        pps = m.getGeometryPath().getPathPointSet()
+        for i in range(pps.getSize()):
+            cp = osim.ConditionalPathPoint.safeDownCast(pps.get(i))
+            mp = osim.MovingPathPoint.safeDownCast(pps.get(i))
+            if cp is not None:
+                c = cp.getCoordinate().getName()
+                lo, hi = cp.get_range(0), cp.get_range(1)
+                for end, base, sign in (("min", lo, 1.0), ("max", hi, -1.0)):
+                    for d in COND_PROBES:
+                        q = dict(defaults)
+                        q[c] = base + sign * d
+                        set_coupled(model, state, q)
+                        cur = m.getGeometryPath().getCurrentPath(state)
+                        active = any(cur.get(k).getName() == cp.getName()
+                                     for k in range(cur.getSize()))
+                        crow.append([m.getName(), cp.getName(), c, r(lo), r(hi), end, r(q[c]),
+                                     int(active), r(m.getLength(state))])
+            if mp is not None:
+                names = {mp.getXCoordinate().getName(), mp.getYCoordinate().getName(),
+                         mp.getZCoordinate().getName()}
+                if len(names) != 1:
+                    raise SystemExit(f"{mp.getName()}: coordinates {names}")
+                c = names.pop()
+                lo, hi = cs.get(c).getRangeMin(), cs.get(c).getRangeMax()
+                for end, base, sign in (("min", lo, 1.0), ("max", hi, -1.0)):
+                    for d in MOVING_PROBES:
+                        q = dict(defaults)
+                        q[c] = base + sign * d
+                        set_coupled(model, state, q)
+                        loc = mp.getLocation(state)
+                        fn = [fn_derivs(f, q[c])[0] for f in
+                              (mp.get_x_location(), mp.get_y_location(), mp.get_z_location())]
+                        mrow.append([m.getName(), mp.getName(), c, r(lo), r(hi), end, r(q[c])]
+                                    + [r(loc.get(k)) for k in range(3)] + [r(x) for x in fn]
+                                    + [r(m.getLength(state))])
+    set_coupled(model, state, defaults)
+    head = [f"{MODELS[key]}" + (" (right side)" if key == "gait2392" else "") + ": every other "
+            "coordinate at its default value (base as --weld-base)."]
+    write_csv(f"{key}_conditional_points.csv", head + [
+        "Every ConditionalPathPoint probed at each end of its range (range_min, range_max: the",
+        f"file's, rad) at q = end -+ d, d in {COND_PROBES} rad (negative d = outside the range).",
+        "active: 1 when the point is in getCurrentPath. OpenSim 4.6 keeps it active up to 1e-5 rad",
+        "outside the range. length_m: Muscle.getLength (m)."],
+        ["muscle", "point", "coordinate", "range_min", "range_max", "end", "q", "active",
+         "length_m"], crow)
+    if mrow:
+        write_csv(f"{key}_moving_points.csv", head + [
+            "Every MovingPathPoint probed near and beyond each end of its coordinate's range",
+            f"(range_min, range_max: the coordinate's, rad) at q = end -+ d, d in {MOVING_PROBES}",
+            "rad (negative d = outside). x, y, z: getLocation in the point's body frame (m);",
+            "fx, fy, fz: its x/y/z_location functions evaluated at q itself (m). Outside the range",
+            "OpenSim 4.6 evaluates them at the clamped coordinate, so x != fx there.",
+            "length_m: Muscle.getLength (m)."],
+            ["muscle", "point", "coordinate", "range_min", "range_max", "end", "q", "x", "y",
+             "z", "fx", "fy", "fz", "length_m"], mrow)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -840,7 +989,7 @@ def scan_arm26(step_deg=2):
               f"(opensim {os_:.6f}, fd {fd:.6f}, |fd - fd_half| {abs(fd - fdh):.1e}; wraps {w})")
 
 
-ALL = ["grid", "postures", "knee", "dynamics", "swing", "isometric"]
+ALL = ["grid", "postures", "knee", "dynamics", "swing", "isometric", "rules"]
 
 
 def main():
@@ -862,6 +1011,9 @@ def main():
     if "isometric" in want:
         for key in ISO:
             fixture_isometric(key)
+    if "rules" in want:
+        for key in ("gait2392", "leg6dof9musc"):
+            fixture_path_rules(key)
     if "scan" in want:
         scan_arm26()
     if disc and not {"grid", "postures", "knee"} <= want:

@@ -88,7 +88,7 @@ impl Table {
 }
 
 /// Columns holding names rather than numbers.
-const TEXT_COLUMNS: [&str; 7] = [
+const TEXT_COLUMNS: [&str; 13] = [
     "muscle",
     "coordinate",
     "wraps",
@@ -96,11 +96,28 @@ const TEXT_COLUMNS: [&str; 7] = [
     "space",
     "row",
     "column",
+    "wrap",
+    "name",
+    "class",
+    "quadrant",
+    "point",
+    "end",
 ];
 
+/// Columns of `arm26_wrap_objects.csv` left empty where a surface has no such dimension.
+const SHAPE_COLUMNS: [&str; 5] = ["radius", "length", "a", "b", "c"];
+
 /// (file, rows): every fixture the script writes, with its row count.
-const FILES: [(&str, usize); 27] = [
+const FILES: [(&str, usize); 35] = [
     ("arm26_grid.csv", 14 * 13 * 6 * 2),
+    ("arm26_grid_wrap_points.csv", 509),
+    ("arm26_wrap_objects.csv", 4),
+    // 13 conditional points per side in gait2392, 4 in leg6dof9musc: 2 ends x 5 probes
+    ("gait2392_conditional_points.csv", 13 * 10),
+    ("leg6dof9musc_conditional_points.csv", 4 * 10),
+    // 4 moving points (the quadriceps) in gait2392, 2 in leg6dof9musc: 2 ends x 4 probes
+    ("gait2392_moving_points.csv", 4 * 8),
+    ("leg6dof9musc_moving_points.csv", 2 * 8),
     ("arm26_postures.csv", 40),
     ("arm26_body_poses.csv", 40 * 3),
     ("arm26_lengths.csv", 40 * 6),
@@ -127,6 +144,8 @@ const FILES: [(&str, usize); 27] = [
     ("arm26_rapid_isometric_initial.csv", 6),
     ("gait2392_rapid_isometric.csv", 1001),
     ("gait2392_rapid_isometric_initial.csv", 13),
+    ("leg6dof9musc_rapid_isometric.csv", 1001),
+    ("leg6dof9musc_rapid_isometric_initial.csv", 5),
     ("moment_arm_discrepancy.csv", 12 + 9 + 131 + 12 + 13),
 ];
 
@@ -153,6 +172,8 @@ fn every_fixture_is_generated_by_the_script_and_well_formed() {
                     || (name.ends_with("_initial.csv") && c == "muscle");
                 if named {
                     assert!(!v.is_empty(), "{name}: empty {c}");
+                } else if v.is_empty() && SHAPE_COLUMNS.contains(&c.as_str()) {
+                    assert_eq!(name, "arm26_wrap_objects.csv");
                 } else {
                     t.num(r, c);
                 }
@@ -620,6 +641,7 @@ fn rapid_isometric_moment_is_the_sum_of_moment_arm_times_tendon_force() {
             &["rect_fem_r", "vas_med_r", "vas_int_r", "vas_lat_r"][..],
             178.81,
         ),
+        ("leg6dof9musc", &["rect_fem_r", "vas_int_r"][..], 217.96),
     ] {
         let init = Table::read(&format!("{model}_rapid_isometric_initial.csv"));
         let arms: Vec<(String, f64)> = init
@@ -663,5 +685,179 @@ fn rapid_isometric_moment_is_the_sum_of_moment_arm_times_tendon_force() {
         // the agonists win: the moment ends positive, at its peak
         assert!((t.num(last, "moment_nm") - top).abs() < 1e-3 * top);
         assert!((top - peak).abs() < 1e-4 * peak, "{model}: peak {top}");
+    }
+}
+
+/// A wrap surface of arm26 as OpenSim reads it: pose in its body, class and dimensions.
+struct Surface {
+    class: String,
+    rotation: nalgebra::Matrix3<f64>,
+    translation: nalgebra::Vector3<f64>,
+    radius: f64,
+    radii: nalgebra::Vector3<f64>,
+}
+
+fn surfaces() -> BTreeMap<String, Surface> {
+    let t = Table::read("arm26_wrap_objects.csv");
+    let mut out = BTreeMap::new();
+    for r in &t.rows {
+        let class = t.text(r, "class").to_string();
+        let cylinder = class == "WrapCylinder";
+        let rotation = nalgebra::Matrix3::from_fn(|i, j| t.num(r, &format!("r{i}{j}")));
+        let e: [f64; 3] = std::array::from_fn(|k| t.num(r, ["rot_x", "rot_y", "rot_z"][k]));
+        // OpenSim's xyz_body_rotation is body-fixed X-Y-Z: body_from_wrap = Rx Ry Rz.
+        let euler = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), e[0])
+            * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), e[1])
+            * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), e[2]);
+        assert!((euler.matrix() - rotation).amax() < 1e-15, "{}", r[0]);
+        out.insert(
+            r[0].clone(),
+            Surface {
+                rotation,
+                translation: nalgebra::Vector3::from_fn(|k, _| t.num(r, ["tx", "ty", "tz"][k])),
+                radius: if cylinder { t.num(r, "radius") } else { 0.0 },
+                radii: if cylinder {
+                    nalgebra::Vector3::zeros()
+                } else {
+                    nalgebra::Vector3::from_fn(|k, _| t.num(r, ["a", "b", "c"][k]))
+                },
+                class,
+            },
+        );
+    }
+    out
+}
+
+#[test]
+fn arm26_tangent_points_lie_on_their_surfaces_and_cylinder_arcs_are_helices() {
+    let s = surfaces();
+    assert_eq!(
+        s.keys().collect::<Vec<_>>(),
+        ["BIClonghh", "TRI", "TRIlongglen", "TRIlonghh"]
+    );
+    let t = Table::read("arm26_grid_wrap_points.csv");
+    let (mut cyl, mut ell) = (0.0f64, 0.0f64);
+    for r in &t.rows {
+        let w = &s[t.text(r, "wrap")];
+        let local = |p: &str| {
+            let x =
+                nalgebra::Vector3::from_fn(|k, _| t.num(r, &format!("{p}{}", ["x", "y", "z"][k])));
+            w.rotation.transpose() * (x - w.translation)
+        };
+        let (a, b) = (local("p1"), local("p2"));
+        let arc = t.num(r, "wrap_length_m");
+        assert!(arc > 0.0, "{r:?}");
+        if w.class == "WrapCylinder" {
+            for p in [a, b] {
+                cyl = cyl.max((p.xy().norm() - w.radius).abs());
+            }
+            // the geodesic on a cylinder: a helix over the shorter angle between the points
+            let dtheta = (a.x * b.y - a.y * b.x).atan2(a.x * b.x + a.y * b.y).abs();
+            let helix = (w.radius * dtheta).hypot(b.z - a.z);
+            assert!((helix - arc).abs() < 1e-12, "{r:?}: helix {helix}");
+        } else {
+            for p in [a, b] {
+                ell = ell.max((p.component_div(&w.radii).norm_squared() - 1.0).abs());
+            }
+        }
+    }
+    assert!(
+        cyl < 1e-12,
+        "cylinder tangent points off the surface by {cyl:e} m"
+    );
+    // OpenSim's ellipsoid wrap is iterative: its points sit on the surface to ~3e-5 in
+    // (x/a)^2 + (y/b)^2 + (z/c)^2
+    assert!(ell < 1e-4, "ellipsoid tangent points off by {ell:e}");
+}
+
+#[test]
+fn arm26_wrap_points_name_the_engaged_wraps_of_the_grid() {
+    let grid = Table::read("arm26_grid.csv");
+    let mut engaged: BTreeMap<(String, String, String), String> = BTreeMap::new();
+    for r in grid
+        .rows
+        .iter()
+        .filter(|r| grid.text(r, "coordinate") == "r_elbow_flex")
+    {
+        let key = (
+            r[0].clone(),
+            r[1].clone(),
+            grid.text(r, "muscle").to_string(),
+        );
+        engaged.insert(key, grid.text(r, "wraps").to_string());
+    }
+    let t = Table::read("arm26_grid_wrap_points.csv");
+    let mut listed: BTreeMap<(String, String, String), Vec<String>> = BTreeMap::new();
+    for r in &t.rows {
+        let key = (r[0].clone(), r[1].clone(), t.text(r, "muscle").to_string());
+        listed
+            .entry(key)
+            .or_default()
+            .push(t.text(r, "wrap").to_string());
+    }
+    for (key, wraps) in &engaged {
+        let got = listed
+            .get(key)
+            .map(|w| w.join(";"))
+            .unwrap_or_else(|| "-".into());
+        assert_eq!(&got, wraps, "{key:?}");
+    }
+}
+
+#[test]
+fn conditional_points_are_active_within_1e5_rad_beyond_their_range() {
+    for model in ["gait2392", "leg6dof9musc"] {
+        let t = Table::read(&format!("{model}_conditional_points.csv"));
+        for r in &t.rows {
+            let (lo, hi, q) = (t.num(r, "range_min"), t.num(r, "range_max"), t.num(r, "q"));
+            let rule = q >= lo - 1e-5 && q <= hi + 1e-5;
+            let active = t.num(r, "active") == 1.0;
+            assert_eq!(active, rule, "{model}: {r:?}");
+        }
+        // both sides of the tolerance are probed
+        let off = t.rows.iter().filter(|r| t.num(r, "active") == 0.0).count();
+        assert_eq!(off, t.rows.len() / 5, "{model}");
+    }
+}
+
+#[test]
+fn moving_points_stop_at_their_coordinates_range() {
+    for model in ["gait2392", "leg6dof9musc"] {
+        let t = Table::read(&format!("{model}_moving_points.csv"));
+        let mut at_end: BTreeMap<(String, String), [f64; 3]> = BTreeMap::new();
+        let xyz = |r: &[String], p: &str| -> [f64; 3] {
+            std::array::from_fn(|k| t.num(r, &format!("{p}{}", ["x", "y", "z"][k])))
+        };
+        for r in &t.rows {
+            let (lo, hi, q) = (t.num(r, "range_min"), t.num(r, "range_max"), t.num(r, "q"));
+            let key = (t.text(r, "point").to_string(), t.text(r, "end").to_string());
+            if q == lo || q == hi {
+                at_end.insert(key, xyz(r, ""));
+            }
+        }
+        let mut outside = 0;
+        for r in &t.rows {
+            let (lo, hi, q) = (t.num(r, "range_min"), t.num(r, "range_max"), t.num(r, "q"));
+            let key = (t.text(r, "point").to_string(), t.text(r, "end").to_string());
+            if (lo..=hi).contains(&q) {
+                // inside: the functions themselves
+                assert_eq!(xyz(r, ""), xyz(r, "f"), "{model}: {r:?}");
+            } else {
+                // outside: frozen at the end of the range
+                assert_eq!(xyz(r, ""), at_end[&key], "{model}: {r:?}");
+                let moved = xyz(r, "f")
+                    .iter()
+                    .zip(xyz(r, ""))
+                    .any(|(f, x)| (f - x).abs() > 1e-6);
+                if (q - lo).abs() > 0.05 && (q - hi).abs() > 0.05 {
+                    assert!(
+                        moved,
+                        "{model}: the function would have moved the point: {r:?}"
+                    );
+                }
+                outside += 1;
+            }
+        }
+        assert_eq!(outside, t.rows.len() / 2, "{model}");
     }
 }
