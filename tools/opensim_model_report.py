@@ -39,7 +39,7 @@ THELEN_PROPS = [
 
 
 def g(x):
-    return f"{x:.6g}"
+    return f"{x:.12g}"  # 12 significant digits
 
 
 def vec3(v):

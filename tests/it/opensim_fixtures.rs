@@ -861,3 +861,110 @@ fn moving_points_stop_at_their_coordinates_range() {
         assert_eq!(outside, t.rows.len() / 2, "{model}");
     }
 }
+
+type Poses = BTreeMap<(String, String), (nalgebra::Vector3<f64>, nalgebra::Matrix3<f64>)>;
+
+fn body_poses(model: &str) -> Poses {
+    let t = Table::read(&format!("{model}_body_poses.csv"));
+    t.rows
+        .iter()
+        .map(|r| {
+            let p = nalgebra::Vector3::from_fn(|k, _| t.num(r, ["px", "py", "pz"][k]));
+            let rot = nalgebra::Matrix3::from_fn(|i, j| t.num(r, &format!("r{i}{j}")));
+            ((r[0].clone(), t.text(r, "body").to_string()), (p, rot))
+        })
+        .collect()
+}
+
+fn axis_angle(axis: [f64; 3], q: f64) -> nalgebra::Matrix3<f64> {
+    let a = nalgebra::Unit::new_normalize(nalgebra::Vector3::from(axis));
+    *nalgebra::Rotation3::from_axis_angle(&a, q).matrix()
+}
+
+#[test]
+fn body_poses_follow_the_custom_joints_axes_in_order() {
+    // (model, parent, child, [(axis in the .osim, coordinate)] applied in the listed order, body
+    // fixed: R_parent^T R_child = R1(q1) R2(q2) R3(q3)); the child's origin stays put in the
+    // parent (no joint here translates). Axes as the files write them; they are what an importer
+    // must reproduce.
+    type Joint<'a> = (&'a str, &'a str, &'a str, Vec<([f64; 3], &'a str)>);
+    let joints: Vec<Joint> = vec![
+        (
+            "arm26",
+            "base",
+            "r_humerus",
+            vec![([-0.05889802, 0.0023, 0.99826136], "r_shoulder_elev")],
+        ),
+        (
+            "arm26",
+            "r_humerus",
+            "r_ulna_radius_hand",
+            vec![([0.04940001, 0.03660001, 0.99810825], "r_elbow_flex")],
+        ),
+        (
+            "gait2392",
+            "pelvis",
+            "femur_r",
+            vec![
+                ([0.0, 0.0, 1.0], "hip_flexion_r"),
+                ([1.0, 0.0, 0.0], "hip_adduction_r"),
+                ([0.0, 1.0, 0.0], "hip_rotation_r"),
+            ],
+        ),
+        (
+            "gait2392",
+            "pelvis",
+            "torso",
+            vec![
+                ([0.0, 0.0, 1.0], "lumbar_extension"),
+                ([1.0, 0.0, 0.0], "lumbar_bending"),
+                ([0.0, 1.0, 0.0], "lumbar_rotation"),
+            ],
+        ),
+        (
+            "gait2392",
+            "tibia_r",
+            "talus_r",
+            vec![([-0.10501355, -0.17402245, 0.97912632], "ankle_angle_r")],
+        ),
+        (
+            "gait2392",
+            "talus_r",
+            "calcn_r",
+            vec![([0.78717961, 0.60474746, -0.12094949], "subtalar_angle_r")],
+        ),
+        (
+            "gait2392",
+            "calcn_r",
+            "toes_r",
+            vec![([-0.5809544, 0.0, 0.81393611], "mtp_angle_r")],
+        ),
+    ];
+    for (model, parent, child, seq) in joints {
+        let poses = body_poses(model);
+        let postures = Table::read(&format!("{model}_postures.csv"));
+        let mut offset: Option<nalgebra::Vector3<f64>> = None;
+        for r in &postures.rows {
+            let (pp, pr) = &poses[&(r[0].clone(), parent.to_string())];
+            let (cp, cr) = &poses[&(r[0].clone(), child.to_string())];
+            let want = seq
+                .iter()
+                .fold(nalgebra::Matrix3::identity(), |m, (axis, c)| {
+                    m * axis_angle(*axis, postures.num(r, c))
+                });
+            let got = pr.transpose() * cr;
+            assert!(
+                (got - want).amax() < 1e-12,
+                "{model} {child} at posture {}: {}",
+                r[0],
+                (got - want).amax()
+            );
+            let o = pr.transpose() * (cp - pp);
+            let first = *offset.get_or_insert(o);
+            assert!(
+                (o - first).amax() < 1e-12,
+                "{model} {child} moved in {parent}"
+            );
+        }
+    }
+}
