@@ -12,7 +12,7 @@ Usage:
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py grid knee  # only some (names below)
 Fixture groups: grid (a, with the wrap tangent points), postures (b), knee (c), dynamics (d),
 swing (e), isometric (f), rules (conditional points at their range ends, moving points beyond
-their coordinate's range).
+their coordinate's range), muscles (every Thelen2003Muscle property as OpenSim reads it).
 `scan` (not in the default set) writes nothing: it prints the largest departure of OpenSim's
 moment arm from -dL/dq on arm26 over the full shoulder range at 2 deg steps.
 Runs headless (no visualizer is created). Deterministic: same OpenSim, same bytes.
@@ -964,6 +964,45 @@ def fixture_path_rules(key):
 
 
 # ---------------------------------------------------------------------------------------------
+# muscle parameters as OpenSim 4.6 reads them (file values and its defaults)
+# ---------------------------------------------------------------------------------------------
+MUSCLE_PROPS = [
+    ("max_isometric_force", "N"), ("optimal_fiber_length", "m"), ("tendon_slack_length", "m"),
+    ("pennation_angle_at_optimal", "rad"), ("max_contraction_velocity", "optimal fiber lengths/s"),
+    ("activation_time_constant", "s"), ("deactivation_time_constant", "s"),
+    ("FmaxTendonStrain", "1"), ("FmaxMuscleStrain", "1"), ("KshapeActive", "1"),
+    ("KshapePassive", "1"), ("Af", "1"), ("Flen", "1"), ("fv_linear_extrap_threshold", "1"),
+    ("maximum_pennation_angle", "rad"), ("minimum_activation", "1"),
+    ("default_activation", "1"), ("default_fiber_length", "m"), ("min_control", "1"),
+    ("max_control", "1"), ("ignore_tendon_compliance", "bool"),
+    ("ignore_activation_dynamics", "bool"),
+]
+
+
+def fixture_muscles(key):
+    model, state = load(key)
+    rows = []
+    for i in range(model.getMuscles().getSize()):
+        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(i))
+        if m is None:
+            raise SystemExit(f"{model.getMuscles().get(i).getName()}: not a Thelen2003Muscle")
+        row = [m.getName()]
+        for p, _ in MUSCLE_PROPS:
+            v = getattr(m, "get_" + p)()
+            row.append(str(int(bool(v))) if isinstance(v, bool) else r(v))
+        row.append(" ".join(p for p, _ in MUSCLE_PROPS
+                            if not m.getPropertyByName(p).getValueIsDefault()))
+        rows.append(row)
+    write_csv(f"{key}_muscles.csv", [
+        f"{MODELS[key]}: every Thelen2003Muscle's properties as OpenSim 4.6 holds them after",
+        "loading (Thelen2003Muscle.get_<property>), the file's value or OpenSim's default.",
+        "Units: " + ", ".join(f"{p} {u}" for p, u in MUSCLE_PROPS) + "; bools 0/1.",
+        "set_in_file: the properties the file writes for that muscle (space-separated); the",
+        "others are OpenSim 4.6's defaults."],
+        ["muscle"] + [p for p, _ in MUSCLE_PROPS] + ["set_in_file"], rows)
+
+
+# ---------------------------------------------------------------------------------------------
 # scan (prints only): arm26 over the full shoulder range, where the two moment arms depart most
 # ---------------------------------------------------------------------------------------------
 def scan_arm26(step_deg=2):
@@ -989,7 +1028,7 @@ def scan_arm26(step_deg=2):
               f"(opensim {os_:.6f}, fd {fd:.6f}, |fd - fd_half| {abs(fd - fdh):.1e}; wraps {w})")
 
 
-ALL = ["grid", "postures", "knee", "dynamics", "swing", "isometric", "rules"]
+ALL = ["grid", "postures", "knee", "dynamics", "swing", "isometric", "rules", "muscles"]
 
 
 def main():
@@ -1014,6 +1053,9 @@ def main():
     if "rules" in want:
         for key in ("gait2392", "leg6dof9musc"):
             fixture_path_rules(key)
+    if "muscles" in want:
+        for key in MODELS:
+            fixture_muscles(key)
     if "scan" in want:
         scan_arm26()
     if disc and not {"grid", "postures", "knee"} <= want:

@@ -88,7 +88,8 @@ impl Table {
 }
 
 /// Columns holding names rather than numbers.
-const TEXT_COLUMNS: [&str; 13] = [
+const TEXT_COLUMNS: [&str; 14] = [
+    "set_in_file",
     "muscle",
     "coordinate",
     "wraps",
@@ -108,7 +109,10 @@ const TEXT_COLUMNS: [&str; 13] = [
 const SHAPE_COLUMNS: [&str; 5] = ["radius", "length", "a", "b", "c"];
 
 /// (file, rows): every fixture the script writes, with its row count.
-const FILES: [(&str, usize); 35] = [
+const FILES: [(&str, usize); 38] = [
+    ("arm26_muscles.csv", 6),
+    ("gait2392_muscles.csv", 92),
+    ("leg6dof9musc_muscles.csv", 9),
     ("arm26_grid.csv", 14 * 13 * 6 * 2),
     ("arm26_grid_wrap_points.csv", 509),
     ("arm26_wrap_objects.csv", 4),
@@ -964,6 +968,54 @@ fn body_poses_follow_the_custom_joints_axes_in_order() {
             assert!(
                 (o - first).amax() < 1e-12,
                 "{model} {child} moved in {parent}"
+            );
+        }
+    }
+}
+
+#[test]
+fn muscle_properties_the_files_leave_out_take_opensims_defaults() {
+    // OpenSim 4.6's defaults for what none of the three files writes (issue: .osim import).
+    let defaults = [
+        ("minimum_activation", 0.01),
+        ("default_activation", 0.05),
+        ("fv_linear_extrap_threshold", 0.95),
+        ("maximum_pennation_angle", 0.1f64.acos()),
+        ("ignore_tendon_compliance", 0.0),
+        ("ignore_activation_dynamics", 0.0),
+    ];
+    for (model, n) in [("arm26", 6), ("gait2392", 92), ("leg6dof9musc", 9)] {
+        let t = Table::read(&format!("{model}_muscles.csv"));
+        assert_eq!(t.rows.len(), n);
+        for r in &t.rows {
+            let set: BTreeSet<&str> = t.text(r, "set_in_file").split(' ').collect();
+            for (p, v) in defaults {
+                assert!(!set.contains(p), "{model} {}: the file sets {p}", r[0]);
+                assert!((t.num(r, p) - v).abs() < 1e-15, "{model} {}: {p}", r[0]);
+            }
+            for p in [
+                "max_isometric_force",
+                "optimal_fiber_length",
+                "tendon_slack_length",
+            ] {
+                assert!(
+                    set.contains(p) && t.num(r, p) > 0.0,
+                    "{model} {}: {p}",
+                    r[0]
+                );
+            }
+            // every muscle of the three files carries Flen 1.8 and tau_deact 0.04, not the
+            // paper's Table 1 young values (1.4, 0.050)
+            assert_eq!(t.num(r, "Flen"), 1.8);
+            assert_eq!(t.num(r, "deactivation_time_constant"), 0.04);
+        }
+        // the isometric runs started from these default activations
+        let init = Table::read(&format!("{model}_rapid_isometric_initial.csv"));
+        for r in &init.rows {
+            let m = t.rows.iter().find(|x| x[0] == r[0]).unwrap();
+            assert_eq!(
+                init.num(r, "default_activation"),
+                t.num(m, "default_activation")
             );
         }
     }
