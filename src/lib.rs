@@ -33,6 +33,7 @@ pub mod check;
 pub mod compile;
 pub mod diagnostics;
 pub mod dynamics;
+pub mod geometry;
 pub mod integrate;
 pub mod model;
 pub mod muscle;

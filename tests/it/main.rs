@@ -2,6 +2,7 @@ mod bad_inputs;
 mod cli;
 mod faults;
 mod fuzz_regressions;
+mod geometry;
 mod golden_cells;
 mod inspect;
 mod model_files;
