@@ -37,6 +37,7 @@ pub mod geometry;
 pub mod integrate;
 pub mod model;
 pub mod muscle;
+pub mod names;
 pub mod path;
 pub mod plot;
 pub mod protocol;

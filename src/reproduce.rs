@@ -116,6 +116,8 @@ pub struct PaperSpec {
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroupSpec {
+    /// A path name ([`crate::names`]): the folder of the group's series.
+    #[serde(deserialize_with = "path_name")]
     pub key: String,
     pub label: String,
     pub age: String,
@@ -215,6 +217,8 @@ pub struct ChoiceSpec {
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FigureSpec {
+    /// A path name ([`crate::names`]): the file name of the figure without its extension.
+    #[serde(deserialize_with = "path_name")]
     pub file: String,
     pub title: String,
     pub kind: String,
@@ -237,6 +241,23 @@ pub struct FigureSpec {
     pub to_deg: Option<f64>,
 }
 
+/// The prefix of a deserialisation error that is a `bad-name`.
+const BAD_NAME: &str = "bad-name: ";
+
+/// A string that must be a path name (it becomes part of an output file name).
+fn path_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    let s = String::deserialize(d)?;
+    match crate::names::path_name_problem(&s) {
+        None => Ok(s),
+        Some(why) => Err(serde::de::Error::custom(format!(
+            "{BAD_NAME}`{}` {why}: it becomes part of output file names (expected a name matching {}, not `.` or `..`, at most {} characters)",
+            s.escape_debug(),
+            crate::names::PATH_NAME_PATTERN,
+            crate::names::PATH_NAME_MAX
+        ))),
+    }
+}
+
 /// Parse `paper.toml`; an error points at the line of the fault.
 pub fn parse_paper(src: &TextSource) -> Result<PaperSpec, Diagnostic> {
     toml::from_str::<PaperSpec>(&src.text).map_err(|e| {
@@ -244,7 +265,10 @@ pub fn parse_paper(src: &TextSource) -> Result<PaperSpec, Diagnostic> {
             crate::diagnostics::LineIndex::new(src.name.as_str(), src.text.as_str())
                 .span(s.start, s.len())
         });
-        Diagnostic::error("bad-paper-file", span, e.message().to_string())
+        match e.message().strip_prefix(BAD_NAME) {
+            Some(m) => Diagnostic::error("bad-name", span, m.to_string()),
+            None => Diagnostic::error("bad-paper-file", span, e.message().to_string()),
+        }
     })
 }
 

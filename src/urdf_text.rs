@@ -244,9 +244,20 @@ impl Scanner<'_> {
         &mut self.diags.0[n]
     }
 
-    /// The non-empty `name` attribute of `el`, else `missing-attribute`.
+    /// The `name` attribute of `el` (`missing-attribute` when absent), checked by the model
+    /// name rule ([`crate::names`]): an empty name is `bad-name` and gives `None`; a name with
+    /// control characters or surrounding white space is `bad-name` but still names its element.
     fn require_name<'e>(&mut self, el: &'e Element) -> Option<&'e Attr> {
-        self.require_attr(el, "name")
+        let Some(a) = el.attr("name") else {
+            return self.require_attr(el, "name");
+        };
+        let what = format!("{} name", el.name);
+        self.diags.0.extend(crate::names::model_name_error(
+            &what,
+            &a.value,
+            &a.value_span,
+        ));
+        (!a.value.is_empty()).then_some(a)
     }
 
     /// The attribute `attr` of `el` with a non-blank value, else `missing-attribute`.

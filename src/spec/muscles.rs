@@ -11,6 +11,7 @@ use std::collections::BTreeMap;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
 use super::reader::{check_children, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::names::{check_model_name, check_path_name};
 use crate::xml::{self, Element};
 
 /// The format version this musclesim reads.
@@ -455,6 +456,9 @@ const MUSCLE_EXTRA: &[&str] = &["name", "tendon_slack", "acknowledge"];
 fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
     let mut r = AttrReader::new(c);
     let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        check_model_name("muscle name", &n.value, &n.span, d);
+    }
     let mut params = BTreeMap::new();
     for p in Param::ALL {
         if let Some(v) = r.number(p.name(), d) {
@@ -638,6 +642,10 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
         };
         let mut r = AttrReader::new(g);
         let name = r.required_string("name", d);
+        if let Some(n) = &name {
+            let what = if is_sex { "sex name" } else { "age group name" };
+            check_path_name(what, &n.value, &n.span, d);
+        }
         let description = r.string("description").map(|s| s.value);
         let height = if is_sex { r.number("height", d) } else { None };
         if let Some(h) = &height {
@@ -773,6 +781,9 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
 fn read_variant(c: &Element, d: &mut Diagnostics) -> Option<Variant> {
     let mut r = AttrReader::new(c);
     let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        check_path_name("variant name", &n.value, &n.span, d);
+    }
     let description = r.string("description").map(|s| s.value);
     r.finish(&["name", "description"], d);
     check_children(c, &["set"], d);

@@ -5,6 +5,7 @@
 
 use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::names::check_path_name;
 use crate::xml::{self, Element};
 
 pub const FORMAT_VERSION: u32 = 1;
@@ -385,6 +386,9 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
             "direction" => {
                 let mut r = AttrReader::new(c);
                 let name = r.required_string("name", d);
+                if let Some(n) = &name {
+                    check_path_name("direction name", &n.value, &n.span, d);
+                }
                 let label = r.string("label");
                 let joint = r.required_string("joint", d);
                 let sign = r.required_number("sign", d);
@@ -492,6 +496,9 @@ const PROTOCOL_ATTRS: &[&str] = &[
 fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     let mut r = AttrReader::new(c);
     let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        check_path_name("protocol name", &n.value, &n.span, d);
+    }
     let kind_s = r.required_string("kind", d);
     let duration = r.number("duration", d);
     let torque_s = r.string("torque");
