@@ -13,7 +13,7 @@ use musclesim::check::{self, MuscleSample};
 use musclesim::dynamics::{Data, JointKind};
 use musclesim::model::Model;
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
-use musclesim::report::output::write_file_atomic;
+use musclesim::report::output::write_file;
 
 use super::args::{load_model, load_options, parse_joint_list, CliError};
 use super::{ModelArgs, SubjectArgs};
@@ -222,8 +222,9 @@ fn parse_map(text: Option<&str>) -> Result<BTreeMap<String, String>, CliError> {
     Ok(map)
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    write_file_atomic(path, bytes).map_err(|e| CliError::Io(e.to_string()))
+/// Write one output file by the single-file rule, never over one of `inputs`.
+fn write(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(), CliError> {
+    write_file(path, bytes, inputs).map_err(|e| CliError::Io(e.to_string()))
 }
 
 pub fn run(a: InspectArgs) -> Result<i32, CliError> {
@@ -235,6 +236,9 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
     }
     let opts = load_options(&a.subject, &a.model)?;
     let model = load_model(&a.muscles, Some(&a.urdf), &opts)?;
+    let mut inputs = vec![a.urdf.clone(), a.muscles.clone()];
+    inputs.extend(a.compare.clone());
+    inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
     let names = model.coordinate_names();
     let posture = parse_joint_list(a.posture.as_deref(), &names, "--posture")?;
     let map = parse_map(a.map.as_deref())?;
@@ -415,7 +419,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
                 );
             }
         }
-        write(path, csv.as_bytes())?;
+        write(path, csv.as_bytes(), &inputs)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
@@ -464,7 +468,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
         arms.hlines.push((0.0, String::new()));
         let svg = render_svg(&Figure::row(vec![arms, moments], 900, 600))
             .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-        write(path, svg.as_bytes())?;
+        write(path, svg.as_bytes(), &inputs)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(0)

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use musclesim::report::{self, tables};
+use musclesim::report::{self, output, tables};
 use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions};
 
 use super::args::{set_jobs, CliError};
@@ -42,6 +42,15 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         None => ModelFiles::embedded(),
         Some(dir) => ModelFiles::from_dir(dir).map_err(|d| CliError::Io(d.to_string()))?,
     };
+    // The output rule is checked before any work: a refused --out costs nothing.
+    let inputs: Vec<PathBuf> = files
+        .sources()
+        .into_iter()
+        .map(|s| PathBuf::from(s.path))
+        .collect();
+    if !o.json {
+        output::check_results_target(&o.out, &inputs).map_err(|e| CliError::Io(e.to_string()))?;
+    }
     let progress = !o.json && !o.quiet;
     if progress {
         eprintln!(
@@ -89,7 +98,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
     }
     print!("{}", tables::terminal_tables(&rep));
     let files_written =
-        report::write_results(&rep, &o.out).map_err(|e| CliError::Io(e.to_string()))?;
+        report::write_results(&rep, &o.out, &inputs).map_err(|e| CliError::Io(e.to_string()))?;
     let (w, n) = rep.within_count();
     println!(
         "\n{w} of {n} scored cells within {} % / {} points of the paper (variant `{}`); report: {}",

@@ -1,10 +1,10 @@
 //! `musclesim run PROTOCOLS`: one or all protocols on one subject.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use musclesim::compile;
 use musclesim::protocol::{self, RunOptions};
-use musclesim::report::output::FolderWriter;
+use musclesim::report::output::{self, FolderWriter};
 use musclesim::report::{tables, timeseries};
 use musclesim::spec::protocols;
 
@@ -35,6 +35,12 @@ pub fn run(
         .join(&pf.muscles.value);
     let opts = load_options(subject, margs)?;
     let model = load_model(&muscles, None, &opts)?;
+    let mut inputs = vec![protocols_path.to_path_buf()];
+    inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
+    if let Some(dir) = out {
+        // The output rule is checked before any work: a refused --out costs nothing.
+        output::check_results_target(dir, &inputs).map_err(|e| CliError::Io(e.to_string()))?;
+    }
     let (study, w) = protocol::prepare(&model, &pf).map_err(CliError::Invalid)?;
     for x in w.iter() {
         eprintln!("{x}");
@@ -129,7 +135,8 @@ pub fn run(
         );
     }
     if let Some(dir) = out {
-        let mut w = FolderWriter::new(dir).map_err(|e| CliError::Io(e.to_string()))?;
+        let mut w =
+            FolderWriter::with_inputs(dir, &inputs).map_err(|e| CliError::Io(e.to_string()))?;
         let io = |e: musclesim::report::output::OutputError| CliError::Io(e.to_string());
         w.write("outcomes.csv", csv.as_bytes()).map_err(io)?;
         for (key, s) in &outcome.series {

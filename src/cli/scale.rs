@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use musclesim::compile::{self, TextSource};
-use musclesim::report::output::write_file_atomic;
+use musclesim::report::output::write_file_set;
 use musclesim::scale::scale_files;
 
 use super::args::{load_options, CliError};
@@ -58,13 +58,18 @@ pub fn run(o: Options) -> Result<i32, CliError> {
     let muscles = read(&o.muscles)?;
     let files = scale_files(&urdf, &muscles, &opts, &urdf_name).map_err(CliError::Invalid)?;
 
-    std::fs::create_dir_all(&o.out)
-        .map_err(|e| CliError::Io(format!("cannot create `{}`: {e}", o.out.display())))?;
-    let urdf_out = o.out.join(&urdf_name);
-    let muscles_out = o.out.join(MUSCLES_FILE);
+    let inputs = [o.urdf.clone(), o.muscles.clone()];
     let io = |e: musclesim::report::output::OutputError| CliError::Io(e.to_string());
-    write_file_atomic(&urdf_out, files.urdf_text.as_bytes()).map_err(io)?;
-    write_file_atomic(&muscles_out, files.muscles_text.as_bytes()).map_err(io)?;
+    let written = write_file_set(
+        &o.out,
+        &[
+            (urdf_name.as_str(), files.urdf_text.as_bytes()),
+            (MUSCLES_FILE, files.muscles_text.as_bytes()),
+        ],
+        &inputs,
+    )
+    .map_err(io)?;
+    let (urdf_out, muscles_out) = (&written[0], &written[1]);
     println!(
         "wrote {} and {} ({})",
         urdf_out.display(),

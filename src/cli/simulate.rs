@@ -7,7 +7,7 @@ use clap::Args;
 use musclesim::compile::{self, LoadOptions};
 use musclesim::integrate::{ObserverAction, StepView};
 use musclesim::model::Model;
-use musclesim::report::output::write_file_atomic;
+use musclesim::report::output::write_file;
 use musclesim::report::tables::VERSION;
 use musclesim::report::timeseries::record_outputs;
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
@@ -228,7 +228,18 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
     } else {
         table.to_csv(&header)
     };
-    write_file_atomic(&a.out, text.as_bytes()).map_err(|e| CliError::Io(e.to_string()))?;
+    // The single-file rule, never over an input (the URDF, muscle file or an excitation CSV).
+    let mut inputs = vec![a.urdf.clone()];
+    inputs.extend(a.muscles.clone());
+    inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
+    inputs.extend(
+        a.excitation
+            .iter()
+            .filter_map(|s| s.split_once('=').map(|(_, v)| v))
+            .filter(|v| v.parse::<f64>().is_err())
+            .map(PathBuf::from),
+    );
+    write_file(&a.out, text.as_bytes(), &inputs).map_err(|e| CliError::Io(e.to_string()))?;
     eprintln!(
         "wrote {} rows x {} columns to {} ({} steps)",
         table.rows.len(),

@@ -49,13 +49,15 @@ pub fn moment_arm_curves(
     out
 }
 
-/// Write the whole results folder (report, CSVs, JSON, figures); the folder is replaced
-/// atomically. Returns the relative names of the files written.
+/// Write the whole results folder (report, CSVs, JSON, figures) by the results-folder rule of
+/// [`output`] (never over or around one of `inputs`); the folder is replaced atomically.
+/// Returns the relative names of the files written.
 pub fn write_results(
     rep: &Reproduction,
     dir: &std::path::Path,
+    inputs: &[std::path::PathBuf],
 ) -> Result<Vec<String>, OutputError> {
-    let mut w = FolderWriter::new(dir)?;
+    let mut w = FolderWriter::with_inputs(dir, inputs)?;
     let mut files = Vec::new();
     let header = tables::provenance(rep);
     let drawn = figures::figures(rep, &header);

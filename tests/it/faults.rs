@@ -145,7 +145,7 @@ fn the_step_limit_is_an_error_that_says_so() {
     );
 }
 
-/// Start `reproduce` into `out` with every file write slowed, and return once its staging
+/// Start `reproduce` into `out` with every file write slowed, and return once its own staging
 /// folder (in `dir`) holds a file: the process is then mid-write.
 fn slowed_reproduce_mid_write(dir: &Path, out: &Path) -> std::process::Child {
     let child = Command::new(bin())
@@ -163,11 +163,15 @@ fn slowed_reproduce_mid_write(dir: &Path, out: &Path) -> std::process::Child {
         .spawn()
         .unwrap();
     let start = std::time::Instant::now();
+    // Its own staging folder: the name carries its PID (`.<name>.new.<host>.<pid>.<start>`).
+    let ours = format!(".{}.", child.id());
     while !std::fs::read_dir(dir)
         .unwrap()
         .filter_map(|e| e.ok())
         .any(|e| {
-            e.file_name().to_string_lossy().contains(".new.")
+            let name = e.file_name().to_string_lossy().to_string();
+            name.contains(".new.")
+                && name.contains(&ours)
                 && std::fs::read_dir(e.path())
                     .map(|r| r.count() > 0)
                     .unwrap_or(false)
@@ -208,17 +212,44 @@ fn a_killed_reproduce_leaves_the_previous_results_intact() {
     child.kill().unwrap(); // SIGKILL
     let _ = child.wait();
     assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
-    // SIGINT: the same.
-    let child = slowed_reproduce_mid_write(&d, &out);
-    let pid = child.id() as i32;
-    // SAFETY: sending a signal to our own child process.
-    unsafe {
-        libc::kill(pid, libc::SIGINT);
+    // SIGKILL cannot be caught: its staging folder stays, until a later run on this host sees
+    // that its process is gone and removes it.
+    let stale = staging_folders(&d);
+    assert_eq!(stale.len(), 1, "{stale:?}");
+    // A staging folder of another host (a shared file system) is never removed.
+    let foreign = d.join(".results.new.some-other-host.1.1");
+    std::fs::create_dir(&foreign).unwrap();
+    // SIGINT, SIGTERM, SIGHUP: the previous results stay and the staging folder is removed.
+    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+        let child = slowed_reproduce_mid_write(&d, &out);
+        let pid = child.id() as i32;
+        // SAFETY: sending a signal to our own child process.
+        unsafe {
+            libc::kill(pid, sig);
+        }
+        let status = child.wait_with_output().unwrap().status;
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(sig), "dies of the signal {sig}");
+        assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
+        assert_eq!(
+            staging_folders(&d),
+            vec![foreign.clone()],
+            "after signal {sig}: the stale one is gone, ours removed, the other host's kept"
+        );
     }
-    let status = child.wait_with_output().unwrap().status;
-    assert!(!status.success());
-    assert_eq!(std::fs::read(out.join("report.md")).unwrap(), before);
     let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The hidden staging folders in `dir`, sorted.
+fn staging_folders(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains(".new."))
+        .map(|e| e.path())
+        .collect();
+    v.sort();
+    v
 }
 
 #[test]

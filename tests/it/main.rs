@@ -9,6 +9,7 @@ mod model_files;
 mod muscle_opensim;
 mod opensim_fixtures;
 mod opensim_protocol;
+mod output_rules;
 mod paths;
 mod pinocchio;
 mod properties;
