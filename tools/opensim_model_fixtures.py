@@ -472,14 +472,28 @@ def transform(body, state):
             np.array([[rot.get(i, j) for j in range(3)] for i in range(3)]))
 
 
-def fixture_knee():
-    model, state = load("gait2392")
+KNEE_HEAD = {
+    "gait2392": ["gait2392_thelen2003muscle: knee_angle_r from -120 to 10 deg in steps of "
+                 f"{KNEE_STEP_DEG} deg (stored in rad); every other coordinate at its default value",
+                 "(pelvis at its defaults as with --weld-base; hip, ankle, subtalar, mtp, lumbar 0)."],
+    "leg6dof9musc": ["leg6dof9musc: knee_angle_r from -120 to 10 deg in steps of "
+                     f"{KNEE_STEP_DEG} deg (stored in rad); knee_angle_pat_r from its coupler (= knee_angle_r);",
+                     "every other coordinate at its default value (pelvis as with --weld-base; "
+                     "hip_flexion_r -0.17539924, ankle_angle_r 0.09735134)."],
+}
+
+
+def fixture_knee(key="gait2392"):
+    model, state = load(key)
     cs = model.getCoordinateSet()
-    muscles = [m for m in kept_muscles(model, "gait2392")
-               if "knee_angle_r" in spanned(model, "gait2392", m)]
+    muscles = [m for m in kept_muscles(model, key)
+               if "knee_angle_r" in spanned(model, key, m)]
     spans = {m.getName(): ["knee_angle_r"] for m in muscles}
     defaults = {c: cs.get(c).getDefaultValue() for c in coord_names(model)}
-    femur, tibia = model.getBodySet().get("femur_r"), model.getBodySet().get("tibia_r")
+    bs = model.getBodySet()
+    pairs = [("femur_r", "tibia_r", "")]
+    if bs.contains("patella_r"):
+        pairs.append(("tibia_r", "patella_r", "patella_"))
     moving = []
     for m in muscles:
         pps = m.getGeometryPath().getPathPointSet()
@@ -499,33 +513,42 @@ def fixture_knee():
             ma_all[(f"knee{deg}", m.getName(), "knee_angle_r")] = (os_, fd, fdh)
             rows.append([r(q["knee_angle_r"]), m.getName(), r(m.getLength(state)), r(os_), r(fd),
                          r(fdh)])
-        pf, rf = transform(femur, state)
-        pt, rt = transform(tibia, state)
-        p_rel = rf.T @ (pt - pf)
-        r_rel = rf.T @ rt
-        row = [r(q["knee_angle_r"])] + [r(x) for x in p_rel] + [r(r_rel[i, j]) for i in range(3)
-                                                                 for j in range(3)]
+        row = [r(q["knee_angle_r"])]
+        for parent, child, _ in pairs:
+            pf, rf = transform(bs.get(parent), state)
+            pt, rt = transform(bs.get(child), state)
+            p_rel = rf.T @ (pt - pf)
+            r_rel = rf.T @ rt
+            row += [r(x) for x in p_rel] + [r(r_rel[i, j]) for i in range(3) for j in range(3)]
         for _, mp in moving:
             loc = mp.getLocation(state)
             row += [r(loc.get(i)) for i in range(3)]
         krows.append(row)
-    head = [
-        "gait2392_thelen2003muscle: knee_angle_r from -120 to 10 deg in steps of "
-        f"{KNEE_STEP_DEG} deg (stored in rad); every other coordinate at its default value",
-        "(pelvis at its defaults as with --weld-base; hip, ankle, subtalar, mtp, lumbar 0).",
+    head = KNEE_HEAD[key] + [
         "Muscles: every right-side muscle spanning knee_angle_r: " + " ".join(
             m.getName() for m in muscles) + ".",
     ]
-    write_csv("gait2392_knee_sweep.csv", head + MA_CONVENTION[:3],
+    write_csv(f"{key}_knee_sweep.csv", head + MA_CONVENTION[:3],
               ["knee_angle_r", "muscle", "length_m", "opensim_m", "fd_m", "fd_half_m"], rows)
-    write_csv("gait2392_knee_kinematics.csv", head[:2] + [
+    pose_head = [
         "tibia_r pose in femur_r's body frame (the CustomJoint knee_r: rotation about z and",
         "translations x, y as SimmSplines of knee_angle_r): p* origin of tibia_r in femur_r (m),",
         "r<i><j> rotation femur_from_tibia. <muscle>_<x|y|z>: each MovingPathPoint's",
-        "getLocation in tibia_r (m)."],
-        ["knee_angle_r", "px", "py", "pz"] + [f"r{i}{j}" for i in range(3) for j in range(3)]
-        + [f"{n}_{a}" for n, _ in moving for a in "xyz"], krows)
-    return discrepancy_rows("gait2392_knee_sweep", ma_all)
+        "getLocation in tibia_r (m)."]
+    if key != "gait2392":
+        pose_head = [
+            "tibia_r pose in femur_r's body frame (CustomJoint knee_r: rotation about z, "
+            "translations x, y MultiplierFunctions of SimmSplines of knee_angle_r): p* origin of",
+            "tibia_r in femur_r (m), r<i><j> rotation femur_from_tibia; patella_* the same for",
+            "patella_r in tibia_r (CustomJoint tib_pat_r of knee_angle_pat_r). <muscle>_<x|y|z>:",
+            "each MovingPathPoint's getLocation in tibia_r (m)."]
+    cols = ["knee_angle_r"]
+    for _, _, prefix in pairs:
+        cols += [f"{prefix}p{a}" for a in "xyz"] + [f"{prefix}r{i}{j}" for i in range(3)
+                                                    for j in range(3)]
+    write_csv(f"{key}_knee_kinematics.csv", head[:2] + pose_head,
+              cols + [f"{n}_{a}" for n, _ in moving for a in "xyz"], krows)
+    return discrepancy_rows(f"{key}_knee_sweep", ma_all)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1041,7 +1064,8 @@ def main():
         for key in MODELS:
             disc += fixture_postures(key)
     if "knee" in want:
-        disc += fixture_knee()
+        disc += fixture_knee("gait2392")
+        disc += fixture_knee("leg6dof9musc")
     if "dynamics" in want:
         for key in DYN:
             fixture_dynamics(key)

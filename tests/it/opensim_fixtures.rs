@@ -109,7 +109,9 @@ const TEXT_COLUMNS: [&str; 14] = [
 const SHAPE_COLUMNS: [&str; 5] = ["radius", "length", "a", "b", "c"];
 
 /// (file, rows): every fixture the script writes, with its row count.
-const FILES: [(&str, usize); 38] = [
+const FILES: [(&str, usize); 40] = [
+    ("leg6dof9musc_knee_sweep.csv", 261 * 5),
+    ("leg6dof9musc_knee_kinematics.csv", 261),
     ("arm26_muscles.csv", 6),
     ("gait2392_muscles.csv", 92),
     ("leg6dof9musc_muscles.csv", 9),
@@ -150,7 +152,8 @@ const FILES: [(&str, usize); 38] = [
     ("gait2392_rapid_isometric_initial.csv", 13),
     ("leg6dof9musc_rapid_isometric.csv", 1001),
     ("leg6dof9musc_rapid_isometric_initial.csv", 5),
-    ("moment_arm_discrepancy.csv", 12 + 9 + 131 + 12 + 13),
+    // arm26 grid, arm26, gait2392, leg6dof9musc postures, gait2392 and leg6 knee sweeps
+    ("moment_arm_discrepancy.csv", 12 + 9 + 131 + 12 + 13 + 5),
 ];
 
 #[test]
@@ -356,9 +359,11 @@ fn random_posture_moment_arm_methods_agree_without_wraps() {
     }
 }
 
-#[test]
-fn knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
-    let t = Table::read("gait2392_knee_sweep.csv");
+/// The muscles of a knee sweep, and per muscle the angles (half degrees) where the stencil
+/// straddles a switch (|fd - fd_half| > 1e-6 m); elsewhere the two methods agree within the
+/// finite-difference bound.
+fn knee_sweep(model: &str) -> (BTreeSet<String>, BTreeMap<String, Vec<i64>>) {
+    let t = Table::read(&format!("{model}_knee_sweep.csv"));
     let mut switches: BTreeMap<String, BTreeSet<i64>> = BTreeMap::new();
     let mut muscles = BTreeSet::new();
     for r in &t.rows {
@@ -375,9 +380,32 @@ fn knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
             let half_deg = (q.to_degrees() * 2.0).round() as i64;
             switches.entry(m).or_default().insert(half_deg);
         } else {
-            assert!((os - fd).abs() <= fd_error_bound(fd, fdh), "{r:?}");
+            assert!((os - fd).abs() <= fd_error_bound(fd, fdh), "{model}: {r:?}");
         }
     }
+    let switches = switches
+        .into_iter()
+        .map(|(m, s)| (m, s.into_iter().collect()))
+        .collect();
+    (muscles, switches)
+}
+
+fn names(list: &[&str]) -> BTreeSet<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+fn switch_map(list: &[(&str, &[i64])]) -> BTreeMap<String, Vec<i64>> {
+    list.iter()
+        .map(|(m, s)| (m.to_string(), s.to_vec()))
+        .collect()
+}
+
+#[test]
+fn knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
+    // The angles (half degrees) where the stencil straddles a switch: the quadriceps'
+    // MovingPathPoints clamp the knee to its range (-120, 10 deg); a ConditionalPathPoint's
+    // range_min - 1e-5 lies in [q - h, q + h] (gastrocnemii -45, semimem -32, grac -25 deg).
+    let (muscles, switches) = knee_sweep("gait2392");
     let expected_muscles = [
         "bifemlh_r",
         "bifemsh_r",
@@ -393,30 +421,39 @@ fn knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
         "vas_lat_r",
         "vas_med_r",
     ];
+    assert_eq!(muscles, names(&expected_muscles));
+    let want = switch_map(&[
+        ("grac_r", &[-50]),
+        ("lat_gas_r", &[-90]),
+        ("med_gas_r", &[-90]),
+        ("rect_fem_r", &[-240, 20]),
+        ("semimem_r", &[-64]),
+        ("vas_int_r", &[-240, 20]),
+        ("vas_lat_r", &[-240, 20]),
+        ("vas_med_r", &[-240, 20]),
+    ]);
+    assert_eq!(switches, want);
+}
+
+#[test]
+fn leg6_knee_sweep_methods_agree_except_where_a_point_switches_or_clamps() {
+    let (muscles, switches) = knee_sweep("leg6dof9musc");
     assert_eq!(
         muscles,
-        expected_muscles.iter().map(|s| s.to_string()).collect()
+        names(&[
+            "bifemlh_r",
+            "bifemsh_r",
+            "med_gas_r",
+            "rect_fem_r",
+            "vas_int_r"
+        ])
     );
-    // The angles (half degrees) where the stencil straddles a switch: the quadriceps'
-    // MovingPathPoints clamp the knee to its range (-120, 10 deg); a ConditionalPathPoint's
-    // range_min - 1e-5 lies in [q - h, q + h] (gastrocnemii -45, semimem -32, grac -25 deg).
-    let got: BTreeMap<&str, Vec<i64>> = switches
-        .iter()
-        .map(|(m, s)| (m.as_str(), s.iter().copied().collect()))
-        .collect();
-    let want: BTreeMap<&str, Vec<i64>> = [
-        ("grac_r", vec![-50]),
-        ("lat_gas_r", vec![-90]),
-        ("med_gas_r", vec![-90]),
-        ("rect_fem_r", vec![-240, 20]),
-        ("semimem_r", vec![-64]),
-        ("vas_int_r", vec![-240, 20]),
-        ("vas_lat_r", vec![-240, 20]),
-        ("vas_med_r", vec![-240, 20]),
-    ]
-    .into_iter()
-    .collect();
-    assert_eq!(got, want);
+    let want = switch_map(&[
+        ("med_gas_r", &[-90]),
+        ("rect_fem_r", &[-240, 20]),
+        ("vas_int_r", &[-240, 20]),
+    ]);
+    assert_eq!(switches, want);
 }
 
 fn is_proper_rotation(r: &[f64; 9]) -> bool {
@@ -506,6 +543,17 @@ fn knee_kinematics_rotate_the_tibia_about_femur_z_by_the_knee_angle() {
     }
     // at 10 deg (the sweep's end) y is near the knot at 9.1 deg (-0.395264 m)
     assert!((last_y.unwrap() + 0.39526).abs() < 2e-4);
+    // leg6dof9musc's knee turns the same way; its patella follows the knee (identity coupler)
+    let t = Table::read("leg6dof9musc_knee_kinematics.csv");
+    for r in &t.rows {
+        let q = t.num(r, "knee_angle_r");
+        let want = axis_angle([0.0, 0.0, 1.0], q);
+        let got = nalgebra::Matrix3::from_fn(|i, j| t.num(r, &format!("r{i}{j}")));
+        assert!((got - want).amax() < 1e-12, "leg6dof9musc q {q}");
+        assert!(t.num(r, "pz").abs() < 1e-15);
+        let pat = nalgebra::Matrix3::from_fn(|i, j| t.num(r, &format!("patella_r{i}{j}")));
+        assert!((pat.transpose() * pat - nalgebra::Matrix3::identity()).amax() < 1e-12);
+    }
 }
 
 /// (state, space) -> (coordinates in file order, per-coordinate rows, mass matrix).
