@@ -1068,3 +1068,34 @@ fn muscle_properties_the_files_leave_out_take_opensims_defaults() {
         }
     }
 }
+
+#[test]
+fn gait2392_knee_translations_are_the_delp_splines_through_geometry_function() {
+    // The knee's coupled translations in the fixture equal musclesim's SimmSpline (the geometry
+    // room's, issue: real-model geometry) through the knots of
+    // tests/data/delp1990/delp1990_knee_translation_splines.csv, which are gait2392's: the
+    // fixture and the function agree with each other, not only with OpenSim separately.
+    use musclesim::geometry::function::Function;
+    let knots = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/delp1990/delp1990_knee_translation_splines.csv"),
+    )
+    .unwrap();
+    let mut xy: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for line in knots.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let e = xy.entry(f[1].to_string()).or_default();
+        e.0.push(f[4].parse().unwrap());
+        e.1.push(f[5].parse().unwrap());
+    }
+    let spline = |axis: &str| Function::simm_spline(&xy[axis].0, &xy[axis].1).unwrap();
+    let (tx, ty) = (spline("translation1"), spline("translation2"));
+    let t = Table::read("gait2392_knee_kinematics.csv");
+    let mut worst = 0.0f64;
+    for r in &t.rows {
+        let q = t.num(r, "knee_angle_r");
+        worst = worst.max((tx.eval(q).value - t.num(r, "px")).abs());
+        worst = worst.max((ty.eval(q).value - t.num(r, "py")).abs());
+    }
+    assert!(worst < 1e-12, "knee translations differ by {worst:e} m");
+}
