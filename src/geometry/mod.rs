@@ -9,5 +9,12 @@
 //!
 //! - [`function`]: Constant, Linear, PiecewiseLinear, SimmSpline, NaturalCubicSpline,
 //!   Polynomial, Multiplier, as OpenSim 4.6 evaluates them.
+//! - [`wrap`]: cylinder and sphere wraps (OpenSim's `WrapCylinder`, `WrapSphere`) with their
+//!   active quadrants, as geodesics with the length's gradient; ellipsoid and torus are
+//!   representable and return [`wrap::WrapError::Unimplemented`].
+//! - [`path`]: the path points with every path wrap applied in OpenSim's order, the length, and
+//!   its gradient with respect to every point and surface pose.
 
 pub mod function;
+pub mod path;
+pub mod wrap;

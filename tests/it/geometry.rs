@@ -66,3 +66,173 @@ fn functions_equal_opensim_to_1e12() {
         worst[0], worst[1], worst[2]
     );
 }
+
+use musclesim::geometry::wrap::{cylinder::Cylinder, sphere::Sphere, Quadrant, Surface, WrapError};
+use nalgebra::{Rotation3, Vector3};
+
+/// The length of P-S over `surface` (surface frame): the wrap's, or straight when it does not
+/// engage or a point is inside (as OpenSim).
+fn wrapped_length(surface: &Surface, p: &Vector3<f64>, s: &Vector3<f64>) -> f64 {
+    match surface.wrap(p, s) {
+        Ok(Some(w)) => w.length,
+        Ok(None) | Err(WrapError::Inside { .. }) => (p - s).norm(),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn wraps_agree_with_opensim() {
+    let text = data("opensim_wrap_fixtures.csv");
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // worst |ours - OpenSim| per (surface, quadrant, sweep), and the sample count
+    let mut worst: BTreeMap<String, (f64, usize)> = BTreeMap::new();
+    for line in lines {
+        let c: Vec<&str> = line.split(',').collect();
+        let f = |name: &str| c[col(name)].parse::<f64>().unwrap();
+        let v = |a: &str, b: &str, d: &str| Vector3::new(f(a), f(b), f(d));
+        let quadrant = Quadrant::parse(c[col("quadrant")]).unwrap();
+        let surface = match c[col("surface")] {
+            "cylinder" => {
+                Surface::Cylinder(Cylinder::new(f("radius"), f("length"), quadrant).unwrap())
+            }
+            "sphere" => Surface::Sphere(Sphere::new(f("radius"), quadrant).unwrap()),
+            other => panic!("{other}"),
+        };
+        // OpenSim's xyz_body_rotation: body-fixed X, then Y, then Z.
+        let rot = Rotation3::from_axis_angle(&Vector3::x_axis(), f("rx"))
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), f("ry"))
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), f("rz"));
+        let origin = v("tx", "ty", "tz");
+        let local = |g: Vector3<f64>| rot.inverse() * (g - origin);
+        let (p, s) = (local(v("px", "py", "pz")), local(v("sx", "sy", "sz")));
+        let ours = wrapped_length(&surface, &p, &s);
+        let theirs = f("opensim_length");
+        let key = format!(
+            "{} {} {}",
+            c[col("surface")],
+            c[col("quadrant")],
+            c[col("sweep")]
+        );
+        let e = worst.entry(key.clone()).or_insert((0.0, 0));
+        e.0 = e.0.max((ours - theirs).abs());
+        e.1 += 1;
+        // Exact where OpenSim computes the geodesic: quadrant `all` and `x` in the plane
+        // perpendicular to a cylinder's axis, every sphere case but `-y`, past a cylinder's end.
+        // Elsewhere OpenSim's path is not the geodesic (its cylinder's apex-plane tangent
+        // heights with an axial offset; its quadrant rules when both points are on the inactive
+        // side: a cylinder wrap of more than a full turn, a sphere path from tangent points of
+        // both ways round), so ours, the shortest, is never longer.
+        let cylinder_oblique = key.starts_with("cylinder") && key.ends_with("oblique");
+        let exact = !cylinder_oblique && !key.contains(" -y ");
+        let what = format!("{key}: P {p:?} S {s:?}: musclesim {ours} vs OpenSim {theirs}");
+        if exact {
+            assert!((ours - theirs).abs() <= 1e-6, "{what}");
+        } else {
+            assert!(ours <= theirs + 1e-9, "{what}");
+        }
+    }
+    for (k, (e, n)) in &worst {
+        eprintln!("{k}: {n} samples, worst |L - L_OpenSim| = {e:.2e} m");
+    }
+    // The measured departures (module docs of geometry::wrap): the cylinder's apex-plane
+    // construction with an axial offset, quadrant all and x.
+    assert!(worst["cylinder all oblique"].0 < 2e-5 && worst["cylinder x oblique"].0 < 4e-3);
+    assert_eq!(worst.values().map(|v| v.1).sum::<usize>(), 733);
+}
+
+/// Central differences of `wrapped_length` against the analytic gradient at a wrapped pose.
+fn check_gradient(surface: &Surface, p: Vector3<f64>, s: Vector3<f64>, tol: f64) {
+    let w = surface.wrap(&p, &s).unwrap().unwrap();
+    let h = 1e-6;
+    for k in 0..3 {
+        let e = Vector3::ith(k, h);
+        let dp = (wrapped_length(surface, &(p + e), &s) - wrapped_length(surface, &(p - e), &s))
+            / (2.0 * h);
+        let ds = (wrapped_length(surface, &p, &(s + e)) - wrapped_length(surface, &p, &(s - e)))
+            / (2.0 * h);
+        assert!(
+            (dp - w.grad_p[k]).abs() < tol,
+            "dL/dP[{k}]: {dp} vs {}",
+            w.grad_p[k]
+        );
+        assert!(
+            (ds - w.grad_s[k]).abs() < tol,
+            "dL/dS[{k}]: {ds} vs {}",
+            w.grad_s[k]
+        );
+    }
+    // Envelope theorem: the gradient is the unit vector from each tangent point.
+    if (p - w.t1).norm() > 0.0 {
+        assert!((w.grad_p - (p - w.t1).normalize()).norm() < 1e-12);
+        assert!((w.grad_s - (s - w.t2).normalize()).norm() < 1e-12);
+    }
+}
+
+#[test]
+fn wrap_gradients_match_central_differences() {
+    let cyl = Surface::Cylinder(Cylinder::new(0.03, 0.2, Quadrant::All).unwrap());
+    let sph = Surface::Sphere(Sphere::new(0.03, Quadrant::All).unwrap());
+    let cyl_x = Surface::Cylinder(Cylinder::new(0.03, 0.2, Quadrant::parse("x").unwrap()).unwrap());
+    let sph_y = Surface::Sphere(Sphere::new(0.03, Quadrant::parse("-y").unwrap()).unwrap());
+    let cases = [
+        (
+            Vector3::new(0.004, 0.06, 0.0),
+            Vector3::new(0.01, -0.05, 0.0),
+        ),
+        (
+            Vector3::new(0.004, 0.06, -0.015),
+            Vector3::new(-0.02, -0.045, 0.025),
+        ),
+        (
+            Vector3::new(-0.05, 0.02, 0.01),
+            Vector3::new(0.045, -0.01, -0.03),
+        ),
+    ];
+    for (p, s) in cases {
+        check_gradient(&cyl, p, s, 1e-8);
+        check_gradient(&sph, p, s, 1e-8);
+        check_gradient(&cyl_x, p, s, 1e-8);
+        check_gradient(&sph_y, p, s, 1e-8);
+    }
+}
+
+#[test]
+fn gradient_is_continuous_through_engagement() {
+    // S = (x, -0.08, 0.01) swept across the pose where the straight segment from P grazes the
+    // surface: found by bisection to 1e-13 m, the length and its gradient on either side of it
+    // (1e-9 m away) differ by less than 1e-9 m and 1e-6 (no jump; the gradient's own rate of
+    // change here is about 10 per metre).
+    for surface in [
+        Surface::Cylinder(Cylinder::new(0.03, 0.2, Quadrant::All).unwrap()),
+        Surface::Sphere(Sphere::new(0.03, Quadrant::All).unwrap()),
+    ] {
+        let p = Vector3::new(0.03, 0.08, 0.01);
+        let at = |x: f64| Vector3::new(x, -0.08, 0.01);
+        let engaged = |x: f64| surface.wrap(&p, &at(x)).unwrap().is_some();
+        let grad = |x: f64| match surface.wrap(&p, &at(x)).unwrap() {
+            Some(w) => w.grad_s,
+            None => (at(x) - p).normalize(),
+        };
+        let (mut lo, mut hi) = (0.02, 0.04);
+        assert!(engaged(lo) && !engaged(hi));
+        while hi - lo > 1e-13 {
+            let mid = 0.5 * (lo + hi);
+            if engaged(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (a, b) = (lo - 1e-9, hi + 1e-9);
+        assert!(engaged(a) && !engaged(b));
+        let jump_l =
+            (wrapped_length(&surface, &p, &at(a)) - wrapped_length(&surface, &p, &at(b))).abs();
+        let jump_g = (grad(a) - grad(b)).norm();
+        assert!(
+            jump_l < 1e-9 && jump_g < 1e-6,
+            "{surface:?}: length jump {jump_l:e}, gradient jump {jump_g:e}"
+        );
+    }
+}
