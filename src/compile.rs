@@ -25,7 +25,7 @@ use crate::urdf_text::{self, UrdfIndex};
 use crate::xml;
 
 /// Largest input file read, bytes.
-pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+pub const MAX_FILE_BYTES: u64 = crate::limits::MAX_FILE_BYTES;
 
 /// A source text and the name it is reported under.
 #[derive(Clone, Debug)]
@@ -121,23 +121,30 @@ impl From<Diagnostics> for LoadError {
     }
 }
 
-/// Read a text file with the size cap; errors name the file.
+/// Read a text file with the size cap; errors name the file. Every input file (URDF, muscle,
+/// protocol, excitation and comparison CSV, `paper.toml`) is read here. The cap is enforced on
+/// the bytes read (at most `MAX_FILE_BYTES + 1`), not on the file's reported size, which is 0
+/// for devices, pipes and `/dev/stdin`; those are read like any file.
 pub fn read_text(path: &FsPath) -> Result<String, Diagnostic> {
+    use std::io::Read;
     let shown = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}")))?;
-    if meta.len() > MAX_FILE_BYTES {
+    let io = |e: std::io::Error| {
+        Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}"))
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(Diagnostic::error(
             "file-too-large",
             None,
             format!(
-                "`{shown}` is {} bytes, more than the {MAX_FILE_BYTES}-byte limit",
-                meta.len()
+                "`{shown}` is larger than the {MAX_FILE_BYTES}-byte (64 MiB) limit on input files"
             ),
         ));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}")))?;
     String::from_utf8(bytes).map_err(|e| {
         Diagnostic::error(
             "not-utf8",

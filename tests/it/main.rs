@@ -5,6 +5,7 @@ mod fuzz_regressions;
 mod geometry;
 mod golden_cells;
 mod inspect;
+mod limits;
 mod model_files;
 mod muscle_opensim;
 mod opensim_fixtures;
