@@ -35,6 +35,7 @@ pub mod diagnostics;
 pub mod dynamics;
 pub mod geometry;
 pub mod integrate;
+pub mod limits;
 pub mod model;
 pub mod muscle;
 pub mod names;

@@ -111,6 +111,13 @@ pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, Stri
                 ));
             }
         }
+        if t.len() == crate::limits::MAX_EXCITATION_SAMPLES {
+            return Err(format!(
+                "{name}:{}: more than {} samples (the limit of an excitation table)",
+                i + 1,
+                crate::limits::MAX_EXCITATION_SAMPLES
+            ));
+        }
         t.push(ti);
         u.push(ui);
     }

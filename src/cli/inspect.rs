@@ -11,6 +11,7 @@ use clap::Args;
 
 use musclesim::check::{self, MuscleSample};
 use musclesim::dynamics::{Data, JointKind};
+use musclesim::limits::{grid_points, MAX_SWEEP_POINTS};
 use musclesim::model::Model;
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
 use musclesim::report::output::write_file;
@@ -299,6 +300,14 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
         return Err(CliError::Usage(
             "--from-deg and --to-deg must be finite".into(),
         ));
+    }
+    if grid_points((to - from).abs(), a.step_deg, MAX_SWEEP_POINTS).is_none() {
+        return Err(CliError::Usage(format!(
+            "--step-deg {} over {from} to {to} deg gives {:.3e} angles, more than the limit of {MAX_SWEEP_POINTS}: use a --step-deg of at least {:.2e}",
+            a.step_deg,
+            (to - from).abs() / a.step_deg,
+            musclesim::limits::round_up_3((to - from).abs() / (MAX_SWEEP_POINTS - 1) as f64)
+        )));
     }
     let posture_text: Vec<String> = names
         .iter()

@@ -6,6 +6,7 @@ use clap::Args;
 
 use musclesim::compile::{self, LoadOptions};
 use musclesim::integrate::{ObserverAction, StepView};
+use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
 use musclesim::report::output::write_file;
 use musclesim::report::tables::VERSION;
@@ -100,6 +101,15 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
     }
     if !(a.output_interval > 0.0) {
         return Err(usage("--output-interval must be positive"));
+    }
+    if grid_points(a.t_end, a.output_interval, MAX_SERIES_ROWS).is_none() {
+        return Err(usage(format!(
+            "--output-interval {} with --t-end {} gives {:.3e} output rows, more than the limit of {MAX_SERIES_ROWS}: use an --output-interval of at least {:.2e} s",
+            a.output_interval,
+            a.t_end,
+            a.t_end / a.output_interval,
+            musclesim::limits::round_up_3(a.t_end / (MAX_SERIES_ROWS - 1) as f64)
+        )));
     }
     let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("");
     if ext != "csv" && ext != "sto" {

@@ -5,6 +5,7 @@
 
 use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, MAX_SWEEP_POINTS};
 use crate::names::check_path_name;
 use crate::xml::{self, Element};
 
@@ -313,6 +314,131 @@ fn read_integrator(c: &Element, base: &IntegratorSpec, d: &mut Diagnostics) -> I
     integrator
 }
 
+/// The counts each protocol derives from the file's numbers (series rows, sweep angles,
+/// simulations), refused beyond [`crate::limits`] at the attribute that makes them large: the
+/// `output_interval` when the file gives one, else the `duration`, `speeds_deg_s` or
+/// `step_deg` (a protocol's own `<integrator>` is checked against its own interval too).
+fn check_counts(
+    root: &Element,
+    integrator: &IntegratorSpec,
+    protocols: &[ProtocolSpec],
+    d: &mut Diagnostics,
+) {
+    let attr_span = |el: Option<&Element>, name: &str| {
+        el.and_then(|e| e.attr(name)).map(|a| a.value_span.clone())
+    };
+    let file_dt_span = attr_span(
+        root.children_named("integrator")
+            .filter(|e| e.attr("output_interval").is_some())
+            .last(),
+        "output_interval",
+    );
+    for c in root.children_named("protocol") {
+        let Some(p) = protocols.iter().find(|p| p.span == c.span) else {
+            continue;
+        };
+        let name = &p.name.value;
+        // The longest run of the protocol and the attribute that sets it.
+        let run = match p.kind {
+            ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
+                p.duration.map(|t| (t, attr_span(Some(c), "duration")))
+            }
+            ProtocolKind::Isokinetic => match (p.from, p.to) {
+                (Some(from), Some(to)) => p
+                    .speeds
+                    .iter()
+                    .copied()
+                    .reduce(f64::min)
+                    .map(|v| ((to - from).abs() / v, attr_span(Some(c), "speeds_deg_s"))),
+                _ => None,
+            },
+            ProtocolKind::TorqueAngle => None,
+        };
+        if let Some((t, run_span)) = run {
+            let own = p.integrator.as_ref().map(|i| {
+                let el = c.child("integrator");
+                (i.output_interval, attr_span(el, "output_interval"))
+            });
+            for (dt, dt_span) in [(integrator.output_interval, file_dt_span.clone())]
+                .into_iter()
+                .chain(own)
+            {
+                if grid_points(t, dt, MAX_SERIES_ROWS).is_none() {
+                    let span = dt_span
+                        .or_else(|| run_span.clone())
+                        .unwrap_or(c.span.clone());
+                    d.push(
+                        err(
+                            "too-many-samples",
+                            &span,
+                            format!(
+                                "protocol `{name}` runs {t} s; at an output interval of {dt} s \
+                                 its series would have {:.3e} rows, more than the limit of {MAX_SERIES_ROWS}",
+                                t / dt
+                            ),
+                        )
+                        .with_expected(format!(
+                            "an output_interval of at least {:.2e} s for this run",
+                            crate::limits::round_up_3(t / (MAX_SERIES_ROWS - 1) as f64)
+                        )),
+                    );
+                    break;
+                }
+            }
+        }
+        if let (ProtocolKind::TorqueAngle, Some(from), Some(to), Some(step)) =
+            (p.kind, p.from, p.to, p.step)
+        {
+            if grid_points((to - from).abs(), step, MAX_SWEEP_POINTS).is_none() {
+                let span = attr_span(Some(c), "step_deg").unwrap_or(c.span.clone());
+                d.push(
+                    err(
+                        "too-many-samples",
+                        &span,
+                        format!(
+                            "protocol `{name}` sweeps {} deg in steps of {} deg: {:.3e} angles, \
+                             more than the limit of {MAX_SWEEP_POINTS}",
+                            (to - from).abs().to_degrees(),
+                            step.to_degrees(),
+                            (to - from).abs() / step
+                        ),
+                    )
+                    .with_expected(format!(
+                        "a step_deg of at least {:.2e}",
+                        crate::limits::round_up_3(
+                            (to - from).abs().to_degrees() / (MAX_SWEEP_POINTS - 1) as f64
+                        )
+                    )),
+                );
+            }
+        }
+        let per_test = match p.kind {
+            ProtocolKind::Isokinetic => p.speeds.len().saturating_mul(p.modes.len()),
+            _ => 1,
+        };
+        let sims = p.tests.len().saturating_mul(per_test);
+        if sims > MAX_SIMULATIONS_PER_PROTOCOL {
+            let span = match p.kind {
+                ProtocolKind::Isokinetic => attr_span(Some(c), "speeds_deg_s"),
+                _ => None,
+            }
+            .unwrap_or(c.span.clone());
+            d.push(
+                err(
+                    "too-many-simulations",
+                    &span,
+                    format!(
+                        "protocol `{name}` asks for {sims} simulations ({} test(s) x {per_test}), \
+                         more than the limit of {MAX_SIMULATIONS_PER_PROTOCOL}",
+                        p.tests.len()
+                    ),
+                )
+                .with_expected("fewer tests, speeds or modes"),
+            );
+        }
+    }
+}
+
 fn err(code: &'static str, span: &Span, msg: impl Into<String>) -> Diagnostic {
     Diagnostic::error(code, Some(span.clone()), msg)
 }
@@ -449,6 +575,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
             p.integrator = Some(read_integrator(&el, &integrator, d));
         }
     }
+    check_counts(root, &integrator, &protocols, d);
     // Tests must name defined directions.
     let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
     for p in &protocols {

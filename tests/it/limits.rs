@@ -243,3 +243,122 @@ fn a_pipe_larger_than_the_cap_is_refused_after_the_cap() {
     assert!(!g.text().contains("file-too-large"), "{}", g.text());
 }
 
+// ---- 4. Counts derived from user numbers ---------------------------------------------------
+
+const BAD_URDF: &str = "tests/data/protocols_bad/ankle.urdf";
+const BAD_MUSCLES: &str = "tests/data/protocols_bad/muscles.xml";
+
+/// `validate` and `run` refuse a protocol file whose counts exceed the limits: exit 1, the
+/// code at the attribute's line and column, quickly.
+fn refused_protocol(file: &str, at: &str) {
+    let path = format!("tests/data/protocols_bad/{file}");
+    let g = quick(&["validate", BAD_URDF, BAD_MUSCLES, &path, "--short"]);
+    assert_eq!(g.code(), Some(1), "{}", g.text());
+    assert!(g.text().contains(&format!("{path}:{at}")), "{}", g.text());
+    let g = quick(&["run", &path, "--json"]);
+    assert_eq!(g.code(), Some(1), "{}", g.text());
+    assert!(g.text().contains(&format!("{path}:{at}")), "{}", g.text());
+}
+
+#[test]
+fn a_tiny_step_deg_is_refused_at_its_attribute() {
+    refused_protocol("step_deg_too_small.xml", "8:100: too-many-samples");
+}
+
+#[test]
+fn a_tiny_output_interval_is_refused_at_its_attribute() {
+    refused_protocol("output_interval_too_small.xml", "4:72: too-many-samples");
+}
+
+#[test]
+fn a_huge_duration_or_a_crawling_speed_is_refused() {
+    refused_protocol("duration_too_long.xml", "7:51: too-many-samples");
+    refused_protocol("speed_too_slow.xml", "4:72: too-many-samples");
+}
+
+#[test]
+fn too_many_simulations_in_one_protocol_are_refused() {
+    refused_protocol("too_many_simulations.xml", "9:27: too-many-simulations");
+}
+
+#[test]
+fn simulate_refuses_an_output_interval_that_gives_too_many_rows() {
+    for (t_end, dt) in [("1", "1e-12"), ("1", "1e-7"), ("1e12", "0.001")] {
+        let g = quick(&[
+            "simulate",
+            URDF,
+            MUSCLES,
+            "--t-end",
+            t_end,
+            "--output-interval",
+            dt,
+            "--out",
+            "/tmp/musclesim-limits-never.csv",
+        ]);
+        assert_eq!(g.code(), Some(2), "{}", g.text());
+        assert!(g.text().contains("--output-interval"), "{}", g.text());
+        assert!(g.text().contains("limit of 1000000"), "{}", g.text());
+    }
+    // At the limit it runs (a passive pendulum, 1e5 rows).
+    let d = tmp("rows");
+    let out = d.join("run.csv");
+    let g = quick(&[
+        "simulate",
+        "tests/data/dynamics/double_pendulum.urdf",
+        "--t-end",
+        "0.1",
+        "--output-interval",
+        "1e-6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(g.code(), Some(0), "{}", g.text());
+    assert!(g.text().contains("wrote 100001 rows"), "{}", g.text());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn inspect_refuses_a_step_deg_that_gives_too_many_angles() {
+    let g = quick(&[
+        "inspect",
+        URDF,
+        MUSCLES,
+        "--joint",
+        "ankle_r",
+        "--step-deg",
+        "1e-9",
+    ]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+    assert!(g.text().contains("--step-deg 0.000000001"), "{}", g.text());
+    assert!(g.text().contains("limit of 100000"), "{}", g.text());
+}
+
+#[test]
+fn an_excitation_table_beyond_the_sample_limit_is_refused() {
+    let d = tmp("exc");
+    let csv = d.join("u.csv");
+    let mut text = String::with_capacity(20_000_000);
+    for i in 0..1_000_001 {
+        text.push_str(&format!("{},0.5\n", i as f64 * 1e-6));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let exc = format!("soleus={}", csv.display());
+    let g = quick(&[
+        "simulate",
+        URDF,
+        MUSCLES,
+        "--t-end",
+        "0.01",
+        "--excitation",
+        &exc,
+        "--out",
+        d.join("run.csv").to_str().unwrap(),
+    ]);
+    assert_ne!(g.code(), Some(0), "{}", g.text());
+    assert!(
+        g.text().contains("more than 1000000 samples"),
+        "{}",
+        g.text()
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

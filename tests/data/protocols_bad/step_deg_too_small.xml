@@ -1,0 +1,14 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- protocols_bad/step_deg_too_small.xml: a torque-angle step of 1e-9 deg: 6e10 angles (issue 11, class 4) (derived from models/thelen2003/protocols.xml) -->
+<musclesim-protocols format="1" muscles="muscles.xml">
+  <integrator method="dopri5" rtol="1e-7" atol="1e-9" output_interval="0.001"/>
+  <hold joint="knee_r" angle_deg="-20"/>
+  <direction name="df" label="dorsiflexion" joint="ankle_r" sign="1"/>
+  <direction name="pf" label="plantarflexion" joint="ankle_r" sign="-1"/>
+  <protocol name="isometric_torque_angle" kind="torque_angle" from_deg="15" to_deg="-45" step_deg="1e-9">
+    <test direction="df"/>
+    <test direction="pf"/>
+    <agonists><constant value="1"/></agonists>
+    <antagonists><constant value="0.05"/></antagonists>
+  </protocol>
+</musclesim-protocols>
