@@ -120,7 +120,6 @@ fn quick(args: &[&str]) -> Guarded {
 
 const URDF: &str = "models/thelen2003/ankle.urdf";
 const MUSCLES: &str = "models/thelen2003/muscles.xml";
-const PROTOCOLS: &str = "models/thelen2003/protocols.xml";
 
 /// A copy of the shipped model folder in a temporary folder, with the muscle file's text
 /// edited by `edit_muscles` and the protocol file's by `edit_protocols`.
@@ -153,6 +152,9 @@ fn validate_dev_zero_stops_at_the_size_cap() {
     assert!(g.text().contains("file-too-large"), "{}", g.text());
     assert!(g.text().contains("/dev/zero"), "{}", g.text());
     assert!(g.text().contains("67108864-byte (64 MiB)"), "{}", g.text());
+    // It stops after the cap: reading 64 MiB takes well under a second, not the 8 s and
+    // 9.8 GB of the unbounded read.
+    assert!(g.took < Duration::from_secs(10), "{:?}", g.took);
     let g = quick(&["validate", URDF, "/dev/zero"]);
     assert_eq!(g.code(), Some(2), "{}", g.text());
     assert!(g.text().contains("file-too-large"), "{}", g.text());
