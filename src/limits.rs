@@ -45,7 +45,8 @@ pub fn round_up_3(x: f64) -> f64 {
         return x;
     }
     let unit = 10f64.powf(x.log10().floor() - 2.0);
-    (x / unit).ceil() * unit
+    // The 1e-9 keeps a value that is already three digits (2.5e-6) from going up by round-off.
+    (x / unit - 1e-9).ceil() * unit
 }
 
 #[cfg(test)]
