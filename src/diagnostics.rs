@@ -184,6 +184,18 @@ pub struct LineIndex {
     file: Arc<str>,
     text: Arc<str>,
     line_starts: Vec<usize>,
+    /// `block_chars[b]` = the number of characters starting before byte `b * COUNT_BLOCK`, so
+    /// that a column costs at most one block of counting however long its line is (counting
+    /// from the line start made 40 000 attributes on one line quadratic, issue 11).
+    block_chars: Vec<usize>,
+}
+
+/// Bytes per entry of [`LineIndex`]'s character-count table.
+const COUNT_BLOCK: usize = 1024;
+
+/// Characters starting in `bytes` (every byte that is not a UTF-8 continuation byte).
+fn char_starts(bytes: &[u8]) -> usize {
+    bytes.iter().filter(|b| (**b & 0xC0) != 0x80).count()
 }
 
 impl LineIndex {
@@ -191,11 +203,25 @@ impl LineIndex {
         let text: Arc<str> = text.into();
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let mut block_chars = Vec::with_capacity(text.len() / COUNT_BLOCK + 1);
+        let mut total = 0;
+        for block in text.as_bytes().chunks(COUNT_BLOCK) {
+            block_chars.push(total);
+            total += char_starts(block);
+        }
+        block_chars.push(total);
         LineIndex {
             file: file.into(),
             text,
             line_starts,
+            block_chars,
         }
+    }
+
+    /// The number of characters starting before byte `offset` (<= the text's length).
+    fn chars_before(&self, offset: usize) -> usize {
+        let b = offset / COUNT_BLOCK;
+        self.block_chars[b] + char_starts(&self.text.as_bytes()[b * COUNT_BLOCK..offset])
     }
 
     pub fn file(&self) -> &Arc<str> {
@@ -218,7 +244,7 @@ impl LineIndex {
         while !self.text.is_char_boundary(end) {
             end -= 1;
         }
-        let column = self.text[start..end].chars().count() + 1;
+        let column = self.chars_before(end) - self.chars_before(start) + 1;
         (line as u32 + 1, column as u32)
     }
 
@@ -294,6 +320,28 @@ mod tests {
         assert_eq!(idx.line_col(5), (2, 2));
         assert_eq!(idx.line_text(2), "çd e");
         assert_eq!(idx.line_col(1000), (3, 1));
+    }
+
+    #[test]
+    fn line_col_agrees_with_counting_across_count_blocks() {
+        // Multi-byte characters straddling block boundaries, long lines and short ones.
+        let mut text = String::new();
+        for i in 0..3000 {
+            text.push(if i % 7 == 0 { 'é' } else { 'a' });
+            if i % 13 == 0 {
+                text.push('€');
+            }
+            if i % 1100 == 0 {
+                text.push('\n');
+            }
+        }
+        let idx = LineIndex::new("f.xml", text.as_str());
+        for offset in (0..=text.len()).filter(|o| text.is_char_boundary(*o)) {
+            let start = text[..offset].rfind('\n').map(|i| i + 1).unwrap_or(0);
+            let line = text[..offset].matches('\n').count() as u32 + 1;
+            let column = text[start..offset].chars().count() as u32 + 1;
+            assert_eq!(idx.line_col(offset), (line, column), "offset {offset}");
+        }
     }
 
     #[test]

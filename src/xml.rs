@@ -614,6 +614,7 @@ impl<'a> TreeBuilder<'a> {
             text_span: None,
         };
         p = name_end;
+        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         loop {
             let ws_start = p;
             p = skip_space(src, p, inner_end);
@@ -676,7 +677,22 @@ impl<'a> TreeBuilder<'a> {
             let v_end = v_start + rel;
             p = v_end + 1;
             let value = self.unescape_attr(v_start, v_end);
-            if let Some(first) = el.attr(aname) {
+            // A linear scan for the usual few attributes, a map beyond (40 000 attributes on
+            // one element made the scan quadratic, issue 11).
+            let first = if el.attrs.len() < SCAN_ATTRS {
+                el.attrs.iter().position(|a| a.name == aname)
+            } else {
+                if seen.is_empty() {
+                    seen.extend(
+                        el.attrs
+                            .iter()
+                            .enumerate()
+                            .map(|(i, a)| (a.name.clone(), i)),
+                    );
+                }
+                seen.get(aname).copied()
+            };
+            if let Some(first) = first.map(|i| &el.attrs[i]) {
                 let msg = format!(
                     "attribute `{aname}` appears twice on `<{}>` (first at line {}, column {})",
                     el.name, first.name_span.line, first.name_span.column
@@ -689,6 +705,9 @@ impl<'a> TreeBuilder<'a> {
                     "each attribute once",
                 );
                 continue;
+            }
+            if !seen.is_empty() {
+                seen.insert(aname.to_string(), el.attrs.len());
             }
             el.attrs.push(Attr {
                 name: aname.to_string(),
@@ -757,6 +776,9 @@ fn to_usize(v: u64) -> usize {
 }
 
 /// End of the name starting at `p` (stops at white space, `=`, `/`, `>`, quotes or `to`).
+/// Attributes of one element checked for duplicates by a scan; more go through a map.
+const SCAN_ATTRS: usize = 16;
+
 fn scan_name(src: &str, p: usize, to: usize) -> usize {
     let s = &src[p..to];
     p + s
@@ -974,6 +996,25 @@ mod tests {
     fn duplicate_attribute() {
         let text = "<r>\n <link name='a' name='b'/>\n</r>";
         assert_eq!(errs(text), [("duplicate-attribute", 2, 17)]);
+    }
+
+    #[test]
+    fn duplicates_among_many_attributes_are_found_by_the_map() {
+        // More than SCAN_ATTRS attributes: a repeat of an early one and of a late one, each
+        // reported once at its second occurrence, and every distinct attribute kept.
+        let mut tag = String::from("<r");
+        for i in 0..40 {
+            tag.push_str(&format!(" a{i}='1'"));
+        }
+        tag.push_str(" a3='x' a39='y' b='2'/>");
+        let col = |needle: &str| tag.find(needle).unwrap() as u32 + 2;
+        assert_eq!(
+            errs(&tag),
+            [
+                ("duplicate-attribute", 1, col(" a3='x'")),
+                ("duplicate-attribute", 1, col(" a39='y'"))
+            ]
+        );
     }
 
     #[test]
