@@ -26,6 +26,7 @@
 //! | `large-moment-arm` | the moment arm's magnitude exceeds 0.15 m (revolute coordinates only) |
 //! | `far-path-point` | a path point is more than 0.5 m from its link's origin (as scaled for the subject) |
 //! | `no-equilibrium` | [`crate::muscle::equilibrium`] fails at rest or at full activation |
+//! | `checks-incomplete` | (once per model, no place) the sweeps beyond [`CHECK_BUDGET`] were skipped |
 //!
 //! One warning per muscle, coordinate and code (per state for the fiber-length and equilibrium
 //! warnings), at the `<muscle>` element (the `<point>` for far points), naming the intervals of
@@ -67,6 +68,15 @@ pub const LARGE_MOMENT_ARM: f64 = 0.15;
 pub const FAR_POINT: f64 = 0.5;
 /// Moment arms (m) smaller than this in magnitude have no sign for `moment-arm-sign`.
 pub const SIGN_THRESHOLD: f64 = 1e-6;
+/// Work budget of [`semantic_warnings`], in body and path-term evaluations. A sample of one
+/// coordinate costs the tree's bodies (kinematics) plus the path's coordinates plus
+/// [`EQUILIBRIUM_COST`]; sweeping every coordinate a muscle crosses is quadratic in a long
+/// chain (a 1000-joint chain crossed by one muscle took 45 s, issue 11), so beyond the budget
+/// the remaining (muscle, coordinate) sweeps are skipped and one `checks-incomplete` warning
+/// says how many. The shipped models use under 1 % of it.
+pub const CHECK_BUDGET: usize = 5_000_000;
+/// The two static equilibria of one sample, in the units of [`CHECK_BUDGET`].
+pub const EQUILIBRIUM_COST: usize = 50;
 
 /// Where the ranges of the checks came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -358,6 +368,7 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
     let zeros = vec![0.0; nq];
     let mut arms = vec![0.0; nq];
     let (fmin, fmax) = FIBER_LENGTH_BOUNDS;
+    let (mut spent, mut swept, mut skipped) = (0usize, 0usize, 0usize);
     for unit in &model.muscles {
         let name = &unit.muscle.name;
         let spec = file.muscles.iter().find(|m| &m.name.value == name);
@@ -391,6 +402,15 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
             let rev = co.revolute;
             let joint = &co.name;
             let xs = ranges.samples(model, c);
+            let cost = xs
+                .len()
+                .saturating_mul(bodies.len() + unit.path.coordinates.len() + EQUILIBRIUM_COST);
+            if spent.saturating_add(cost) > CHECK_BUDGET {
+                skipped += 1;
+                continue;
+            }
+            spent += cost;
+            swept += 1;
             let mut q = ranges.posture.clone();
             let mut kept = Vec::with_capacity(xs.len());
             let mut arm = Vec::with_capacity(xs.len());
@@ -527,6 +547,19 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
                 }
             }
         }
+    }
+    if skipped > 0 {
+        out.push(
+            Diagnostic::warning(
+                "checks-incomplete",
+                None,
+                format!(
+                    "the semantic checks swept {swept} of the {} (muscle, joint) pairs: the model is too large for their budget of {CHECK_BUDGET} evaluations; the other {skipped} were not checked",
+                    swept + skipped
+                ),
+            )
+            .with_hint("check a large model's muscles in parts, or over the protocols' angles (give a protocol file)"),
+        );
     }
     out
 }
