@@ -177,8 +177,12 @@ pub fn from_urdf(
         }
         let xyz = joint.axis.xyz.0;
         let axis = Vector3::from(xyz);
-        let unit = if axis.iter().all(|c| c.is_finite()) && axis.norm() > 1e-12 {
-            Some(Unit::new_normalize(axis))
+        // Normalised after scaling by the largest component: `1e200 1e200 0` has an infinite
+        // Euclidean norm and normalised directly to (0, 0, 0) (issue 11).
+        let largest = axis.amax();
+        let unit = if axis.iter().all(|c| c.is_finite()) && largest > 0.0 {
+            let scaled = axis / largest;
+            (largest * scaled.norm() > 1e-12).then(|| Unit::new_normalize(scaled))
         } else {
             None
         };
@@ -529,6 +533,35 @@ mod tests {
                 assert!((axis.into_inner() - Vector3::x()).norm() < 1e-15)
             }
             other => panic!("expected prismatic, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_huge_axis_normalises_to_its_direction_not_to_zero() {
+        // |(1e200, 1e200, 0)| overflows to infinity; dividing by it gave (0, 0, 0).
+        for (xyz, want) in [
+            ("1e200 1e200 0", Vector3::new(1.0, 1.0, 0.0) / 2f64.sqrt()),
+            ("-1e300 0 1e300", Vector3::new(-1.0, 0.0, 1.0) / 2f64.sqrt()),
+            ("0 3e-100 4e-100", Vector3::new(0.0, 0.6, 0.8)),
+        ] {
+            let text = format!(
+                r#"<robot name="r"><link name="base"/><link name="b"/>
+                <joint name="j" type="continuous"><parent link="base"/><child link="b"/>
+                <axis xyz="{xyz}"/></joint></robot>"#
+            );
+            let result = from_urdf(&read(&text), &UrdfOptions::default());
+            if xyz.starts_with("0 3e-100") {
+                // Below the 1e-12 length the axis is refused, as before.
+                assert!(result.is_err(), "{xyz}");
+                continue;
+            }
+            let tree = result.expect("valid");
+            match &tree.bodies()[1].joint {
+                JointKind::Revolute { axis } => {
+                    assert!((axis.into_inner() - want).norm() < 1e-15, "{xyz}: {axis:?}")
+                }
+                other => panic!("expected revolute, got {other:?}"),
+            }
         }
     }
 
