@@ -540,9 +540,31 @@ fn build(
                 },
             };
             let [x, y, z] = p.xyz.value;
+            let local = Vector3::new(x, y, z) * k;
+            // A physical bound, not the far-path-point warning's 0.5 m: a point 1e300 m away
+            // loaded with a warning and gave a model that cannot run (issue 11).
+            let max = crate::limits::MAX_PATH_POINT_DISTANCE_M;
+            if !(local.norm() <= max) {
+                d.push(
+                    Diagnostic::error(
+                        "path-point-out-of-range",
+                        Some(p.xyz.span.clone()),
+                        format!(
+                            "point of muscle `{}` is {:.3e} m from the origin of link `{}` (more than {max} m)",
+                            ms.name.value,
+                            local.norm(),
+                            p.link.value
+                        ),
+                    )
+                    .with_expected(format!("a point within {max} m of its link's origin, in metres"))
+                    .with_hint("path points are in the link's frame, in metres: a point in millimetres?"),
+                );
+                ok = false;
+                continue;
+            }
             points.push(PathPoint {
                 body,
-                local: Vector3::new(x, y, z) * k,
+                local,
                 condition,
             });
         }

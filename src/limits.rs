@@ -25,6 +25,22 @@ pub const MAX_SIMULATIONS_PER_PROTOCOL: usize = 10_000;
 /// Most samples of an excitation table (`simulate --excitation muscle=file.csv`).
 pub const MAX_EXCITATION_SAMPLES: usize = 1_000_000;
 
+/// Plausible body height of a subject (`--height`), m: outside it the value is refused (175 is
+/// centimetres, not a 175 m subject).
+pub const SUBJECT_HEIGHT_M: (f64, f64) = (0.4, 2.8);
+
+/// Plausible body mass of a subject (`--mass`), kg.
+pub const SUBJECT_MASS_KG: (f64, f64) = (2.0, 400.0);
+
+/// Farthest a path point may lie from its link's origin, m (after subject scaling). Beyond
+/// 0.5 m `validate` warns (`far-path-point`); beyond this the model is refused
+/// (`path-point-out-of-range`).
+pub const MAX_PATH_POINT_DISTANCE_M: f64 = 10.0;
+
+/// Most worker threads (`--jobs`): more only adds threads with nothing to do (10 000 took over
+/// 30 s for the 96 simulations of `reproduce --json`).
+pub const MAX_JOBS: usize = 256;
+
 /// The number of grid points from 0 to `extent` in steps of `step`, both ends included
 /// (`floor(extent / step + 1e-9) + 1`, so an extent that is a whole number of steps is not
 /// rounded up), or `None` when it is not finite or above `max`. `extent` >= 0 and `step` > 0

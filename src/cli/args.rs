@@ -7,7 +7,7 @@ use musclesim::compile::{self, LoadError, LoadOptions};
 use musclesim::diagnostics::Diagnostics;
 use musclesim::model::Model;
 use musclesim::subject::SubjectRequest;
-use musclesim::values;
+use musclesim::{limits, values};
 
 use super::{ModelArgs, SubjectArgs};
 
@@ -65,6 +65,32 @@ impl SubjectArgs {
                 }
             }
         }
+        if let Some(h) = self.height {
+            let (lo, hi) = limits::SUBJECT_HEIGHT_M;
+            if !(lo..=hi).contains(&h) {
+                let hint = [(100.0, "centimetres"), (1000.0, "millimetres")]
+                    .into_iter()
+                    .find(|(k, _)| (lo..=hi).contains(&(h / k)))
+                    .map(|(k, unit)| format!(" (in {unit}? did you mean {} m?)", h / k))
+                    .unwrap_or_default();
+                return Err(CliError::Usage(format!(
+                    "--height {h} is not a plausible body height: --height is in metres, from {lo} to {hi}{hint}"
+                )));
+            }
+        }
+        if let Some(m) = self.mass {
+            let (lo, hi) = limits::SUBJECT_MASS_KG;
+            if !(lo..=hi).contains(&m) {
+                let hint = [(1000.0, "grams"), (2.20462262185, "pounds")]
+                    .into_iter()
+                    .find(|(k, _)| (lo..=hi).contains(&(m / k)))
+                    .map(|(k, unit)| format!(" (in {unit}? did you mean {:.1} kg?)", m / k))
+                    .unwrap_or_default();
+                return Err(CliError::Usage(format!(
+                    "--mass {m} is not a plausible body mass: --mass is in kilograms, from {lo} to {hi}{hint}"
+                )));
+            }
+        }
         Ok(SubjectRequest {
             age: self.age.clone(),
             sex: self.sex.clone(),
@@ -76,6 +102,20 @@ impl SubjectArgs {
 
 /// Load options from the subject and model flags.
 pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOptions, CliError> {
+    // One value per name: a second `--set` of the same name is refused, not last-one-wins.
+    for (i, s) in model.sets.iter().enumerate() {
+        let name = |s: &str| s.split_once('=').map(|(n, _)| n.trim().to_string());
+        if let Some(n) = name(s) {
+            if let Some(first) = model.sets[..i]
+                .iter()
+                .find(|t| name(t).as_ref() == Some(&n))
+            {
+                return Err(CliError::Usage(format!(
+                    "--set {n} is given twice (`--set {first}` and `--set {s}`)"
+                )));
+            }
+        }
+    }
     LoadOptions {
         subject: subject.request()?,
         variant: model.variant.clone(),
@@ -156,6 +196,12 @@ pub fn set_jobs(jobs: Option<usize>) -> Result<(), CliError> {
     if let Some(n) = jobs {
         if n == 0 {
             return Err(CliError::Usage("--jobs must be at least 1".into()));
+        }
+        if n > limits::MAX_JOBS {
+            return Err(CliError::Usage(format!(
+                "--jobs {n} is more than the limit of {} worker threads",
+                limits::MAX_JOBS
+            )));
         }
         // Fails only when a pool already exists, which cannot happen here.
         let _ = rayon::ThreadPoolBuilder::new()
