@@ -11,6 +11,7 @@ pub fn parse_joint_list(
     what: &str,
 ) -> Result<Vec<f64>, String> {
     let mut out = vec![0.0; names.len()];
+    let mut given: Vec<Option<&str>> = vec![None; names.len()];
     let Some(text) = text else {
         return Ok(out);
     };
@@ -25,6 +26,13 @@ pub fn parse_joint_list(
                 names.join(", ")
             )
         })?;
+        // A joint named twice has two values: refused, never the last one silently.
+        if let Some(first) = given[i] {
+            return Err(format!(
+                "{what}: joint `{name}` is given twice (`{first}` and `{item}`)"
+            ));
+        }
+        given[i] = Some(item);
         out[i] = value;
     }
     Ok(out)

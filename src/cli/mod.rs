@@ -80,7 +80,7 @@ pub enum Command {
         #[arg(long)]
         model: Option<PathBuf>,
         /// Results folder (replaced whole).
-        #[arg(long, default_value = "results")]
+        #[arg(long, default_value = "results", conflicts_with = "json")]
         out: PathBuf,
         /// Print the results as one JSON object and write no files (default variant only).
         #[arg(long)]
@@ -107,7 +107,7 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
         /// Multiply every protocol's tolerances by this factor (0.1 = ten times tighter).
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["rtol", "atol"])]
         tolerance_factor: Option<f64>,
     },
     /// Run one or all protocols of a protocol file on one subject; write the time series and

@@ -127,9 +127,23 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
     let model: Model = load_urdf_or_model(&a.urdf, a.muscles.as_deref(), &opts, gravity)?;
     let mut cfg = RunConfig::new(&model, a.t_end);
     cfg.motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
+    // Which flag set each joint's motion and each muscle's excitation: a second setting of
+    // one joint or muscle is a usage error naming both, never a silent last-one-wins.
+    let mut motion_by: Vec<Option<String>> = vec![None; model.nq()];
+    let mut claim = |i: usize, given: String| -> Result<(), CliError> {
+        if let Some(first) = &motion_by[i] {
+            return Err(usage(format!(
+                "joint `{}` is set twice: `{first}` and `{given}`",
+                model.coordinate_names()[i]
+            )));
+        }
+        motion_by[i] = Some(given);
+        Ok(())
+    };
     for s in &a.lock {
         let (j, v) = parse_assignment(s, "--lock")?;
         let i = joint_index(&model, j, "--lock")?;
+        claim(i, format!("--lock {s}"))?;
         cfg.motions[i] = Motion::Locked(v);
     }
     for s in &a.prescribe {
@@ -153,12 +167,20 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
             )));
         }
         let i = joint_index(&model, j.trim(), "--prescribe")?;
+        claim(i, format!("--prescribe {s}"))?;
         cfg.motions[i] = Motion::Ramp { from, to, speed };
     }
     for (flag, list, is_q) in [("--q0", &a.q0, true), ("--v0", &a.v0, false)] {
+        let mut seen: Vec<Option<&str>> = vec![None; model.nq()];
         for s in list {
             let (j, v) = parse_assignment(s, flag)?;
             let i = joint_index(&model, j, flag)?;
+            if let Some(first) = seen[i] {
+                return Err(usage(format!(
+                    "{flag}: joint `{j}` is given twice (`{flag} {first}` and `{flag} {s}`)"
+                )));
+            }
+            seen[i] = Some(s);
             match &mut cfg.motions[i] {
                 Motion::Free { q0, v0 } => {
                     if is_q {
@@ -175,6 +197,7 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
             }
         }
     }
+    let mut excited: Vec<Option<&str>> = vec![None; model.muscles.len()];
     for s in &a.excitation {
         let (m, v) = s.split_once('=').ok_or_else(|| {
             usage(format!(
@@ -196,6 +219,13 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
                 }
             ))
         })?;
+        if let Some(first) = excited[i] {
+            return Err(usage(format!(
+                "--excitation: muscle `{}` is given twice (`--excitation {first}` and `--excitation {s}`)",
+                m.trim()
+            )));
+        }
+        excited[i] = Some(s);
         let v = v.trim();
         cfg.excitations[i] = match v.parse::<f64>() {
             Ok(x) if (0.0..=1.0).contains(&x) => ExcitationFn::constant(x),

@@ -364,3 +364,279 @@ fn an_excitation_table_beyond_the_sample_limit_is_refused() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+// ---- 5. Nothing quadratic in the input ----------------------------------------------------
+
+/// The shipped muscle file with `extra` inserted as attributes of its `<gravity>`.
+fn muscles_with_gravity_attrs(name: &str, extra: &str) -> PathBuf {
+    let d = tmp(name);
+    let m = std::fs::read_to_string(root().join(MUSCLES)).unwrap();
+    let m = m.replacen("<gravity ", &format!("<gravity {extra} "), 1);
+    let p = d.join("muscles.xml");
+    std::fs::write(&p, m).unwrap();
+    p
+}
+
+#[test]
+fn two_hundred_thousand_attributes_on_one_element_are_read_in_linear_time() {
+    // Distinct unknown attributes: one diagnostic each, every one positioned on the one long
+    // line (the column count was quadratic: 40 000 took 48 s here before the fix).
+    let extra: Vec<String> = (0..200_000).map(|i| format!("a{i}=\"1\"")).collect();
+    let p = muscles_with_gravity_attrs("attrs", &extra.join(" "));
+    let g = guarded(
+        &["validate", URDF, p.to_str().unwrap(), "--short"],
+        None,
+        Duration::from_secs(30),
+    );
+    assert_eq!(g.code(), Some(1), "{}", &g.text()[..2000]);
+    let out = String::from_utf8_lossy(&g.out.stdout);
+    assert_eq!(out.matches(": unknown-attribute: ").count(), 200_000);
+    // The last one is positioned exactly: its column is its byte offset on the line + 1.
+    let line = std::fs::read_to_string(&p).unwrap();
+    let (no, text) = line
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains("a199999="))
+        .unwrap();
+    let col = text.find("a199999=").unwrap() + 1;
+    assert!(
+        out.contains(&format!(
+            "{}:{}:{col}: unknown-attribute",
+            p.display(),
+            no + 1
+        )),
+        "{}",
+        out.lines().last().unwrap_or("")
+    );
+    // Repeats of one attribute: the duplicate check was a scan of the earlier attributes.
+    let p = muscles_with_gravity_attrs("dups", &vec!["a=\"1\""; 200_000].join(" "));
+    let g = guarded(
+        &["validate", URDF, p.to_str().unwrap(), "--short"],
+        None,
+        Duration::from_secs(30),
+    );
+    assert_eq!(g.code(), Some(1));
+    let out = String::from_utf8_lossy(&g.out.stdout);
+    assert_eq!(out.matches(": duplicate-attribute: ").count(), 199_999);
+    let _ = std::fs::remove_dir_all(p.parent().unwrap());
+}
+
+#[test]
+fn jobs_beyond_the_limit_are_a_usage_error() {
+    let g = quick(&["reproduce", "--json", "--jobs", "10000"]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+    assert!(g.text().contains("--jobs 10000"), "{}", g.text());
+    assert!(g.text().contains("limit of 256"), "{}", g.text());
+    let g = quick(&[
+        "run",
+        PROTOCOLS_FILE,
+        "--protocol",
+        "twitch",
+        "--jobs",
+        "257",
+    ]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+}
+
+const PROTOCOLS_FILE: &str = "models/thelen2003/protocols.xml";
+
+// ---- 6. Axes ---------------------------------------------------------------------------------
+
+#[test]
+fn a_huge_axis_gives_the_same_dynamics_as_its_unit_direction() {
+    let d = tmp("axis");
+    let src =
+        std::fs::read_to_string(root().join("tests/data/dynamics/double_pendulum.urdf")).unwrap();
+    assert!(src.contains("<axis xyz=\"0 1 1\"/>"));
+    let huge = d.join("huge.urdf");
+    std::fs::write(
+        &huge,
+        src.replace("<axis xyz=\"0 1 1\"/>", "<axis xyz=\"0 1e200 1e200\"/>"),
+    )
+    .unwrap();
+    let args = |u: &str| {
+        quick(&[
+            "dynamics",
+            u,
+            "--q",
+            "shoulder=0.3,elbow=0.7",
+            "--v",
+            "shoulder=0.1,elbow=-0.4",
+            "--json",
+        ])
+    };
+    let a = args("tests/data/dynamics/double_pendulum.urdf");
+    let b = args(huge.to_str().unwrap());
+    assert_eq!(a.code(), Some(0), "{}", a.text());
+    assert_eq!(b.code(), Some(0), "{}", b.text());
+    let ja: serde_json::Value = serde_json::from_slice(&a.out.stdout).unwrap();
+    let jb: serde_json::Value = serde_json::from_slice(&b.out.stdout).unwrap();
+    // Every number agrees to round-off (the axis was (0, 0, 0): zero gravity torque about the
+    // elbow, exit 0).
+    fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+        match v {
+            serde_json::Value::Number(n) => out.push(n.as_f64().unwrap()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+            serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+            _ => {}
+        }
+    }
+    let (mut na, mut nb) = (Vec::new(), Vec::new());
+    numbers(&ja, &mut na);
+    numbers(&jb, &mut nb);
+    assert_eq!(na.len(), nb.len());
+    assert!(na.iter().any(|x| x.abs() > 0.1));
+    for (x, y) in na.iter().zip(&nb) {
+        assert!((x - y).abs() <= 1e-12 * (1.0 + x.abs()), "{x} vs {y}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+// ---- 13. Plausible subjects ------------------------------------------------------------------
+
+#[test]
+fn a_height_in_centimetres_or_a_mass_in_grams_is_refused_with_a_hint() {
+    let d = tmp("scale");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let g = quick(&[
+        "scale", URDF, MUSCLES, "--age", "young", "--sex", "male", "--height", "175", "--out", o,
+    ]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+    assert!(g.text().contains("did you mean 1.75 m?"), "{}", g.text());
+    assert!(!out.exists(), "nothing written");
+    let g = quick(&[
+        "scale", URDF, MUSCLES, "--age", "young", "--sex", "male", "--height", "1750", "--out", o,
+    ]);
+    assert!(g.text().contains("did you mean 1.75 m?"), "{}", g.text());
+    let g = quick(&[
+        "scale", URDF, MUSCLES, "--age", "young", "--sex", "male", "--mass", "75000", "--out", o,
+    ]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+    assert!(g.text().contains("did you mean 75.0 kg?"), "{}", g.text());
+    let g = quick(&[
+        "run",
+        PROTOCOLS_FILE,
+        "--protocol",
+        "twitch",
+        "--height",
+        "0.1",
+    ]);
+    assert_eq!(g.code(), Some(2), "{}", g.text());
+    assert!(g.text().contains("from 0.4 to 2.8"), "{}", g.text());
+    // The ends of the range are accepted.
+    let g = quick(&[
+        "validate", URDF, MUSCLES, "--height", "2.8", "--mass", "2", "--short",
+    ]);
+    assert_ne!(g.code(), Some(2), "{}", g.text());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+// ---- 14. Conflicting and repeated flags ------------------------------------------------------
+
+fn usage_naming(args: &[&str], both: &[&str]) {
+    let g = quick(args);
+    assert_eq!(g.code(), Some(2), "{args:?}: {}", g.text());
+    for b in both {
+        assert!(
+            g.text().contains(b),
+            "{args:?} should name {b}: {}",
+            g.text()
+        );
+    }
+}
+
+#[test]
+fn conflicting_flags_are_a_usage_error_naming_both() {
+    usage_naming(
+        &[
+            "reproduce",
+            "--json",
+            "--tolerance-factor",
+            "0.1",
+            "--rtol",
+            "1e-6",
+        ],
+        &["--tolerance-factor", "--rtol"],
+    );
+    usage_naming(
+        &[
+            "reproduce",
+            "--json",
+            "--tolerance-factor",
+            "0.1",
+            "--atol",
+            "1e-9",
+        ],
+        &["--tolerance-factor", "--atol"],
+    );
+    usage_naming(
+        &[
+            "reproduce",
+            "--json",
+            "--out",
+            "/tmp/musclesim-limits-never",
+        ],
+        &["--json", "--out"],
+    );
+}
+
+#[test]
+fn a_joint_or_muscle_given_twice_is_a_usage_error_naming_both() {
+    let sim = |extra: &[&str]| {
+        let mut v = vec![
+            "simulate",
+            URDF,
+            MUSCLES,
+            "--t-end",
+            "0.01",
+            "--out",
+            "/tmp/musclesim-limits-never.csv",
+        ];
+        v.extend_from_slice(extra);
+        v.iter().map(|s| s.to_string()).collect::<Vec<String>>()
+    };
+    let check = |extra: &[&str], both: &[&str]| {
+        let v = sim(extra);
+        let args: Vec<&str> = v.iter().map(String::as_str).collect();
+        usage_naming(&args, both);
+    };
+    check(
+        &["--lock", "ankle_r=0", "--lock", "ankle_r=0.2"],
+        &["--lock ankle_r=0", "--lock ankle_r=0.2"],
+    );
+    check(
+        &["--lock", "ankle_r=0", "--prescribe", "ankle_r=0:1:1"],
+        &["--lock ankle_r=0", "--prescribe ankle_r=0:1:1"],
+    );
+    check(
+        &["--excitation", "soleus=0.5", "--excitation", "soleus=1"],
+        &["--excitation soleus=0.5", "--excitation soleus=1"],
+    );
+    check(
+        &["--q0", "ankle_r=0.1", "--q0", "ankle_r=0.2"],
+        &["--q0 ankle_r=0.1", "--q0 ankle_r=0.2"],
+    );
+    usage_naming(
+        &[
+            "inspect",
+            URDF,
+            MUSCLES,
+            "--joint",
+            "ankle_r",
+            "--posture",
+            "knee_r=-20deg,knee_r=-10deg",
+        ],
+        &["knee_r=-20deg", "knee_r=-10deg"],
+    );
+    usage_naming(
+        &["dynamics", URDF, "--q", "ankle_r=0.1,ankle_r=0.2"],
+        &["ankle_r=0.1", "ankle_r=0.2"],
+    );
+    usage_naming(
+        &[
+            "validate", URDF, MUSCLES, "--set", "vmax=9", "--set", "vmax=10",
+        ],
+        &["--set vmax=9", "--set vmax=10"],
+    );
+}
