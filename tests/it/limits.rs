@@ -640,3 +640,66 @@ fn a_joint_or_muscle_given_twice_is_a_usage_error_naming_both() {
         &["--set vmax=9", "--set vmax=10"],
     );
 }
+
+/// A chain of `n` revolute links (0.1 m each) and one muscle from the base to the last link,
+/// crossing every joint.
+fn chain_model(name: &str, n: usize) -> (PathBuf, PathBuf) {
+    let d = tmp(name);
+    let mut u = String::from("<robot name=\"chain\">\n<link name=\"base\"/>\n");
+    for i in 0..n {
+        let parent = if i == 0 {
+            "base".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
+        u.push_str(&format!(
+            "<link name=\"l{i}\"><inertial><mass value=\"1\"/><origin xyz=\"0 0 -0.05\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n\
+             <joint name=\"j{i}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"l{i}\"/><origin xyz=\"0 0 -0.1\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"
+        ));
+    }
+    u.push_str("</robot>\n");
+    let m = format!(
+        r#"<musclesim-model format="1" name="chain" urdf="chain.urdf">
+  <muscle name="m" f0="100" l0="0.1" tendon_slack="0.05" pennation_deg="0" tau_act="0.015" tau_deact="0.05" vmax="10" eps0_muscle="0.6" flen="1.4" k_pe="5" gamma="0.45" a_f="0.25" eps0_tendon="0.04" f_toe="0.33" k_toe="3">
+    <point link="base" xyz="0.02 0 0"/>
+    <point link="l{}" xyz="0.02 0 -0.05"/>
+  </muscle>
+</musclesim-model>
+"#,
+        n - 1
+    );
+    std::fs::write(d.join("chain.urdf"), u).unwrap();
+    std::fs::write(d.join("chain.xml"), m).unwrap();
+    (d.join("chain.urdf"), d.join("chain.xml"))
+}
+
+#[test]
+fn a_three_thousand_joint_chain_crossed_by_one_muscle_validates_within_the_check_budget() {
+    // Sweeping all 3000 crossed joints re-ran the kinematics of the whole chain at every
+    // sample (1000 joints: 45 s; 3000: minutes). Now the checks stop at their budget and say
+    // how far they got.
+    let (u, m) = chain_model("chain", 3000);
+    let g = guarded(
+        &[
+            "validate",
+            u.to_str().unwrap(),
+            m.to_str().unwrap(),
+            "--short",
+        ],
+        None,
+        Duration::from_secs(60),
+    );
+    assert_eq!(g.code(), Some(0), "{}", g.text());
+    let t = g.text();
+    let line = t
+        .lines()
+        .find(|l| l.starts_with("checks-incomplete: warning: "))
+        .unwrap_or_else(|| panic!("no checks-incomplete in {t}"));
+    // Each joint is sampled at 116 angles over +-1 rad (1 deg steps), each costing 3001 bodies
+    // + 3000 path coordinates + 50: 5e6 / (116 x 6051) = 7.1, so 7 sweeps fit the budget.
+    assert!(
+        line.contains("swept 7 of the 3000 (muscle, joint) pairs"),
+        "{line}"
+    );
+    let _ = std::fs::remove_dir_all(u.parent().unwrap());
+}
