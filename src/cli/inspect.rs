@@ -14,6 +14,7 @@ use musclesim::dynamics::{Data, JointKind};
 use musclesim::limits::{grid_points, MAX_SWEEP_POINTS};
 use musclesim::model::Model;
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
+use musclesim::report::csv as rcsv;
 use musclesim::report::output::write_file;
 
 use super::args::{load_model, load_options, parse_joint_list, CliError};
@@ -409,9 +410,12 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
 
     if let Some(path) = &a.csv {
         let mut csv = format!(
-            "# musclesim inspect: model {}, joint {jname}, posture {}\nangle_deg,muscle,mt_length_m,moment_arm_m,fiber_length_rest_norm,fiber_length_active_norm,max_isometric_moment_Nm\n",
-            model.name,
-            posture_text.join("; ")
+            "# {}\nangle_deg,muscle,mt_length_m,moment_arm_m,fiber_length_rest_norm,fiber_length_active_norm,max_isometric_moment_Nm\n",
+            rcsv::comment(&format!(
+                "musclesim inspect: model {}, joint {jname}, posture {}",
+                model.name,
+                posture_text.join("; ")
+            ))
         );
         for (d, s) in &table {
             for (m, u) in model.muscles.iter().enumerate() {
@@ -419,7 +423,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
                 let _ = writeln!(
                     csv,
                     "{d},{},{},{},{},{},{}",
-                    u.muscle.name,
+                    rcsv::field(&u.muscle.name),
                     s.lmt,
                     s.arms[joint],
                     fiber(&s.rest),

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use musclesim::compile;
 use musclesim::protocol::{self, RunOptions};
 use musclesim::report::output::{self, FolderWriter};
-use musclesim::report::{tables, timeseries};
+use musclesim::report::{csv as rcsv, tables, timeseries};
 use musclesim::spec::protocols;
 
 use super::args::{load_model, load_options, set_jobs, CliError};
@@ -107,13 +107,13 @@ pub fn run(
     }
     let mut csv = String::new();
     for h in &header {
-        csv.push_str(&format!("# {h}\n"));
+        csv.push_str(&format!("# {}\n", rcsv::comment(h)));
     }
     csv.push_str(
         "# values in SI units: s, N m, W, rad (keys ending _deg: degrees)\nmeasure,value\n",
     );
     for (k, v) in &outcome.values {
-        csv.push_str(&format!("{k},{v:?}\n"));
+        csv.push_str(&format!("{},{v:?}\n", rcsv::field(k)));
     }
     if json {
         let v = serde_json::json!({

@@ -3,6 +3,8 @@
 
 use std::fmt::Write as _;
 
+use super::csv;
+
 use crate::plot::{palette, Chart, Figure, Series};
 use crate::protocol::{fmt_speed, Outcome, Series as DataSeries};
 use crate::reproduce::{FigureSpec, Reproduction};
@@ -49,13 +51,14 @@ fn direction_label(d: &str) -> &str {
 fn curves_csv(header: &[String], x: &str, y: &str, charts: &[Chart]) -> String {
     let mut out = String::new();
     for h in header {
-        let _ = writeln!(out, "# {h}");
+        let _ = writeln!(out, "# {}", csv::comment(h));
     }
-    let _ = writeln!(out, "panel,curve,{x},{y}");
+    let _ = writeln!(out, "panel,curve,{},{}", csv::field(x), csv::field(y));
     for c in charts {
         for s in &c.series {
+            let (title, label) = (csv::quoted(&c.title), csv::quoted(&s.label));
             for (a, b) in &s.points {
-                let _ = writeln!(out, "\"{}\",\"{}\",{a},{b}", c.title, s.label);
+                let _ = writeln!(out, "{title},{label},{a},{b}");
             }
         }
     }

@@ -1,6 +1,7 @@
 //! Outputs: the reproduction report, tables as CSV and JSON, figures as SVG and PNG, time
 //! series as CSV and OpenSim storage (`.sto`) files, all written whole or not at all.
 
+pub mod csv;
 pub mod figures;
 pub mod output;
 pub mod tables;

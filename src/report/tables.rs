@@ -1,6 +1,7 @@
 //! The reproduction as text: the Markdown report, one CSV per table, the JSON object, and the
 //! terminal tables.
 
+use super::csv;
 use std::fmt::Write as _;
 
 use crate::reproduce::{cells_json, CellSpec, ConfigResult, Reproduction};
@@ -272,16 +273,19 @@ pub fn qualitative(rep: &Reproduction) -> Vec<(String, bool)> {
 pub fn table_csv(rep: &Reproduction, table: &str) -> String {
     let mut out = String::new();
     for p in provenance(rep) {
-        let _ = writeln!(out, "# {p}");
+        let _ = writeln!(out, "# {}", csv::comment(&p));
     }
     let _ = writeln!(
         out,
-        "# {table} of {}; values in the unit column",
-        rep.paper.title
+        "# {}",
+        csv::comment(&format!(
+            "{table} of {}; values in the unit column",
+            rep.paper.title
+        ))
     );
     let mut head = String::from("id,row,column,unit,paper");
     for r in &rep.variants {
-        let _ = write!(head, ",{}", r.config.name);
+        let _ = write!(head, ",{}", csv::field(&r.config.name));
     }
     let _ = writeln!(out, "{head},within_default");
     for (i, c) in rep.paper.cell.iter().enumerate() {
@@ -290,11 +294,11 @@ pub fn table_csv(rep: &Reproduction, table: &str) -> String {
         }
         let _ = write!(
             out,
-            "{},\"{}\",\"{}\",{},{}",
-            c.id,
-            c.row,
-            c.column,
-            c.unit(),
+            "{},{},{},{},{}",
+            csv::field(&c.id),
+            csv::quoted(&c.row),
+            csv::quoted(&c.column),
+            csv::field(c.unit()),
             c.paper
         );
         for r in &rep.variants {

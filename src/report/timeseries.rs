@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use super::csv;
 use crate::protocol::Series;
 
 /// Named columns of equal length; the first is the independent variable.
@@ -26,9 +27,13 @@ impl Table {
     pub fn to_csv(&self, header: &[String]) -> String {
         let mut out = String::new();
         for h in header {
-            let _ = writeln!(out, "# {h}");
+            let _ = writeln!(out, "# {}", csv::comment(h));
         }
-        let _ = writeln!(out, "{}", self.columns.join(","));
+        let _ = writeln!(
+            out,
+            "{}",
+            csv::record(self.columns.iter().map(String::as_str))
+        );
         for r in &self.rows {
             let line: Vec<String> = r.iter().map(|v| num(*v)).collect();
             let _ = writeln!(out, "{}", line.join(","));
@@ -69,26 +74,27 @@ impl Table {
         parse_rows(head, lines, '\t')
     }
 
-    /// Read back a CSV written by [`Table::to_csv`] (comments skipped).
+    /// Read back a CSV written by [`Table::to_csv`] (comments skipped; fields by RFC 4180, so
+    /// a column name may hold commas, quotes and line breaks).
     pub fn from_csv(text: &str) -> Result<Table, String> {
-        let mut lines = text
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-        let head = lines.next().ok_or("empty CSV")?;
-        parse_rows(head, lines, ',')
+        let mut records = csv::records(text, ',')?.into_iter();
+        let (_, head) = records.next().ok_or("empty CSV")?;
+        let rows = records.map(|(_, r)| r);
+        table_of(
+            head.into_iter().map(|s| s.trim().to_string()).collect(),
+            rows,
+        )
     }
 }
 
-/// A header line and rows of numbers separated by `sep` (blank lines skipped).
-fn parse_rows<'a>(
-    head: &str,
-    lines: impl Iterator<Item = &'a str>,
-    sep: char,
+/// Column names and rows of number fields into a table (every row as long as the header).
+fn table_of(
+    columns: Vec<String>,
+    records: impl Iterator<Item = Vec<String>>,
 ) -> Result<Table, String> {
-    let columns: Vec<String> = head.split(sep).map(|s| s.trim().to_string()).collect();
     let mut rows = Vec::new();
-    for (i, l) in lines.filter(|l| !l.trim().is_empty()).enumerate() {
-        let r: Result<Vec<f64>, _> = l.split(sep).map(|s| s.trim().parse::<f64>()).collect();
+    for (i, fields) in records.enumerate() {
+        let r: Result<Vec<f64>, _> = fields.iter().map(|s| s.trim().parse::<f64>()).collect();
         let r = r.map_err(|e| format!("row {}: {e}", i + 1))?;
         if r.len() != columns.len() {
             return Err(format!(
@@ -101,6 +107,21 @@ fn parse_rows<'a>(
         rows.push(r);
     }
     Ok(Table { columns, rows })
+}
+
+/// A header line and rows of numbers separated by `sep` (blank lines skipped).
+fn parse_rows<'a>(
+    head: &str,
+    lines: impl Iterator<Item = &'a str>,
+    sep: char,
+) -> Result<Table, String> {
+    let columns: Vec<String> = head.split(sep).map(|s| s.trim().to_string()).collect();
+    table_of(
+        columns,
+        lines
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| l.split(sep).map(str::to_string).collect()),
+    )
 }
 
 /// A protocol series as CSV.

@@ -470,3 +470,64 @@ fn a_single_file_output_is_never_an_input_or_a_folder() {
     assert_eq!(tree(&d), before);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn csv_outputs_quote_awkward_muscle_names_and_read_back() {
+    // Class 9: a muscle named with a comma and quotes corrupted the CSV header (one name
+    // became two columns). Model names may hold anything printable; the CSV writers quote.
+    let d = tmp("csv-names");
+    let m = model_copy(&d);
+    let x = m.join("muscles.xml");
+    let name = "dorsi, \"flexors\"";
+    let t = std::fs::read_to_string(&x).unwrap().replace(
+        "name=\"dorsiflexors\"",
+        "name=\"dorsi, &quot;flexors&quot;\"",
+    );
+    std::fs::write(&x, t).unwrap();
+    let out = d.join("run.csv");
+    let o = run(&[
+        "simulate",
+        s(&m.join("ankle.urdf")),
+        s(&x),
+        "--t-end",
+        "0.05",
+        "--lock",
+        "knee_r=-20deg",
+        "--lock",
+        "ankle_r=0",
+        "--excitation",
+        &format!("{name}=1"),
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let t = musclesim::report::timeseries::Table::from_csv(&csv).unwrap();
+    let exc = format!("{name}.excitation");
+    let i = t
+        .columns
+        .iter()
+        .position(|c| *c == exc)
+        .unwrap_or_else(|| panic!("no column {exc:?} in {:?}", t.columns));
+    assert!(t.rows.iter().all(|r| r[i] == 1.0));
+    assert!(t.rows.iter().all(|r| r.len() == t.columns.len()));
+    // inspect --csv: the muscle field of every row reads back whole.
+    let arms = d.join("arms.csv");
+    let o = run(&[
+        "inspect",
+        s(&m.join("ankle.urdf")),
+        s(&x),
+        "--joint",
+        "ankle_r",
+        "--step-deg",
+        "30",
+        "--csv",
+        s(&arms),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let recs =
+        musclesim::report::csv::records(&std::fs::read_to_string(&arms).unwrap(), ',').unwrap();
+    assert!(recs.iter().all(|(_, r)| r.len() == 7), "{recs:?}");
+    assert!(recs.iter().any(|(_, r)| r[1] == name));
+    let _ = std::fs::remove_dir_all(&d);
+}
