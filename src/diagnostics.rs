@@ -244,7 +244,13 @@ impl LineIndex {
         while !self.text.is_char_boundary(end) {
             end -= 1;
         }
-        let column = self.chars_before(end) - self.chars_before(start) + 1;
+        // A short line prefix is counted directly (as cheap as before the table: the perf
+        // gate's parse calls this thousands of times); a long one through the table.
+        let column = if end - start <= COUNT_BLOCK {
+            char_starts(&self.text.as_bytes()[start..end]) + 1
+        } else {
+            self.chars_before(end) - self.chars_before(start) + 1
+        };
         (line as u32 + 1, column as u32)
     }
 
