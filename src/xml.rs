@@ -23,8 +23,10 @@
 //!   only way to declare entities, and refusing it rules out entity expansion attacks
 //!   ("billion laughs") and external entities (XXE). Hence only the five predefined entities
 //!   and numeric character references exist; any other reference is `bad-entity`.
-//! - The XML declaration may follow white space or comments at the start of the file (XML
-//!   requires it at offset 0): ROS tools accept such files and so does urdf-rs.
+//! - In a URDF ([`parse`]) the XML declaration may follow white space or comments at the start
+//!   of the file (XML requires it at offset 0): ROS tools accept such files and so does
+//!   urdf-rs. musclesim's own files ([`parse_strict`]) follow XML: the declaration, when
+//!   present, comes first (after a byte-order mark only).
 //! - Namespaces are not resolved; a prefixed name such as `xacro:property` is kept whole.
 //!
 //! Text and attribute values are unescaped; line ends are normalised (`\r\n` and `\r` to
@@ -112,6 +114,17 @@ impl Default for Limits {
 /// or unmatched end tag, element not closed at the end of the file, several roots, text
 /// outside the root, empty document, broken tag or attribute syntax). Never panics.
 pub fn parse(index: &LineIndex, limits: &Limits) -> Result<Element, Diagnostics> {
+    parse_with(index, limits, false)
+}
+
+/// [`parse`] for musclesim's own files (muscle and protocol files): as XML 1.0 requires, an
+/// XML declaration anywhere but at the start of the file (after a byte-order mark) is
+/// `malformed-xml`, even after only white space or comments.
+pub fn parse_strict(index: &LineIndex, limits: &Limits) -> Result<Element, Diagnostics> {
+    parse_with(index, limits, true)
+}
+
+fn parse_with(index: &LineIndex, limits: &Limits, strict: bool) -> Result<Element, Diagnostics> {
     let src = index.text();
     if src.len() > limits.max_bytes {
         let mut d = Diagnostics::new();
@@ -136,6 +149,7 @@ pub fn parse(index: &LineIndex, limits: &Limits) -> Result<Element, Diagnostics>
         diags: Diagnostics::new(),
         stack: Vec::new(),
         root: None,
+        strict,
     };
     let fatal = b.run().is_err();
     if fatal || b.diags.has_errors() {
@@ -177,6 +191,8 @@ struct TreeBuilder<'a> {
     diags: Diagnostics,
     stack: Vec<Open>,
     root: Option<Element>,
+    /// The XML declaration must be first ([`parse_strict`]).
+    strict: bool,
 }
 
 fn is_xml_space(c: char) -> bool {
@@ -320,6 +336,16 @@ impl<'a> TreeBuilder<'a> {
                             end - start,
                             "XML declaration `<?xml ...?>` after the first element".into(),
                             "the declaration only at the start of the file",
+                        );
+                        return Err(Stop);
+                    }
+                    if self.strict && start != base {
+                        self.error(
+                            "malformed-xml",
+                            start,
+                            end - start,
+                            "XML declaration `<?xml ...?>` is not at the start of the file".into(),
+                            "the declaration first, before any white space or comment",
                         );
                         return Err(Stop);
                     }
@@ -1027,6 +1053,40 @@ mod tests {
         assert_eq!(errs("<a/><![CDATA[x]]>"), [("malformed-xml", 1, 5)]);
         assert_eq!(errs("<a/>&amp;"), [("malformed-xml", 1, 5)]);
         assert_eq!(errs("<a/><?xml version='1.0'?>"), [("malformed-xml", 1, 5)]);
+    }
+
+    #[test]
+    fn strict_parse_wants_the_declaration_first() {
+        let errs_strict = |t: &str| -> Vec<(&'static str, u32, u32)> {
+            match parse_strict(&idx(t), &Limits::default()) {
+                Ok(_) => vec![],
+                Err(d) => d
+                    .iter()
+                    .map(|x| {
+                        let s = x
+                            .span
+                            .as_ref()
+                            .map(|s| (s.line, s.column))
+                            .unwrap_or((0, 0));
+                        (x.code, s.0, s.1)
+                    })
+                    .collect(),
+            }
+        };
+        let decl = "<?xml version=\"1.0\"?>";
+        assert_eq!(errs_strict(&format!("{decl}\n<a/>")), []);
+        assert_eq!(errs_strict(&format!("\u{feff}{decl}\n<a/>")), []);
+        assert_eq!(errs_strict("<a/>"), []);
+        assert_eq!(
+            errs_strict(&format!("\n  {decl}\n<a/>")),
+            [("malformed-xml", 2, 3)]
+        );
+        assert_eq!(
+            errs_strict(&format!("<!-- c -->{decl}<a/>")),
+            [("malformed-xml", 1, 11)]
+        );
+        // A URDF keeps the ROS tolerance.
+        assert!(parse(&idx(&format!("<!-- c -->{decl}<a/>")), &Limits::default()).is_ok());
     }
 
     #[test]

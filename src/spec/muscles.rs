@@ -134,7 +134,7 @@ pub struct Override {
 /// Read and check a muscle file's text. `file` is the name used in diagnostics.
 pub fn parse(file: &str, text: &str) -> Result<(MuscleFile, Diagnostics), Diagnostics> {
     let index = LineIndex::new(file, text);
-    let root = xml::parse(&index, &xml::Limits::default())?;
+    let root = xml::parse_strict(&index, &xml::Limits::default())?;
     let mut d = Diagnostics::new();
     let spec = read_root(&index, &root, &mut d);
     match spec {
@@ -547,6 +547,8 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
                 }
                 Some(ConditionSpec { joint, min, max })
             }
+            // All three written but one a bad number: that is reported already, once.
+            _ if ["joint", "min", "max"].iter().all(|a| p.attr(a).is_some()) => None,
             _ => {
                 d.push(
                     Diagnostic::error(

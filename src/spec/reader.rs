@@ -245,8 +245,30 @@ fn tokens(s: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
-/// Report every child element not in `known`.
+/// Report every child element not in `known`, and any text or CDATA directly inside `el`
+/// (no element of musclesim's own files takes text: stray text is a fault, not a comment).
 pub fn check_children(el: &Element, known: &[&str], diags: &mut Diagnostics) {
+    if let Some(span) = &el.text_span {
+        let shown: String = el.text.chars().take(40).collect();
+        let more = if el.text.chars().count() > 40 {
+            "..."
+        } else {
+            ""
+        };
+        diags.push(
+            Diagnostic::error(
+                "unexpected-text",
+                Some(span.clone()),
+                format!(
+                    "`<{}>` takes no text, found `{}{more}`",
+                    el.name,
+                    shown.escape_debug()
+                ),
+            )
+            .with_expected("only child elements, comments and white space")
+            .with_hint("use an XML comment `<!-- ... -->` for notes"),
+        );
+    }
     for c in &el.children {
         if !known.contains(&c.name.as_str()) {
             let mut d = Diagnostic::error(
