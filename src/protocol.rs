@@ -71,6 +71,9 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
     let mut holds = Vec::new();
     for h in &file.holds {
         if let Some(c) = find_joint(&h.joint, &mut d) {
+            if let Some(w) = outside_limits(model, c, h.value, &h.value_span, "hold") {
+                d.push(w);
+            }
             holds.push((c, h.value));
         }
     }
@@ -110,6 +113,38 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
             agonists,
         });
     }
+    // Test angles and ranges outside the URDF limits: warnings, not errors (OpenSim models
+    // exceed limits by design where a coordinate is not clamped; musclesim uses the angle as
+    // given).
+    for p in &file.protocols {
+        for t in &p.tests {
+            let Some(dir) = file
+                .directions
+                .iter()
+                .find(|x| x.name.value == t.direction.value)
+            else {
+                continue;
+            };
+            let Some(c) = model.coordinate(&dir.joint.value).map(|c| c.0) else {
+                continue;
+            };
+            let what = format!("protocol `{}` test angle", p.name.value);
+            if let Some(a) = &t.angle {
+                if let Some(w) = outside_limits(model, c, a.value, &a.span, &what) {
+                    d.push(w);
+                }
+            }
+            let what = format!("protocol `{}` range", p.name.value);
+            // Once per protocol and joint, not once per test of it.
+            let w = [p.from, p.to]
+                .into_iter()
+                .flatten()
+                .find_map(|v| outside_limits(model, c, v, &p.span, &what));
+            if let Some(w) = w.filter(|w| !d.iter().any(|x| x == w)) {
+                d.push(w);
+            }
+        }
+    }
     if d.has_errors() {
         return Err(d);
     }
@@ -122,6 +157,42 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
         },
         d,
     ))
+}
+
+/// An `outside-limits` warning when `value` (rad or m) of coordinate `c` lies outside its
+/// URDF limits.
+fn outside_limits(
+    model: &Model,
+    c: usize,
+    value: f64,
+    span: &crate::diagnostics::Span,
+    what: &str,
+) -> Option<Diagnostic> {
+    let coord = &model.coordinates[c];
+    let (lo, hi) = coord.limits?;
+    if (lo..=hi).contains(&value) {
+        return None;
+    }
+    let (v, lo, hi, unit) = if coord.revolute {
+        (value.to_degrees(), lo.to_degrees(), hi.to_degrees(), "deg")
+    } else {
+        (value, lo, hi, "m")
+    };
+    let fmt = |x: f64| format!("{}", (x * 1e6).round() / 1e6);
+    Some(
+        Diagnostic::warning(
+            "outside-limits",
+            Some(span.clone()),
+            format!(
+                "{what} {} {unit} of joint `{}` is outside its URDF limits [{}, {}] {unit}",
+                fmt(v),
+                coord.name,
+                fmt(lo),
+                fmt(hi)
+            ),
+        )
+        .with_hint("musclesim does not clamp coordinates: the value is used as given"),
+    )
 }
 
 /// Sampled curves behind a figure: named columns of equal length.
@@ -386,7 +457,7 @@ fn run_job(
         source: e,
     };
     let torque = opts.torque.unwrap_or(p.torque);
-    match p.kind {
+    let out = match p.kind {
         ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
             let angle = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);
             isometric(model, study, opts, p, &dir, angle, torque).map_err(wrap)
@@ -396,6 +467,19 @@ fn run_job(
             let (speed, mode) = job.sweep.unwrap_or((1.0, Mode::Shortening));
             isokinetic(model, study, opts, p, &dir, speed, mode, torque).map_err(wrap)
         }
+    }?;
+    // The last guard: no outcome leaves here NaN or infinite (exit 0 with a NaN is a silent
+    // wrong result).
+    if let Some((k, v)) = out.values.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(wrap(unmeasurable(k, format!("the run gave {v}"))));
+    }
+    Ok(out)
+}
+
+fn unmeasurable(quantity: &str, reason: String) -> SimError {
+    SimError::Unmeasurable {
+        quantity: quantity.to_string(),
+        reason,
     }
 }
 
@@ -474,23 +558,64 @@ fn isometric(
     out.values.insert(format!("{key}.peak_time"), t_peak);
     out.values.insert(format!("{key}.resting_torque"), resting);
     out.values.insert(format!("{key}.angle"), angle);
+    // A peak at or before the onset: the excitation never raised the torque, and every time
+    // measured from the onset would be zero or negative.
+    if !(t_peak > t_on) {
+        let quantity = match p.kind {
+            ProtocolKind::Twitch => "contraction_time",
+            _ => "t50",
+        };
+        return Err(unmeasurable(
+            quantity,
+            format!(
+                "torque peaked at t = {t_peak} s, not after the agonists' onset at {t_on} s \
+                 (the excitation never raised it)"
+            ),
+        ));
+    }
     match p.kind {
         ProtocolKind::Twitch => {
+            // A peak at the end of the run is no twitch peak: the torque was still rising.
+            if t_peak >= duration * (1.0 - 1e-9) {
+                return Err(unmeasurable(
+                    "contraction_time",
+                    format!(
+                        "torque was still rising at the end of the run ({duration} s): no \
+                         twitch peak inside it"
+                    ),
+                ));
+            }
             out.values
                 .insert(format!("{key}.contraction_time"), t_peak - t_on);
             let half = traj.first_crossing(t_peak, 0.5 * peak, false, 2, EVENT_TOL, &mut tau)?;
-            out.values.insert(
-                format!("{key}.half_relaxation_time"),
-                half.map(|t| t - t_peak).unwrap_or(f64::NAN),
-            );
+            let half = half.ok_or_else(|| {
+                unmeasurable(
+                    "half_relaxation_time",
+                    format!(
+                        "torque never fell to half its peak ({:.6} N m) before the end of the \
+                         run at {duration} s",
+                        0.5 * peak
+                    ),
+                )
+            })?;
+            out.values
+                .insert(format!("{key}.half_relaxation_time"), half - t_peak);
         }
         _ => {
             let t50 =
                 traj.first_crossing(t_on, p.t50_fraction * peak, true, 2, EVENT_TOL, &mut tau)?;
-            out.values.insert(
-                format!("{key}.t50"),
-                t50.map(|t| t - t_on).unwrap_or(f64::NAN),
-            );
+            let t50 = t50.ok_or_else(|| {
+                unmeasurable(
+                    "t50",
+                    format!(
+                        "torque never rose through {} of its peak ({:.6} N m) after the onset at \
+                         {t_on} s",
+                        p.t50_fraction,
+                        p.t50_fraction * peak
+                    ),
+                )
+            })?;
+            out.values.insert(format!("{key}.t50"), t50 - t_on);
         }
     }
     if opts.skip_series {
@@ -665,8 +790,20 @@ fn isokinetic(
             let ta = ((pw.from - from) * vdir / speed).clamp(0.0, duration);
             let tb = ((pw.to - from) * vdir / speed).clamp(0.0, duration);
             let (t0, t1) = (ta.min(tb), ta.max(tb));
+            if !(t1 > t0) {
+                return Err(unmeasurable(
+                    "power",
+                    format!(
+                        "the window {} to {} deg is not crossed by the ramp from {} to {} deg",
+                        pw.from.to_degrees(),
+                        pw.to.to_degrees(),
+                        from.to_degrees(),
+                        to.to_degrees()
+                    ),
+                ));
+            }
             let work = traj.integral(t0, t1, &mut tau)? * speed;
-            let power = if t1 > t0 { work / (t1 - t0) } else { f64::NAN };
+            let power = work / (t1 - t0);
             out.values
                 .insert(format!("{}.{}.power", p.name.value, dir.name), power);
         }

@@ -171,6 +171,10 @@ pub enum SimError {
         detail: String,
         state: String,
     },
+    /// A protocol outcome the run does not determine (a crossing that never happens, a
+    /// peak before the onset): an error instead of a NaN or a negative time.
+    #[error("{quantity} cannot be measured: {reason}")]
+    Unmeasurable { quantity: String, reason: String },
 }
 
 /// Where each state component lives.

@@ -61,6 +61,8 @@ pub struct Hold {
     pub joint: Spanned<String>,
     /// rad (or m for a prismatic joint, given as `value`).
     pub value: f64,
+    /// Where the value (`angle_deg` or `value`) is written.
+    pub value_span: Span,
 }
 
 #[derive(Clone, Debug)]
@@ -254,7 +256,7 @@ pub struct ProtocolSpec {
 
 pub fn parse(file: &str, text: &str) -> Result<(ProtocolFile, Diagnostics), Diagnostics> {
     let index = LineIndex::new(file, text);
-    let root = xml::parse(&index, &xml::Limits::default())?;
+    let root = xml::parse_strict(&index, &xml::Limits::default())?;
     let mut d = Diagnostics::new();
     let spec = read_root(&index, &root, &mut d);
     match spec {
@@ -439,6 +441,20 @@ fn check_counts(
     }
 }
 
+/// `duplicate-element` at `el` when an element of its kind was seen before.
+fn once(el: &Element, seen: bool, d: &mut Diagnostics) {
+    if seen {
+        d.push(
+            err(
+                "duplicate-element",
+                &el.name_span,
+                format!("`<{}>` may appear only once here", el.name),
+            )
+            .with_expected(format!("at most one `<{}>`", el.name)),
+        );
+    }
+}
+
 fn err(code: &'static str, span: &Span, msg: impl Into<String>) -> Diagnostic {
     Diagnostic::error(code, Some(span.clone()), msg)
 }
@@ -473,12 +489,15 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
     check_children(root, &["integrator", "hold", "direction", "protocol"], d);
 
     let mut integrator = IntegratorSpec::default();
-    let mut holds = Vec::new();
+    let mut integrator_seen = false;
+    let mut holds: Vec<Hold> = Vec::new();
     let mut directions: Vec<DirectionSpec> = Vec::new();
     let mut protocols: Vec<ProtocolSpec> = Vec::new();
     for c in &root.children {
         match c.name.as_str() {
             "integrator" => {
+                once(c, integrator_seen, d);
+                integrator_seen = true;
                 integrator = read_integrator(c, &integrator, d);
             }
             "hold" => {
@@ -488,9 +507,10 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                 let val = r.number("value", d);
                 r.finish(&["joint", "angle_deg", "value"], d);
                 check_children(c, &[], d);
-                let value = match (deg, val) {
-                    (Some(a), None) => Some(a.value.to_radians()),
-                    (None, Some(v)) => Some(v.value),
+                // Presence decides, not the parse: a bad number is already reported once.
+                let value = match (c.attr("angle_deg").is_some(), c.attr("value").is_some()) {
+                    (true, false) => deg.map(|a| (a.value.to_radians(), a.span)),
+                    (false, true) => val.map(|v| (v.value, v.span)),
                     _ => {
                         d.push(
                             err(
@@ -505,8 +525,27 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                         None
                     }
                 };
-                if let (Some(joint), Some(value)) = (joint, value) {
-                    holds.push(Hold { joint, value });
+                if let (Some(joint), Some((value, value_span))) = (joint, value) {
+                    // Two holds of one joint: the second would silently win.
+                    if let Some(first) = holds.iter().find(|h| h.joint.value == joint.value) {
+                        d.push(
+                            err(
+                                "duplicate-hold",
+                                &joint.span,
+                                format!(
+                                    "joint `{}` is held twice (first at line {}, column {})",
+                                    joint.value, first.joint.span.line, first.joint.span.column
+                                ),
+                            )
+                            .with_expected("one `<hold>` per joint"),
+                        );
+                    } else {
+                        holds.push(Hold {
+                            joint,
+                            value,
+                            value_span,
+                        });
+                    }
                 }
             }
             "direction" => {
@@ -576,8 +615,33 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
         }
     }
     check_counts(root, &integrator, &protocols, d);
-    // Tests must name defined directions.
+    // Tests must name defined directions, and a tested joint cannot also be held (the
+    // protocol drives it: the hold would be ignored for that protocol and kept for the others).
     let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
+    for h in &holds {
+        let tested = protocols.iter().find_map(|p| {
+            p.tests.iter().find_map(|t| {
+                directions
+                    .iter()
+                    .find(|x| x.name.value == t.direction.value && x.joint.value == h.joint.value)
+                    .map(|dir| (p, t, dir))
+            })
+        });
+        if let Some((p, t, dir)) = tested {
+            d.push(
+                err(
+                    "held-tested-joint",
+                    &h.joint.span,
+                    format!(
+                        "joint `{}` is held, but protocol `{}` tests it (direction `{}`, line {})",
+                        h.joint.value, p.name.value, dir.name.value, t.span.line
+                    ),
+                )
+                .with_expected("holds only of joints that no tested direction moves")
+                .with_hint("remove the `<hold>`, or test a direction of another joint"),
+            );
+        }
+    }
     for p in &protocols {
         for t in &p.tests {
             if !names.contains(&t.direction.value.as_str()) {
@@ -641,6 +705,12 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
         &["test", "agonists", "antagonists", "power", "integrator"],
         d,
     );
+    // Each of these once: the reader takes the first, so a second one would be ignored.
+    for name in ["agonists", "antagonists", "power", "integrator"] {
+        for (i, el) in c.children_named(name).enumerate() {
+            once(el, i > 0, d);
+        }
+    }
 
     let kind = kind_s.as_ref().and_then(|k| {
         let v = ProtocolKind::from_name(&k.value);
@@ -700,10 +770,18 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
             );
         }
     }
-    let mut speeds = Vec::new();
+    let mut speeds: Vec<f64> = Vec::new();
     if let Some(s) = &speeds_s {
         for (span, tok) in token_spans(s) {
             match tok.parse::<f64>() {
+                Ok(v) if v > 0.0 && v.is_finite() && speeds.contains(&v.to_radians()) => d.push(
+                    err(
+                        "duplicate-speed",
+                        &span,
+                        format!("speed {tok} deg/s is listed twice"),
+                    )
+                    .with_expected("each speed once (it would be simulated twice)"),
+                ),
                 Ok(v) if v > 0.0 && v.is_finite() => speeds.push(v.to_radians()),
                 _ => d.push(
                     err(
@@ -719,10 +797,22 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     let mut modes = Vec::new();
     if let Some(s) = &modes_s {
         for (span, tok) in token_spans(s) {
-            match tok.as_str() {
-                "shortening" => modes.push(Mode::Shortening),
-                "lengthening" => modes.push(Mode::Lengthening),
-                _ => d.push(
+            let mode = match tok.as_str() {
+                "shortening" => Some(Mode::Shortening),
+                "lengthening" => Some(Mode::Lengthening),
+                _ => None,
+            };
+            match mode {
+                Some(m) if modes.contains(&m) => d.push(
+                    err(
+                        "duplicate-mode",
+                        &span,
+                        format!("mode `{tok}` is listed twice"),
+                    )
+                    .with_expected("each mode once (it would be simulated twice)"),
+                ),
+                Some(m) => modes.push(m),
+                None => d.push(
                     err("bad-setting", &span, format!("unknown mode `{tok}`"))
                         .with_expected("`shortening` and/or `lengthening`"),
                 ),
@@ -748,39 +838,61 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
             });
         }
     }
-    let agonists = read_excitation(c, "agonists", d);
-    let antagonists = read_excitation(c, "antagonists", d);
-    let power = c.child("power").and_then(|p| {
-        let mut r = AttrReader::new(p);
-        let speed = r.required_number("speed_deg_s", d);
-        let mode = r.required_string("mode", d);
-        let from = r.required_number("from_deg", d);
-        let to = r.required_number("to_deg", d);
-        r.finish(&["speed_deg_s", "mode", "from_deg", "to_deg"], d);
-        check_children(p, &[], d);
-        let mode = mode.and_then(|m| match m.value.as_str() {
-            "shortening" => Some(Mode::Shortening),
-            "lengthening" => Some(Mode::Lengthening),
-            _ => {
-                d.push(
-                    err(
-                        "bad-setting",
-                        &m.span,
-                        format!("unknown mode `{}`", m.value),
-                    )
-                    .with_expected("`shortening` or `lengthening`"),
-                );
-                None
+    // The range of a torque-angle or isokinetic protocol must not be empty.
+    if let (Some(f), Some(t)) = (&from, &to) {
+        if f.value == t.value {
+            d.push(
+                err(
+                    "empty-range",
+                    &t.span,
+                    format!(
+                        "`to_deg` equals `from_deg` ({} deg): the range is empty",
+                        t.value
+                    ),
+                )
+                .with_expected("`to_deg` different from `from_deg`"),
+            );
+        }
+    }
+    let power = c
+        .child("power")
+        .and_then(|p| read_power(p, kind, from.as_ref().zip(to.as_ref()), d));
+    // When the run ends: the duration of an isometric kind; for an isokinetic one the
+    // shortest ramp (the range at the fastest speed, the power run's included).
+    let run_end = match kind {
+        Some(ProtocolKind::Twitch | ProtocolKind::RapidIsometric) => {
+            duration.as_ref().filter(|du| du.value > 0.0).map(|du| {
+                (
+                    du.value,
+                    format!("the run ends at {} s (`duration`)", du.value),
+                )
+            })
+        }
+        Some(ProtocolKind::Isokinetic) => {
+            let fastest = speeds
+                .iter()
+                .copied()
+                .chain(power.as_ref().map(|p| p.speed))
+                .fold(0.0f64, f64::max);
+            match (&from, &to) {
+                (Some(f), Some(t)) if fastest > 0.0 && f.value != t.value => {
+                    let end = (f.value - t.value).abs().to_radians() / fastest;
+                    Some((
+                        end,
+                        format!(
+                            "the shortest run ends at {end} s ({} deg at {} deg/s)",
+                            (f.value - t.value).abs(),
+                            fastest.to_degrees()
+                        ),
+                    ))
+                }
+                _ => None,
             }
-        });
-        Some(PowerSpec {
-            speed: speed?.value.to_radians(),
-            mode: mode?,
-            from: from?.value.to_radians(),
-            to: to?.value.to_radians(),
-            span: p.span.clone(),
-        })
-    });
+        }
+        _ => None,
+    };
+    let agonists = read_excitation(c, "agonists", run_end.as_ref(), d);
+    let antagonists = read_excitation(c, "antagonists", run_end.as_ref(), d);
 
     let name = name?;
     let kind = kind?;
@@ -860,9 +972,108 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     })
 }
 
+/// A `<power>` window, checked against the protocol's kind and range (`from_deg`, `to_deg`).
+fn read_power(
+    p: &Element,
+    kind: Option<ProtocolKind>,
+    range: Option<(&Spanned<f64>, &Spanned<f64>)>,
+    d: &mut Diagnostics,
+) -> Option<PowerSpec> {
+    let mut r = AttrReader::new(p);
+    let speed = r.required_number("speed_deg_s", d);
+    let mode = r.required_string("mode", d);
+    let from = r.required_number("from_deg", d);
+    let to = r.required_number("to_deg", d);
+    r.finish(&["speed_deg_s", "mode", "from_deg", "to_deg"], d);
+    check_children(p, &[], d);
+    if kind.is_some_and(|k| k != ProtocolKind::Isokinetic) {
+        d.push(
+            err(
+                "misplaced-element",
+                &p.name_span,
+                "`<power>` in a protocol that is not isokinetic: nothing would measure it",
+            )
+            .with_expected("`<power>` only in a `kind=\"isokinetic\"` protocol"),
+        );
+    }
+    let speed = speed.filter(|v| {
+        let ok = v.value > 0.0;
+        if !ok {
+            d.push(
+                err(
+                    "out-of-range",
+                    &v.span,
+                    format!("power speed {} deg/s is not positive", v.value),
+                )
+                .with_expected("a positive speed in deg/s"),
+            );
+        }
+        ok
+    });
+    if let (Some(f), Some(t)) = (&from, &to) {
+        if f.value == t.value {
+            d.push(
+                err(
+                    "empty-range",
+                    &t.span,
+                    format!(
+                        "the power window's `to_deg` equals its `from_deg` ({} deg): the window is empty",
+                        t.value
+                    ),
+                )
+                .with_expected("`to_deg` different from `from_deg`"),
+            );
+        } else if let Some((a, b)) = range.filter(|(a, b)| a.value != b.value) {
+            let (lo, hi) = (a.value.min(b.value), a.value.max(b.value));
+            if let Some(out) = [f, t].into_iter().find(|x| !(lo..=hi).contains(&x.value)) {
+                d.push(
+                    err(
+                        "outside-run",
+                        &out.span,
+                        format!(
+                            "the power window reaches {} deg, outside the protocol's range {} to {} deg",
+                            out.value, a.value, b.value
+                        ),
+                    )
+                    .with_expected(format!("a window within [{lo}, {hi}] deg")),
+                );
+            }
+        }
+    }
+    let mode = mode.and_then(|m| match m.value.as_str() {
+        "shortening" => Some(Mode::Shortening),
+        "lengthening" => Some(Mode::Lengthening),
+        _ => {
+            d.push(
+                err(
+                    "bad-setting",
+                    &m.span,
+                    format!("unknown mode `{}`", m.value),
+                )
+                .with_expected("`shortening` or `lengthening`"),
+            );
+            None
+        }
+    });
+    Some(PowerSpec {
+        speed: speed?.value.to_radians(),
+        mode: mode?,
+        from: from?.value.to_radians(),
+        to: to?.value.to_radians(),
+        span: p.span.clone(),
+    })
+}
+
 const SHAPES: [&str; 3] = ["constant", "pulse", "filtered_step"];
 
-fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Excitation> {
+/// The excitation of `<which>`; an onset at or after `run_end` (s, with what sets it) is
+/// `outside-run`.
+fn read_excitation(
+    c: &Element,
+    which: &str,
+    run_end: Option<&(f64, String)>,
+    d: &mut Diagnostics,
+) -> Option<Excitation> {
     let el = c.child(which)?;
     AttrReader::new(el).finish(&[], d);
     check_children(el, &SHAPES, d);
@@ -927,6 +1138,23 @@ fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Exci
             None
         }
     };
+    let late_onset = |start: Option<&Spanned<f64>>, d: &mut Diagnostics| {
+        if let (Some(v), Some((end, why))) = (start, run_end) {
+            if v.value >= *end {
+                d.push(
+                    err(
+                        "outside-run",
+                        &v.span,
+                        format!(
+                            "the `<{which}>` excitation starts at {} s, after the run: {why}",
+                            v.value
+                        ),
+                    )
+                    .with_expected(format!("a start before {end} s")),
+                );
+            }
+        }
+    };
     let out = match s.name.as_str() {
         "constant" => {
             let v = r.required_number("value", d);
@@ -939,6 +1167,7 @@ fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Exci
             let amp = r.number("amplitude", d);
             let lag = r.number("lag", d);
             r.finish(&["start", "width", "amplitude", "lag"], d);
+            late_onset(start.as_ref(), d);
             let start = match start {
                 Some(s) => nonneg(Some(s), false, d),
                 None => Some(0.0),
@@ -964,6 +1193,7 @@ fn read_excitation(c: &Element, which: &str, d: &mut Diagnostics) -> Option<Exci
             let tau = r.required_number("tau", d);
             let amp = r.number("amplitude", d);
             r.finish(&["start", "tau", "amplitude"], d);
+            late_onset(start.as_ref(), d);
             let start = match start {
                 Some(s) => nonneg(Some(s), false, d),
                 None => Some(0.0),

@@ -475,3 +475,53 @@ fn non_positive_mass_is_refused() {
         assert_eq!(d[0].code, "bad-mass", "mass {m}");
     }
 }
+
+/// Hold and test angles outside the URDF limits load with an `outside-limits` warning each,
+/// positioned at the angle (c2efe07 said nothing).
+#[test]
+fn angles_outside_the_urdf_limits_are_warnings() {
+    let dir = data("protocols_bad");
+    let text = std::fs::read_to_string(dir.join("hold_unknown_joint.xml"))
+        .unwrap()
+        .replace(
+            r#"<hold joint="knee_l" angle_deg="-20"/>"#,
+            r#"<hold joint="knee_r" angle_deg="30"/>"#,
+        )
+        .replace(
+            r#"<test direction="pf" angle_deg="5"/>"#,
+            r#"<test direction="pf" angle_deg="100"/>"#,
+        )
+        .replace(r#"to_deg="-45""#, r#"to_deg="-95""#);
+    let name = dir.join("limits.xml").display().to_string();
+    let (file, w) = protocols::parse(&name, &text).expect("parses");
+    assert!(w.is_empty(), "{w}");
+    let (model, _) =
+        load_files(&dir.join("muscles.xml"), None, &LoadOptions::default()).expect("loads");
+    let (_, w) = prepare(&model, &file).expect("prepares: limits are warnings");
+    let got: Vec<(&str, u32, u32)> = w
+        .iter()
+        .map(|d| {
+            let s = d.span.as_ref().unwrap();
+            (d.code, s.line, s.column)
+        })
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("outside-limits", 5, 35),
+            ("outside-limits", 10, 37),
+            ("outside-limits", 14, 3),
+        ],
+        "{w}"
+    );
+    assert!(w.iter().all(|d| !d.is_error()));
+    let all = w.to_string();
+    assert!(
+        all.contains("hold 30 deg of joint `knee_r` is outside its URDF limits [-120, 10] deg"),
+        "{all}"
+    );
+    assert!(
+        all.contains("test angle 100 deg of joint `ankle_r`"),
+        "{all}"
+    );
+}

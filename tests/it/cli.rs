@@ -346,3 +346,94 @@ fn run_with_set_overrides_and_unknown_names() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(text(&bad).contains("`young`"), "{}", text(&bad));
 }
+
+/// A protocol file in a fresh folder whose muscle file is the shipped model (absolute path),
+/// with one twitch protocol whose `<protocol>` attributes and agonist pulse are given.
+fn twitch_protocol_file(name: &str, protocol_attrs: &str, pulse: &str) -> PathBuf {
+    let dir = tmp(name);
+    let muscles = root().join("models/thelen2003/muscles.xml");
+    let text = format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<musclesim-protocols format="1" muscles="{}">
+  <integrator method="dopri5" rtol="1e-9" atol="1e-11" output_interval="0.001"/>
+  <hold joint="knee_r" angle_deg="-20"/>
+  <direction name="df" label="dorsiflexion" joint="ankle_r" sign="1"/>
+  <protocol name="twitch" kind="twitch" {protocol_attrs}>
+    <test direction="df" angle_deg="-10"/>
+    <agonists><pulse {pulse}/></agonists>
+    <antagonists><constant value="0"/></antagonists>
+  </protocol>
+</musclesim-protocols>
+"#,
+        muscles.display()
+    );
+    let path = dir.join("protocols.xml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Twitch runs that end before the measures are defined gave a NaN half-relaxation time
+/// (and a contraction time equal to the run's length) with exit 0; now each fails (exit 1)
+/// naming protocol, direction, quantity and why.
+#[test]
+fn an_unmeasurable_outcome_is_an_error_not_a_nan() {
+    // 0.03 s: the torque still rises at the end (the old contraction time was 0.03 s).
+    // 0.06 s: it peaks (about 39 ms) but does not fall to half before the end.
+    for (name, duration, quantity, why) in [
+        (
+            "rising",
+            "0.03",
+            "contraction_time",
+            "still rising at the end of the run",
+        ),
+        (
+            "no-relaxation",
+            "0.06",
+            "half_relaxation_time",
+            "never fell to half its peak",
+        ),
+    ] {
+        let p = twitch_protocol_file(
+            name,
+            &format!(r#"duration="{duration}""#),
+            r#"start="0" width="0.005" amplitude="1""#,
+        );
+        let o = run(&["run", p.to_str().unwrap(), "--json"]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {t}");
+        assert!(!t.contains("NaN") && !t.contains("null"), "{name}: {t}");
+        for part in [
+            "protocol `twitch`",
+            "dorsiflexion",
+            &format!("{quantity} cannot be measured"),
+            why,
+        ] {
+            assert!(t.contains(part), "{name}: `{part}` missing from: {t}");
+        }
+    }
+}
+
+/// A pulse after the end of the run gave a contraction time of -4.98 s and a NaN with exit
+/// 0; now `validate` reports it at the pulse's `start` and `run` refuses it up front.
+#[test]
+fn a_pulse_after_the_end_is_refused_by_validate_and_run() {
+    let p = twitch_protocol_file(
+        "late-pulse",
+        r#"duration="0.6""#,
+        r#"start="5" width="0.005" amplitude="1""#,
+    );
+    let ps = p.to_str().unwrap();
+    let v = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        ps,
+    ]);
+    let t = text(&v);
+    assert_eq!(v.status.code(), Some(1), "{t}");
+    assert!(t.contains(&format!("{ps}:8:29: outside-run:")), "{t}");
+    let r = run(&["run", ps, "--json"]);
+    let t = text(&r);
+    assert_eq!(r.status.code(), Some(1), "{t}");
+    assert!(t.contains("outside-run") && !t.contains("-4.98"), "{t}");
+}
