@@ -7,7 +7,7 @@ use std::path::{Path as FsPath, PathBuf};
 use nalgebra::Vector3;
 use sha2::{Digest, Sha256};
 
-use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::dynamics::{
     from_urdf, Tree, TreeElement, TreeError, TreeField, TreeWarning, UrdfOptions,
 };
@@ -145,16 +145,83 @@ pub fn read_text(path: &FsPath) -> Result<String, Diagnostic> {
             ),
         ));
     }
+    if let Some(order) = utf16_order(&bytes) {
+        return Err(Diagnostic::error(
+            "not-utf8",
+            Some(Span {
+                file: shown.as_str().into(),
+                line: 1,
+                column: 1,
+                offset: 0,
+                len: 0,
+            }),
+            format!("`{shown}` is UTF-16 ({order}) text, not UTF-8"),
+        )
+        .with_expected("UTF-8 text")
+        .with_hint(format!(
+            "convert it, for example `iconv -f UTF-16{} -t UTF-8`",
+            if order.starts_with("big") { "BE" } else { "LE" }
+        )));
+    }
     String::from_utf8(bytes).map_err(|e| {
+        let bad = e.utf8_error().valid_up_to();
+        // The prefix before the first bad byte is valid UTF-8: count lines and characters in it.
+        let prefix = std::str::from_utf8(&e.as_bytes()[..bad]).unwrap_or("");
+        let line_start = prefix.rfind('\n').map(|i| i + 1).unwrap_or(0);
+        let line = prefix.matches('\n').count() + 1;
+        let column = prefix[line_start..].chars().count() + 1;
         Diagnostic::error(
             "not-utf8",
-            None,
+            Some(Span {
+                file: shown.as_str().into(),
+                line: u32::try_from(line).unwrap_or(u32::MAX),
+                column: u32::try_from(column).unwrap_or(u32::MAX),
+                offset: bad,
+                len: 1,
+            }),
             format!(
-                "`{shown}` is not UTF-8 text (byte {})",
-                e.utf8_error().valid_up_to()
+                "`{shown}` is not UTF-8 text: byte 0x{:02x} at line {line}, column {column} \
+                 starts no UTF-8 character",
+                e.as_bytes().get(bad).copied().unwrap_or(0)
             ),
         )
+        .with_expected("UTF-8 text")
     })
+}
+
+/// Whether a read failure is about the file's content (an input error, exit 1) rather than
+/// about reaching the file (I/O, exit 2).
+pub fn is_content_error(d: &Diagnostic) -> bool {
+    d.code == "not-utf8"
+}
+
+/// `Some("little-endian")` / `Some("big-endian")` when `bytes` look like UTF-16: a UTF-16
+/// byte-order mark, or (without one) NUL bytes at every other position of the first
+/// characters, as ASCII text in UTF-16 has; `None` otherwise.
+fn utf16_order(bytes: &[u8]) -> Option<&'static str> {
+    match bytes {
+        [0xff, 0xfe, ..] => return Some("little-endian"),
+        [0xfe, 0xff, ..] => return Some("big-endian"),
+        _ => {}
+    }
+    let head = &bytes[..bytes.len().min(64) & !1];
+    if head.len() < 4 {
+        return None;
+    }
+    let pairs = head.chunks_exact(2);
+    let n = pairs.len();
+    let (mut even_nul, mut odd_nul) = (0, 0);
+    for p in pairs {
+        even_nul += usize::from(p[0] == 0 && p[1] != 0);
+        odd_nul += usize::from(p[1] == 0 && p[0] != 0);
+    }
+    if odd_nul * 4 >= n * 3 {
+        Some("little-endian")
+    } else if even_nul * 4 >= n * 3 {
+        Some("big-endian")
+    } else {
+        None
+    }
 }
 
 /// The URDF a muscle file names, relative to the muscle file's folder.

@@ -113,14 +113,98 @@ impl fmt::Display for Diagnostic {
         if self.severity == Severity::Warning {
             f.write_str("warning: ")?;
         }
-        f.write_str(&self.message)?;
+        f.write_str(&clip_chars(&self.message, MESSAGE_CHARS))?;
         if let Some(e) = &self.expected {
-            write!(f, " (expected {e})")?;
+            write!(f, " (expected {})", clip_chars(e, MESSAGE_CHARS))?;
         }
         if self.acknowledged {
             f.write_str(" [acknowledged]")?;
         }
         Ok(())
+    }
+}
+
+/// Most characters of a source line shown in an excerpt (a window around the column).
+pub const EXCERPT_CHARS: usize = 120;
+/// Most characters of a message shown in a diagnostic's line.
+pub const MESSAGE_CHARS: usize = 500;
+
+impl Diagnostic {
+    /// The diagnostic for a person: the contract line, then (unless `short`, and when its file
+    /// is `index`) the source line with a marker under the fault, then the hint. A line longer
+    /// than [`EXCERPT_CHARS`] is cut to a window around the column, with `...` where it is
+    /// cut; control characters show as `\u{fffd}` (tab as a space), so a binary or UTF-16 file
+    /// prints no raw NULs.
+    pub fn render(&self, index: Option<&LineIndex>, short: bool) -> String {
+        let mut out = self.to_string();
+        if short {
+            return out;
+        }
+        if let (Some(s), Some(idx)) = (&self.span, index) {
+            if *idx.file() == s.file {
+                out.push_str(&excerpt(s, idx));
+            }
+        }
+        if let Some(h) = &self.hint {
+            out.push_str(&format!("\n  = hint: {}", clip_chars(h, MESSAGE_CHARS)));
+        }
+        out
+    }
+}
+
+/// `\n  |\nN | line\n  | ^^^` for `span` in `idx`, the line clipped to [`EXCERPT_CHARS`].
+fn excerpt(s: &Span, idx: &LineIndex) -> String {
+    let line = idx.line_text(s.line);
+    let col0 = (s.column as usize).saturating_sub(1);
+    // The window: up to a third of it before the column.
+    let start = col0.saturating_sub(EXCERPT_CHARS / 3);
+    let mut shown: String = String::new();
+    let mut n = 0;
+    let mut more = false;
+    for c in line.chars().skip(start) {
+        if n == EXCERPT_CHARS {
+            more = true;
+            break;
+        }
+        shown.push(match c {
+            '\t' => ' ',
+            c if c.is_control() => '\u{fffd}',
+            c => c,
+        });
+        n += 1;
+    }
+    let lead = if start > 0 { "..." } else { "" };
+    let tail = if more { "..." } else { "" };
+    let at = col0 - start;
+    let room = n.saturating_sub(at).max(1);
+    let marker_len = if s.len == 0 {
+        1
+    } else {
+        idx.text()
+            .get(s.offset..s.offset.saturating_add(s.len))
+            .map(|t| t.chars().take_while(|c| *c != '\n').take(room).count())
+            .unwrap_or(1)
+            .clamp(1, room)
+    };
+    let gutter = s.line.to_string().len();
+    format!(
+        "\n{:gutter$} |\n{} | {lead}{shown}{tail}\n{:gutter$} | {}{}",
+        "",
+        s.line,
+        "",
+        " ".repeat(lead.len() + at),
+        "^".repeat(marker_len),
+    )
+}
+
+/// `s` cut to `max` characters, saying how many more there were.
+pub fn clip_chars(s: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    match s.char_indices().nth(max) {
+        Some((i, _)) => {
+            let rest = s[i..].chars().count();
+            format!("{}... ({rest} more characters)", &s[..i]).into()
+        }
+        None => s.into(),
     }
 }
 
@@ -358,6 +442,40 @@ mod tests {
             Some("did you mean `soleus`?")
         );
         assert_eq!(did_you_mean("xyz", ["soleus"]), None);
+    }
+
+    #[test]
+    fn excerpts_of_long_lines_are_clipped_around_the_column() {
+        // A 60 MB line was echoed whole under each diagnostic.
+        let long = format!("<a x=\"{}\" y=\"O\"/>", "1".repeat(1_000_000));
+        let idx = LineIndex::new("m.xml", long.as_str());
+        let at = long.find("O").unwrap();
+        let d = Diagnostic::error("bad-number", Some(idx.span(at, 1)), "`y` is not a number");
+        let r = d.render(Some(&idx), false);
+        let lines: Vec<&str> = r.lines().collect();
+        assert_eq!(lines.len(), 4, "{r}");
+        assert!(
+            lines[2].chars().count() < EXCERPT_CHARS + 20,
+            "{}",
+            lines[2]
+        );
+        assert!(lines[2].starts_with("1 | ...111"), "{}", lines[2]);
+        assert!(!lines[2].ends_with("..."), "{}", lines[2]);
+        // The marker stays under the `O`.
+        let caret = lines[3].find('^').unwrap();
+        assert_eq!(lines[2].as_bytes()[caret], b'O', "{r}");
+        // A short line is shown whole, and control characters are not printed raw.
+        let idx = LineIndex::new("n.xml", "<a>\0x</a>");
+        let d = Diagnostic::error("malformed-xml", Some(idx.span(3, 1)), "bad");
+        let r = d.render(Some(&idx), false);
+        assert!(
+            r.contains("1 | <a>\u{fffd}x</a>") && !r.contains('\0'),
+            "{r}"
+        );
+        // Messages are bounded too.
+        let d = Diagnostic::error("bad-number", None, "x".repeat(10_000));
+        assert!(d.to_string().len() < MESSAGE_CHARS + 100);
+        assert!(d.to_string().ends_with("(9500 more characters)"));
     }
 
     #[test]

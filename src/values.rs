@@ -1,6 +1,7 @@
 //! The small value syntaxes of the command line, as pure functions (fuzzed): `joint=value`
 //! lists with an optional `deg` suffix, `x,y,z` vectors and excitation CSV tables.
 
+use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex};
 use crate::simulate::ExcitationFn;
 
 /// Parse `joint=value,joint=value` (a `deg` suffix converts degrees to radians) against the
@@ -78,45 +79,116 @@ pub fn parse_vector3(text: &str, what: &str) -> Result<[f64; 3], String> {
     Ok(out)
 }
 
-/// An excitation table: `time,excitation` rows (a header line and `#` comments allowed),
-/// increasing times, excitations in [0, 1].
-pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, String> {
-    let mut t = Vec::new();
-    let mut u = Vec::new();
-    for (i, line) in text.lines().enumerate() {
+/// An excitation table: `time,excitation` rows, increasing finite times, excitations in
+/// [0, 1]. Blank lines and `#` comments are skipped; the first other row may be a header (two
+/// fields, neither a number), and every row after it must be two numbers: a first data row
+/// with a typo is an error, never a second header. Every fault is a diagnostic at the field's
+/// line and column (`bad-number`, `wrong-count`, `non-finite`, `out-of-range`,
+/// `time-not-increasing`, `no-samples`), all of them collected.
+pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, Diagnostics> {
+    let index = LineIndex::new(name, text);
+    let mut d = Diagnostics::new();
+    let mut t: Vec<f64> = Vec::new();
+    let mut u: Vec<f64> = Vec::new();
+    let mut first_row = true;
+    let mut offset = 0;
+    for raw in text.split('\n') {
+        let line_start = offset;
+        offset += raw.len() + 1;
+        let line = raw.strip_suffix('\r').unwrap_or(raw);
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let parts: Vec<&str> = l.split(',').map(str::trim).collect();
-        let parsed: Option<(f64, f64)> = match parts.as_slice() {
-            [a, b] => a.parse().ok().zip(b.parse().ok()),
-            _ => None,
-        };
-        let Some((ti, ui)) = parsed else {
-            if t.is_empty() && u.is_empty() && parts.len() == 2 {
-                continue; // a header line
-            }
-            return Err(format!(
-                "{name}:{}: expected `time,excitation`, found `{l}`",
-                i + 1
-            ));
-        };
-        if !ti.is_finite() || !ui.is_finite() {
-            return Err(format!("{name}:{}: values must be finite", i + 1));
+        // Fields with their byte offsets in the file (trimmed).
+        let mut fields: Vec<(usize, &str)> = Vec::new();
+        let mut at = line_start;
+        for f in line.split(',') {
+            let lead = f.len() - f.trim_start().len();
+            fields.push((at + lead, f.trim()));
+            at += f.len() + 1;
         }
+        let header = first_row;
+        first_row = false;
+        if fields.len() != 2 {
+            d.push(
+                Diagnostic::error(
+                    "wrong-count",
+                    Some(index.span(line_start + (line.len() - line.trim_start().len()), l.len())),
+                    format!("a row of {} field(s): `{}`", fields.len(), clip(l)),
+                )
+                .with_expected("two fields `time,excitation`"),
+            );
+            continue;
+        }
+        let parsed: Vec<Result<f64, _>> = fields.iter().map(|(_, f)| f.parse::<f64>()).collect();
+        if header && parsed.iter().all(|p| p.is_err()) {
+            continue; // the one header row
+        }
+        let mut values = [0.0; 2];
+        let mut ok = true;
+        for (i, ((off, f), p)) in fields.iter().zip(&parsed).enumerate() {
+            let what = if i == 0 { "time" } else { "excitation" };
+            match p {
+                Ok(v) if v.is_finite() => values[i] = *v,
+                Ok(_) => {
+                    ok = false;
+                    d.push(
+                        Diagnostic::error(
+                            "non-finite",
+                            Some(index.span(*off, f.len())),
+                            format!("{what} `{}` is not finite", clip(f)),
+                        )
+                        .with_expected("a finite number"),
+                    );
+                }
+                Err(_) => {
+                    ok = false;
+                    let mut diag = Diagnostic::error(
+                        "bad-number",
+                        Some(index.span(*off, f.len())),
+                        format!("{what} `{}` is not a number", clip(f)),
+                    )
+                    .with_expected("a number such as 0.05 or 1e-3");
+                    if header {
+                        diag = diag.with_hint(
+                            "a header row has no number in it; this row mixes a number and text",
+                        );
+                    } else if t.is_empty() {
+                        diag = diag.with_hint("only the first row may be a header");
+                    }
+                    d.push(diag);
+                }
+            }
+        }
+        if !ok {
+            continue;
+        }
+        let [ti, ui] = values;
         if !(0.0..=1.0).contains(&ui) {
-            return Err(format!(
-                "{name}:{}: excitation {ui} is outside [0, 1]",
-                i + 1
-            ));
+            let (off, f) = fields[1];
+            d.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    Some(index.span(off, f.len())),
+                    format!("excitation {ui} is outside [0, 1]"),
+                )
+                .with_expected("an excitation in [0, 1]"),
+            );
+            continue;
         }
         if let Some(last) = t.last() {
             if ti <= *last {
-                return Err(format!(
-                    "{name}:{}: time {ti} does not increase (previous {last})",
-                    i + 1
-                ));
+                let (off, f) = fields[0];
+                d.push(
+                    Diagnostic::error(
+                        "time-not-increasing",
+                        Some(index.span(off, f.len())),
+                        format!("time {ti} does not increase (previous {last})"),
+                    )
+                    .with_expected(format!("a time above {last}")),
+                );
+                continue;
             }
         }
         if t.len() == crate::limits::MAX_EXCITATION_SAMPLES {
@@ -129,10 +201,22 @@ pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, Stri
         t.push(ti);
         u.push(ui);
     }
-    if t.is_empty() {
-        return Err(format!(
-            "{name}: no samples (expected `time,excitation` rows)"
-        ));
+    if t.is_empty() && !d.has_errors() {
+        d.push(
+            Diagnostic::error("no-samples", Some(index.span(text.len(), 0)), "no samples")
+                .with_expected("`time,excitation` rows of numbers"),
+        );
+    }
+    if d.has_errors() {
+        return Err(d);
     }
     Ok(ExcitationFn::Table { t, u })
+}
+
+/// At most 40 characters of a field, for a message.
+fn clip(s: &str) -> String {
+    match s.char_indices().nth(40) {
+        Some((i, _)) => format!("{}...", &s[..i]),
+        None => s.to_string(),
+    }
 }

@@ -25,6 +25,16 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// A file that could not be read: its content (`not-utf8`, UTF-16) is an input error
+    /// (exit 1, positioned); anything else (missing, unreadable, too large) is I/O (exit 2).
+    pub fn from_read(d: musclesim::diagnostics::Diagnostic) -> Self {
+        if compile::is_content_error(&d) {
+            CliError::Invalid(Diagnostics(vec![d]))
+        } else {
+            CliError::Io(d.to_string())
+        }
+    }
+
     pub fn exit_code(&self) -> i32 {
         match self {
             CliError::Usage(_) | CliError::Io(_) => 2,
@@ -39,7 +49,12 @@ impl std::fmt::Display for CliError {
             CliError::Usage(m) | CliError::Io(m) | CliError::Failed(m) => f.write_str(m),
             CliError::Invalid(d) => {
                 let n = d.errors().count();
-                write!(f, "{n} error(s) in the input:\n{d}")
+                write!(f, "{n} error(s) in the input:")?;
+                // With their hints ("did you mean"), which the one-line form leaves out.
+                for x in d.iter() {
+                    write!(f, "\n{}", x.render(None, false))?;
+                }
+                Ok(())
             }
         }
     }
@@ -48,7 +63,7 @@ impl std::fmt::Display for CliError {
 impl From<LoadError> for CliError {
     fn from(e: LoadError) -> Self {
         match e {
-            LoadError::Io(d) => CliError::Io(d.to_string()),
+            LoadError::Io(d) => CliError::from_read(d),
             LoadError::Invalid(d) => CliError::Invalid(d),
         }
     }
@@ -155,7 +170,7 @@ pub fn load_urdf_or_model(
             Ok(model)
         }
         None => {
-            let text = compile::read_text(urdf).map_err(|d| CliError::Io(d.to_string()))?;
+            let text = compile::read_text(urdf).map_err(CliError::from_read)?;
             let src = compile::TextSource {
                 name: urdf.display().to_string(),
                 text,

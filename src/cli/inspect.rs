@@ -365,7 +365,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
 
     let mut reference = None;
     if let Some(path) = &a.compare {
-        let text = musclesim::compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?;
+        let text = musclesim::compile::read_text(path).map_err(CliError::from_read)?;
         let rows = check::parse_moment_arm_reference(&text)
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map);

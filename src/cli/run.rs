@@ -23,7 +23,7 @@ pub fn run(
     json: bool,
 ) -> Result<i32, CliError> {
     set_jobs(jobs)?;
-    let text = compile::read_text(protocols_path).map_err(|d| CliError::Io(d.to_string()))?;
+    let text = compile::read_text(protocols_path).map_err(CliError::from_read)?;
     let name = protocols_path.display().to_string();
     let (pf, warnings) = protocols::parse(&name, &text).map_err(CliError::Invalid)?;
     for w in warnings.iter() {

@@ -25,7 +25,7 @@ pub struct Options {
 fn read(path: &Path) -> Result<TextSource, CliError> {
     Ok(TextSource {
         name: path.display().to_string(),
-        text: compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?,
+        text: compile::read_text(path).map_err(CliError::from_read)?,
     })
 }
 

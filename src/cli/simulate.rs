@@ -81,11 +81,12 @@ fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError>
     })
 }
 
-/// Read an excitation CSV: `time,excitation` rows (a header line and `#` comments allowed).
+/// Read an excitation CSV: `time,excitation` rows (one header line and `#` comments allowed).
+/// Its content errors are input errors (exit 1) with their code, line and column.
 pub fn read_excitation_csv(path: &Path) -> Result<ExcitationFn, CliError> {
-    let text = compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?;
+    let text = compile::read_text(path).map_err(CliError::from_read)?;
     musclesim::values::parse_excitation_csv(&text, &path.display().to_string())
-        .map_err(CliError::Usage)
+        .map_err(CliError::Invalid)
 }
 
 pub fn run(a: SimulateArgs) -> Result<i32, CliError> {

@@ -14,46 +14,15 @@ use super::{ModelArgs, SubjectArgs};
 fn read(path: &Path) -> Result<TextSource, CliError> {
     Ok(TextSource {
         name: path.display().to_string(),
-        text: compile::read_text(path).map_err(|d| CliError::Io(d.to_string()))?,
+        text: compile::read_text(path).map_err(CliError::from_read)?,
     })
 }
 
-/// Render one diagnostic: the contract line, then the source line with a marker, then the
-/// hint.
+/// Render one diagnostic: the contract line, then the source line with a marker (clipped
+/// around the column, see [`Diagnostic::render`]), then the hint.
 pub fn render(d: &Diagnostic, sources: &BTreeMap<String, LineIndex>, short: bool) -> String {
-    let mut out = d.to_string();
-    if short {
-        return out;
-    }
-    if let Some(s) = &d.span {
-        if let Some(idx) = sources.get(s.file.as_ref()) {
-            let line = idx.line_text(s.line);
-            let width = line.chars().skip(s.column as usize - 1).count();
-            let marker_len = if s.len == 0 {
-                1
-            } else {
-                idx.text()
-                    .get(s.offset..s.offset + s.len)
-                    .map(|t| t.chars().take_while(|c| *c != '\n').count())
-                    .unwrap_or(1)
-                    .clamp(1, width.max(1))
-            };
-            let gutter = s.line.to_string().len();
-            out.push_str(&format!(
-                "\n{:gutter$} |\n{} | {}\n{:gutter$} | {}{}",
-                "",
-                s.line,
-                line.replace('\t', " "),
-                "",
-                " ".repeat(s.column as usize - 1),
-                "^".repeat(marker_len),
-            ));
-        }
-    }
-    if let Some(h) = &d.hint {
-        out.push_str(&format!("\n  = hint: {h}"));
-    }
-    out
+    let index = d.span.as_ref().and_then(|s| sources.get(s.file.as_ref()));
+    d.render(index, short)
 }
 
 pub fn run(

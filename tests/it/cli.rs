@@ -238,8 +238,16 @@ fn simulate_rejects_bad_arguments_clearly() {
         "--out",
         "/tmp/never-written.csv",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).contains("does not increase"), "{}", text(&o));
+    // Content, not I/O: exit 1, with the code, line and column of the time.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(
+        text(&o).contains(&format!(
+            "{}:4:1: time-not-increasing: time 0.05 does not increase (previous 0.1)",
+            csv.display()
+        )),
+        "{}",
+        text(&o)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -436,4 +444,185 @@ fn a_pulse_after_the_end_is_refused_by_validate_and_run() {
     let t = text(&r);
     assert_eq!(r.status.code(), Some(1), "{t}");
     assert!(t.contains("outside-run") && !t.contains("-4.98"), "{t}");
+}
+
+/// Simulate the shipped ankle for 0.05 s with the soleus excitation from `csv_text`.
+fn simulate_with_excitation_csv(name: &str, csv_text: &str) -> (Output, PathBuf) {
+    let d = tmp(name);
+    let csv = d.join("u.csv");
+    std::fs::write(&csv, csv_text).unwrap();
+    let spec = format!("soleus={}", csv.display());
+    let out = d.join("run.csv");
+    let o = run(&[
+        "simulate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "--t-end",
+        "0.05",
+        "--lock",
+        "ankle_r=0",
+        "--excitation",
+        &spec,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    (o, csv)
+}
+
+/// An excitation CSV whose first data row has a typo was taken as a second header and the
+/// sample dropped silently (exit 0); now it is a positioned bad-number (exit 1).
+#[test]
+fn excitation_csv_typo_in_the_first_data_row_is_an_error() {
+    let (o, csv) = simulate_with_excitation_csv("exc-typo", "time,u\n0,O.5\n0.1,1\n");
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(
+        t.contains(&format!("{}:2:3: bad-number:", csv.display())),
+        "{t}"
+    );
+    // A header alone is fine, and so is no header; two header rows are not.
+    let (o, _) = simulate_with_excitation_csv("exc-header", "# u\ntime,u\n0,0.5\n0.1,1\n");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (o, _) = simulate_with_excitation_csv("exc-noheader", "0,0.5\n0.1,1\n");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (o, csv) = simulate_with_excitation_csv("exc-2headers", "time,u\ns,1\n0,0.5\n");
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(
+        t.contains(&format!("{}:2:1: bad-number:", csv.display())),
+        "{t}"
+    );
+    // Wrong field counts and out-of-range values name their line and column too.
+    let (o, csv) = simulate_with_excitation_csv("exc-count", "0,0.5\n0.1,1,2\n0.2, 1.5\n");
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(
+        t.contains(&format!("{}:2:1: wrong-count:", csv.display())),
+        "{t}"
+    );
+    assert!(
+        t.contains(&format!("{}:3:6: out-of-range:", csv.display())),
+        "{t}"
+    );
+}
+
+/// A file that is not UTF-8 exited 2 (I/O) with a byte offset; it is input: exit 1 with the
+/// line and column of the first bad byte.
+#[test]
+fn not_utf8_gives_line_and_column_and_exit_1() {
+    let d = tmp("not-utf8");
+    let m = d.join("muscles.xml");
+    let mut bytes = std::fs::read(root().join("models/thelen2003/muscles.xml")).unwrap();
+    // Line 3, column 7 (the `f` of "  The four").
+    let at = bytes
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .nth(1)
+        .unwrap()
+        .0
+        + 7;
+    bytes[at] = 0xff;
+    std::fs::write(&m, &bytes).unwrap();
+    let o = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        m.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(
+        t.contains(&format!("{}:3:7: not-utf8:", m.display())),
+        "{t}"
+    );
+    assert!(t.contains("line 3, column 7"), "{t}");
+}
+
+/// UTF-16 without a byte-order mark was read as UTF-8 (it is valid UTF-8, with NULs) and the
+/// XML errors printed raw NUL bytes; now it says UTF-16, prints no NUL and exits 1.
+#[test]
+fn utf16_without_bom_says_utf16() {
+    let d = tmp("utf16");
+    let src = std::fs::read_to_string(root().join("models/thelen2003/muscles.xml")).unwrap();
+    for (name, bytes) in [
+        (
+            "le.xml",
+            src.encode_utf16()
+                .flat_map(|u| u.to_le_bytes())
+                .collect::<Vec<u8>>(),
+        ),
+        (
+            "be.xml",
+            src.encode_utf16()
+                .flat_map(|u| u.to_be_bytes())
+                .collect::<Vec<u8>>(),
+        ),
+    ] {
+        let m = d.join(name);
+        std::fs::write(&m, &bytes).unwrap();
+        let o = run(&[
+            "validate",
+            "models/thelen2003/ankle.urdf",
+            m.to_str().unwrap(),
+        ]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {t}");
+        assert!(
+            t.contains("UTF-16") && t.contains("not-utf8"),
+            "{name}: {t}"
+        );
+        assert!(
+            !o.stdout.contains(&0) && !o.stderr.contains(&0),
+            "{name}: raw NUL"
+        );
+    }
+}
+
+/// A 20 MB line was echoed whole under each diagnostic; excerpts are clipped around the
+/// column.
+#[test]
+fn a_huge_line_is_not_echoed_whole() {
+    let d = tmp("huge-line");
+    let m = d.join("muscles.xml");
+    let src = std::fs::read_to_string(root().join("models/thelen2003/muscles.xml")).unwrap();
+    let huge = format!(
+        r#"<gravity xyz="-9.81 0 0" note="{}"/>"#,
+        "x".repeat(20_000_000)
+    );
+    let text_in = src.replacen(r#"<gravity xyz="-9.81 0 0"/>"#, &huge, 1);
+    assert_ne!(text_in, src);
+    std::fs::write(&m, text_in).unwrap();
+    let o = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        m.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        o.stdout.len() + o.stderr.len() < 20_000,
+        "{} bytes of output",
+        o.stdout.len() + o.stderr.len()
+    );
+    let t = text(&o);
+    assert!(t.contains("unknown-attribute") && t.contains("note"), "{t}");
+}
+
+/// `--variant bestfit` named the variants but gave no "did you mean" outside `validate`
+/// (the CLI printed diagnostics without their hints).
+#[test]
+fn an_unknown_variant_gets_a_did_you_mean() {
+    let o = run(&[
+        "run",
+        "models/thelen2003/protocols.xml",
+        "--protocol",
+        "twitch",
+        "--variant",
+        "bestfit",
+    ]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(
+        t.contains("unknown-variant") && t.contains("did you mean `best-fit`?"),
+        "{t}"
+    );
 }

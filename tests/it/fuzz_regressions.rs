@@ -250,7 +250,7 @@ fn excitation_table_with_overflowing_interval_stays_in_range() {
     let text = data_text("excitation_csv-overflowing_interval.csv");
     match parse_excitation_csv(&text, "excitation.csv") {
         // Rejecting the table is a fix too.
-        Err(e) => assert!(e.contains("excitation.csv"), "{e}"),
+        Err(e) => assert!(e.to_string().contains("excitation.csv"), "{e}"),
         Ok(f) => {
             let t = -1e308 * 0.1 + 1.7e308 * 0.9;
             let v = f.value(t);
