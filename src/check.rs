@@ -690,6 +690,28 @@ pub fn compare_moment_arms(
 }
 
 #[cfg(test)]
+mod acknowledge_tests {
+    /// The codes `acknowledge` accepts are exactly the codes this module warns with.
+    #[test]
+    fn acknowledgeable_codes_are_the_warning_codes() {
+        let src = include_str!("check.rs");
+        let mut codes: Vec<&str> = Vec::new();
+        let mut lines = src.lines();
+        while let Some(l) = lines.next() {
+            if l.trim_start().starts_with("em.warn(") {
+                let next = lines.next().unwrap_or("").trim();
+                codes.push(next.trim_end_matches(',').trim_matches('"'));
+            }
+        }
+        codes.sort_unstable();
+        codes.dedup();
+        let mut known = crate::spec::muscles::ACKNOWLEDGEABLE.to_vec();
+        known.sort_unstable();
+        assert_eq!(codes, known);
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

@@ -686,6 +686,36 @@ fn build(
             f_toe: rm.get(Param::FToe),
             k_toe: rm.get(Param::KToe),
         };
+        // Constant thickness needs the pennation below its maximum: say it in the file's
+        // degrees, at the attribute (Muscle::new would say it in radians, at the muscle).
+        let max_deg = settings.maximum_pennation.to_degrees();
+        let pennation_deg = rm.get(Param::PennationDeg);
+        if settings.pennation_model == PennationModel::ConstantThickness && pennation_deg >= max_deg
+        {
+            let span = ms
+                .params
+                .get(&Param::PennationDeg)
+                .map(|p| p.span.clone())
+                .unwrap_or_else(|| ms.span.clone());
+            d.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    Some(span),
+                    format!(
+                        "muscle `{}`: `pennation_deg` = {pennation_deg} is above the maximum \
+                         pennation {max_deg:.4} deg of the constant-thickness model (after the \
+                         subject rules and overrides)",
+                        ms.name.value
+                    ),
+                )
+                .with_expected(format!("`pennation_deg` below {max_deg:.4}"))
+                .with_hint(
+                    "lower it, raise `maximum_pennation_deg`, or use \
+                     pennation_model=\"fixed_angle\"",
+                ),
+            );
+            continue;
+        }
         match Muscle::new(ms.name.value.clone(), params, settings.clone()) {
             Ok(muscle) => units.push(MuscleUnit {
                 muscle,

@@ -25,6 +25,62 @@ pub fn render(d: &Diagnostic, sources: &BTreeMap<String, LineIndex>, short: bool
     d.render(index, short)
 }
 
+/// A warning when the file `named` in `referrer` (relative to its folder) is not the file
+/// `given` on the command line (compared after resolving links), or does not exist: `run`
+/// follows the name, so what validate checks would not be what runs.
+fn named_file_differs(
+    named: &musclesim::spec::reader::Spanned<String>,
+    referrer: &Path,
+    given: &Path,
+    what: &str,
+    code: &'static str,
+) -> Option<Diagnostic> {
+    let target = referrer
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(&named.value);
+    let same = match (target.canonicalize(), given.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        (Err(_), _) => return Some(
+            Diagnostic::warning(
+                code,
+                Some(named.span.clone()),
+                format!(
+                    "{} names the {what} `{}`, which does not exist (`{}`); validate checks `{}`, \
+                         but `run` would fail",
+                    referrer.display(),
+                    named.value,
+                    target.display(),
+                    given.display()
+                ),
+            )
+            .with_hint(format!(
+                "name `{}` here, or pass the {what} it names",
+                given.display()
+            )),
+        ),
+        (Ok(_), Err(_)) => true,
+    };
+    (!same).then(|| {
+        Diagnostic::warning(
+            code,
+            Some(named.span.clone()),
+            format!(
+                "{} names the {what} `{}` (`{}`), but validate was given `{}`: this checks the \
+                 given one, while `run` uses the one named here",
+                referrer.display(),
+                named.value,
+                target.display(),
+                given.display()
+            ),
+        )
+        .with_hint(format!(
+            "pass `{}`, or name the other file here",
+            target.display()
+        ))
+    })
+}
+
 pub fn run(
     urdf: &Path,
     muscles: &Path,
@@ -47,6 +103,17 @@ pub fn run(
         LineIndex::new(m.name.as_str(), m.text.as_str()),
     );
     let mut all = Diagnostics::new();
+    // `run` and `reproduce --model` follow the muscle file's `urdf=`; validate checks the URDF
+    // it is given, and says when the two differ.
+    if let Ok((spec, _)) = musclesim::spec::muscles::parse(&m.name, &m.text) {
+        all.0.extend(named_file_differs(
+            &spec.urdf,
+            muscles,
+            urdf,
+            "URDF",
+            "urdf-mismatch",
+        ));
+    }
     let loaded = match compile::compile(&u, &m, &opts) {
         Ok((model, w)) => {
             all.extend(w);
@@ -67,6 +134,13 @@ pub fn run(
         match protocols::parse(&p.name, &p.text) {
             Ok((pf, w)) => {
                 all.extend(w);
+                all.0.extend(named_file_differs(
+                    &pf.muscles,
+                    pp,
+                    muscles,
+                    "muscle file",
+                    "muscles-mismatch",
+                ));
                 if let Some(model) = &loaded {
                     match musclesim::protocol::prepare(model, &pf) {
                         Ok((s, w)) => {

@@ -189,7 +189,7 @@ impl Muscle {
                 muscle: name,
                 parameter: "pennation",
                 value: p.pennation,
-                requirement: "below the maximum pennation for constant thickness",
+                requirement: "it must be below the maximum pennation for constant thickness",
             });
         }
 

@@ -453,6 +453,17 @@ fn read_settings(
 
 const MUSCLE_EXTRA: &[&str] = &["name", "tendon_slack", "acknowledge"];
 
+/// The warning codes a muscle's `acknowledge` may name: the per-muscle warnings of
+/// `check::semantic_warnings` (a test there keeps this list and its codes equal).
+pub const ACKNOWLEDGEABLE: &[&str] = &[
+    "far-path-point",
+    "tendon-slack",
+    "fiber-length-range",
+    "moment-arm-sign",
+    "large-moment-arm",
+    "no-equilibrium",
+];
+
 fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
     let mut r = AttrReader::new(c);
     let name = r.required_string("name", d);
@@ -479,10 +490,25 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             );
         }
     }
-    let acknowledge = r
-        .string("acknowledge")
-        .map(|s| s.value.split_whitespace().map(str::to_string).collect())
-        .unwrap_or_default();
+    let mut acknowledge = Vec::new();
+    if let Some(a) = r.string("acknowledge") {
+        for (span, code) in super::reader::token_spans(&a) {
+            if ACKNOWLEDGEABLE.contains(&code.as_str()) {
+                acknowledge.push(code);
+                continue;
+            }
+            let mut diag = Diagnostic::error(
+                "unknown-code",
+                Some(span),
+                format!("`acknowledge` names `{code}`, which is no warning a muscle can have"),
+            )
+            .with_expected(super::reader::one_of(ACKNOWLEDGEABLE));
+            if let Some(h) = did_you_mean(&code, ACKNOWLEDGEABLE.iter().copied()) {
+                diag = diag.with_hint(h);
+            }
+            d.push(diag);
+        }
+    }
     let mut known: Vec<&str> = Param::names().collect();
     known.extend_from_slice(MUSCLE_EXTRA);
     r.finish(&known, d);
@@ -697,7 +723,9 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
                         format!("rule names unknown parameter `{}`", p.value),
                     )
                     .with_expected(super::reader::one_of(&Param::names().collect::<Vec<_>>()));
-                    if let Some(h) = did_you_mean(&p.value, Param::names()) {
+                    if p.value == "tendon_slack" {
+                        diag = diag.with_hint(super::params::TENDON_SLACK_NOTE);
+                    } else if let Some(h) = did_you_mean(&p.value, Param::names()) {
                         diag = diag.with_hint(h);
                     }
                     d.push(diag);

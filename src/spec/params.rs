@@ -281,6 +281,11 @@ pub enum OverrideTarget {
     },
 }
 
+/// What to say where `tendon_slack` is used as a parameter name: the absolute slack length is
+/// a `<muscle>` attribute only (README, "Muscle file").
+pub const TENDON_SLACK_NOTE: &str = "`tendon_slack` (m) is a `<muscle>` attribute only; \
+     overrides, subject rules and variants take `tendon_slack_ratio` (L_s^T / L0)";
+
 /// Parse an override name: `minimum_activation`, `vmax`, `gastrocnemius.tendon_slack_ratio`.
 pub fn parse_override_name(name: &str) -> Result<OverrideTarget, String> {
     if let Some(s) = Setting::from_name(name) {
@@ -299,7 +304,12 @@ pub fn parse_override_name(name: &str) -> Result<OverrideTarget, String> {
                 param,
             });
         }
-        return Err(format!("unknown parameter `{p}` in `{name}`"));
+        let note = if p == "tendon_slack" {
+            format!(" ({TENDON_SLACK_NOTE})")
+        } else {
+            String::new()
+        };
+        return Err(format!("unknown parameter `{p}` in `{name}`{note}"));
     }
     Err(format!("unknown setting or parameter `{name}`"))
 }

@@ -626,3 +626,50 @@ fn an_unknown_variant_gets_a_did_you_mean() {
         "{t}"
     );
 }
+
+/// `--set soleus.tendon_slack=...` said "unknown parameter" though the README lists
+/// `tendon_slack`: it is a `<muscle>` attribute only, and the message now says so.
+#[test]
+fn tendon_slack_override_explains_the_ratio() {
+    let o = run(&[
+        "run",
+        "models/thelen2003/protocols.xml",
+        "--protocol",
+        "twitch",
+        "--set",
+        "soleus.tendon_slack=0.3",
+    ]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("take `tendon_slack_ratio`"), "{t}");
+}
+
+/// `validate URDF MUSCLES` checked the URDF given and said nothing when the muscle file's
+/// `urdf=` (which `run` follows) names another; now a warning says so (and likewise for the
+/// protocol file's `muscles=`).
+#[test]
+fn validate_says_when_the_named_urdf_differs() {
+    let same = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "models/thelen2003/protocols.xml",
+    ]);
+    let t = text(&same);
+    assert_eq!(same.status.code(), Some(0), "{t}");
+    assert!(!t.contains("mismatch"), "{t}");
+    let other = run(&[
+        "validate",
+        "tests/data/muscles_bad/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+        "tests/data/protocols_bad/hold_unknown_joint.xml",
+    ]);
+    let t = text(&other);
+    assert!(
+        t.contains("models/thelen2003/muscles.xml:")
+            && t.contains("urdf-mismatch: warning:")
+            && t.contains("validate was given `tests/data/muscles_bad/ankle.urdf`"),
+        "{t}"
+    );
+    assert!(t.contains("muscles-mismatch: warning:"), "{t}");
+}

@@ -91,10 +91,13 @@ fn extreme_but_valid_parameters_give_a_result_or_a_clear_error() {
         let model = match edited(m, attr, v) {
             Ok(model) => model,
             // A parameter the model cannot take (89 deg exceeds the maximum pennation of the
-            // constant-thickness model) is a load error naming the muscle and the parameter.
+            // constant-thickness model) is a load error naming the muscle and the parameter,
+            // in the file's degrees, at the attribute.
             Err(e) => {
                 assert!(
-                    e.contains(m) && e.contains("pennation") && e.contains("bad-muscle"),
+                    e.contains(m)
+                        && e.contains("`pennation_deg` = 89 is above the maximum pennation")
+                        && e.contains("out-of-range"),
                     "{m}.{attr}={v}: {e}"
                 );
                 continue;
