@@ -41,11 +41,12 @@ fn named_file_differs(
         .join(&named.value);
     let same = match (target.canonicalize(), given.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
-        (Err(_), _) => return Some(
-            Diagnostic::warning(
-                code,
-                Some(named.span.clone()),
-                format!(
+        (Err(_), _) => {
+            return Some(
+                Diagnostic::warning(
+                    code,
+                    Some(named.span.clone()),
+                    format!(
                     "{} names the {what} `{}`, which does not exist (`{}`); validate checks `{}`, \
                          but `run` would fail",
                     referrer.display(),
@@ -53,12 +54,13 @@ fn named_file_differs(
                     target.display(),
                     given.display()
                 ),
+                )
+                .with_hint(format!(
+                    "name `{}` here, or pass the {what} it names",
+                    given.display()
+                )),
             )
-            .with_hint(format!(
-                "name `{}` here, or pass the {what} it names",
-                given.display()
-            )),
-        ),
+        }
         (Ok(_), Err(_)) => true,
     };
     (!same).then(|| {
