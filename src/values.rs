@@ -192,11 +192,22 @@ pub fn parse_excitation_csv(text: &str, name: &str) -> Result<ExcitationFn, Diag
             }
         }
         if t.len() == crate::limits::MAX_EXCITATION_SAMPLES {
-            return Err(format!(
-                "{name}:{}: more than {} samples (the limit of an excitation table)",
-                i + 1,
-                crate::limits::MAX_EXCITATION_SAMPLES
-            ));
+            let (off, f) = fields[0];
+            d.push(
+                Diagnostic::error(
+                    "too-many-samples",
+                    Some(index.span(off, f.len())),
+                    format!(
+                        "more than {} samples (the limit of an excitation table)",
+                        crate::limits::MAX_EXCITATION_SAMPLES
+                    ),
+                )
+                .with_expected(format!(
+                    "at most {} rows",
+                    crate::limits::MAX_EXCITATION_SAMPLES
+                )),
+            );
+            return Err(d);
         }
         t.push(ti);
         u.push(ui);
