@@ -47,6 +47,7 @@ pub mod reproduce;
 pub mod scale;
 pub mod simulate;
 pub mod spec;
+pub mod study;
 pub mod subject;
 pub mod trajectory;
 pub mod urdf_text;
