@@ -40,3 +40,5 @@ pub fn check_diagnostics(d: &Diagnostics, texts: &[(&str, &str)]) {
         black_box(rendered);
     }
 }
+
+pub mod output_scenario;

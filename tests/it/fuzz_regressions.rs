@@ -259,3 +259,49 @@ fn excitation_table_with_overflowing_interval_stays_in_range() {
         }
     }
 }
+
+/// The `output_paths` target's scenario, included from the fuzz crate so that both run the
+/// same checks.
+#[path = "../../fuzz/src/output_scenario.rs"]
+mod output_scenario;
+
+/// Every pre-existing state x every writer, with the hostile names (and the seeds of
+/// `fuzz/seeds/output_paths/` and `tests/data/fuzz/output_paths-*`): no write outside the
+/// output folder, nothing of the user's changed, no staging entry left.
+#[test]
+fn output_paths_scenarios_keep_the_output_rules() {
+    use output_scenario::{check, Scenario};
+    let sandbox = std::env::temp_dir().join(format!("musclesim-it-out-{}", std::process::id()));
+    let hostile: &[&[u8]] = &[
+        b"x/../../../../victim_data",
+        b"../../../../escaped_twitch/twitch.df.csv",
+        b"/tmp/absolute.csv",
+        b"ok.csv",
+        b"series/YM/twitch.df.csv",
+        b".",
+        b"..",
+        b"",
+        b"a\0b",
+        b"name\nwith newline",
+        b".musclesim-results",
+        b"thesis.tex",
+        b"trailing/",
+        b"sub/./x.csv",
+    ];
+    let mut n = 0;
+    for head in 0u8..21 {
+        // Each head byte, with the hostile names eight at a time (the decoder keeps eight).
+        for chunk in [0, 8] {
+            let mut data = vec![head];
+            let parts: Vec<&[u8]> = hostile.iter().skip(chunk).take(8).copied().collect();
+            data.extend(parts.join(&0xFF));
+            check(&Scenario::from_bytes(&data), &sandbox);
+            n += 1;
+        }
+    }
+    for f in inputs("output_paths") {
+        check(&Scenario::from_bytes(&std::fs::read(&f).unwrap()), &sandbox);
+        n += 1;
+    }
+    assert!(n >= 42 + 21, "{n} scenarios");
+}
