@@ -9,7 +9,8 @@ use sha2::{Digest, Sha256};
 
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::dynamics::{
-    from_urdf, Tree, TreeElement, TreeError, TreeField, TreeWarning, UrdfOptions,
+    from_urdf, InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
+    UrdfOptions,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
 use crate::muscle::{
@@ -41,6 +42,10 @@ pub struct LoadOptions {
     /// `None` = the file's default variant; `Some("none")` = the file as written.
     pub variant: Option<String>,
     pub overrides: Vec<Override>,
+    /// `--balance-inertia`: project inertias that are not physical onto the nearest physical
+    /// ones (with a warning) instead of refusing them. The muscle file's `balance_inertia="true"`
+    /// turns it on too.
+    pub balance_inertia: bool,
 }
 
 impl LoadOptions {
@@ -303,11 +308,17 @@ pub fn compile(
             return Err(d);
         }
     };
+    let policy = inertia_policy(
+        options.balance_inertia || spec.balance_inertia.as_ref().is_some_and(|b| b.value),
+    );
     let tree = match tree_from_text(
         urdf,
         &uspans,
-        resolved.subject.length_scale,
-        resolved.subject.mass_scale,
+        &TreeScale {
+            length: resolved.subject.length_scale,
+            mass: resolved.subject.mass_scale,
+        },
+        policy,
         &mut d,
     ) {
         Some(t) => t,
@@ -329,16 +340,30 @@ pub fn compile(
     }
 }
 
+fn inertia_policy(balance: bool) -> InertiaPolicy {
+    if balance {
+        InertiaPolicy::Balance
+    } else {
+        InertiaPolicy::Refuse
+    }
+}
+
+/// The subject's scale factors of lengths and masses (1 = as written).
+struct TreeScale {
+    length: f64,
+    mass: f64,
+}
+
 /// The URDF checked (text pass), read by urdf-rs, scaled and built into a tree; `None` with
 /// the errors in `d` on failure.
 fn tree_from_text(
     urdf: &TextSource,
     uspans: &UrdfIndex,
-    k: f64,
-    ms: f64,
+    scale: &TreeScale,
+    inertia: InertiaPolicy,
     d: &mut Diagnostics,
 ) -> Option<Tree> {
-    let robot = match urdf_rs::read_from_string(&urdf.text) {
+    let robot = match urdf_rs::read_from_string(&urdf_text::text_for_urdf_rs(&urdf.text, uspans)) {
         Ok(r) => r,
         Err(e) => {
             d.push(Diagnostic::error(
@@ -349,13 +374,13 @@ fn tree_from_text(
             return None;
         }
     };
-    let robot = scale_robot(robot, k, ms);
+    let robot = scale_robot(robot, scale.length, scale.mass);
     let has_limit = |name: &str| uspans.joint(name).map(|j| j.has_limit).unwrap_or(true);
     let tree = match from_urdf(
         &robot,
         &UrdfOptions {
             has_limit: Some(&has_limit),
-            allow_triangle_violation: false,
+            inertia,
         },
     ) {
         Ok(t) => t,
@@ -367,25 +392,59 @@ fn tree_from_text(
         }
     };
     for w in tree.warnings() {
-        let TreeWarning::MimicIgnored { joint, leader } = w else {
-            continue;
-        };
-        // The text pass already warns with a position; only add when it did not.
-        if !d.iter().any(|x| x.code == "mimic-joint") {
-            d.push(Diagnostic::warning(
-                "mimic-joint",
-                uspans.joint(joint).map(|j| j.element.clone()),
-                format!("joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"),
-            ));
+        match w {
+            TreeWarning::MimicIgnored { joint, leader } => {
+                // The text pass already warns with a position; only add when it did not.
+                if !d.iter().any(|x| x.code == "mimic-joint") {
+                    d.push(Diagnostic::warning(
+                        "mimic-joint",
+                        uspans.joint(joint).map(|j| j.element.clone()),
+                        format!(
+                            "joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"
+                        ),
+                    ));
+                }
+            }
+            TreeWarning::InertiaBalanced {
+                link,
+                before: [a, b, c],
+                after: [x, y, z],
+                relative_change,
+            } => d.push(Diagnostic::warning(
+                "balanced-inertia",
+                uspans
+                    .link(link)
+                    .map(|l| l.inertia.clone().unwrap_or(l.element.clone())),
+                format!(
+                    "link `{link}`: inertia balanced (principal moments {a:.6e}, {b:.6e}, {c:.6e} \
+                     -> {x:.6e}, {y:.6e}, {z:.6e} kg m², principal axes kept): relative change \
+                     |dI|/|I| = {relative_change:.3e} (Frobenius norms)"
+                ),
+            )),
+            TreeWarning::InertiaTriangleInequality { link, .. } => d.push(Diagnostic::warning(
+                "bad-inertia",
+                uspans.link(link).and_then(|l| l.inertia.clone()),
+                format!("link `{link}`: inertia kept as written, breaking the triangle inequality"),
+            )),
         }
     }
     Some(tree)
 }
 
-/// Load a URDF alone (no muscles) as a model with the given gravity (m/s^2).
+/// Load a URDF alone (no muscles) as a model with the given gravity (m/s^2), refusing
+/// inertias that are not physical beyond round-off.
 pub fn compile_urdf(
     urdf: &TextSource,
     gravity: Vector3<f64>,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    compile_urdf_with(urdf, gravity, false)
+}
+
+/// As [`compile_urdf`]; `balance_inertia` as [`LoadOptions::balance_inertia`].
+pub fn compile_urdf_with(
+    urdf: &TextSource,
+    gravity: Vector3<f64>,
+    balance_inertia: bool,
 ) -> Result<(Model, Diagnostics), Diagnostics> {
     let mut d = Diagnostics::new();
     let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
@@ -397,7 +456,12 @@ pub fn compile_urdf(
     if d.has_errors() {
         return Err(d);
     }
-    let Some(tree) = tree_from_text(urdf, &uspans, 1.0, 1.0, &mut d) else {
+    let unscaled = TreeScale {
+        length: 1.0,
+        mass: 1.0,
+    };
+    let policy = inertia_policy(balance_inertia);
+    let Some(tree) = tree_from_text(urdf, &uspans, &unscaled, policy, &mut d) else {
         return Err(d);
     };
     let coordinates = coordinates_of(&tree);
@@ -507,7 +571,20 @@ fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
         }),
         TreeElement::Robot => Some(idx.robot.clone()),
     };
-    Diagnostic::error("bad-tree", span.or(Some(idx.robot.clone())), e.to_string())
+    let span = span.or(Some(idx.robot.clone()));
+    match &e.kind {
+        TreeErrorKind::InertiaNotPositiveSemiDefinite { .. }
+        | TreeErrorKind::InertiaTriangleInequality { .. } => {
+            Diagnostic::error("bad-inertia", span, e.to_string())
+                .with_expected("principal moments >= 0 that satisfy the triangle inequality")
+                .with_hint(
+                    "`--balance-inertia` (or `balance_inertia=\"true\"` in the muscle file) \
+                     projects it onto the nearest physical inertia with the same principal axes, \
+                     with a warning giving the change",
+                )
+        }
+        _ => Diagnostic::error("bad-tree", span, e.to_string()),
+    }
 }
 
 fn muscle_settings(r: &Resolved) -> MuscleSettings {

@@ -251,10 +251,96 @@ impl Diagnostics {
     }
 }
 
-impl fmt::Display for Diagnostics {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+/// A diagnostic as shown to a person: the first of a run of identical warnings, and where the
+/// others are.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Folded<'a> {
+    /// The first occurrence (every diagnostic that is not a repeated warning stands alone).
+    pub first: &'a Diagnostic,
+    /// The places (line, column) of the repeats after the first, in order.
+    pub repeats: Vec<(u32, u32)>,
+}
+
+impl Folded<'_> {
+    /// `""`, or ` (N times; also at lines 74, 100, ...)` after the first line: the count and, up
+    /// to ten, the other lines.
+    pub fn suffix(&self) -> String {
+        if self.repeats.is_empty() {
+            return String::new();
+        }
+        const SHOWN: usize = 10;
+        let mut lines: Vec<String> = self
+            .repeats
+            .iter()
+            .take(SHOWN)
+            .map(|(l, _)| l.to_string())
+            .collect();
+        if self.repeats.len() > SHOWN {
+            lines.push("...".into());
+        }
+        format!(
+            " ({} times; also at line{} {})",
+            self.repeats.len() + 1,
+            if self.repeats.len() == 1 { "" } else { "s" },
+            lines.join(", ")
+        )
+    }
+}
+
+impl Diagnostics {
+    /// The diagnostics as they are shown: warnings that repeat one another (same file, code,
+    /// message, expectation and hint; only the place differs) fold into their first occurrence,
+    /// which keeps its position in the list. Errors never fold. This is the one place the
+    /// folding rule lives: `Display` and `validate`'s renderer both use it; JSON output lists
+    /// every diagnostic.
+    pub fn folded(&self) -> Vec<Folded<'_>> {
+        type Key<'k> = (
+            Option<&'k str>,
+            &'k str,
+            &'k str,
+            Option<&'k str>,
+            Option<&'k str>,
+        );
+        let mut out: Vec<Folded<'_>> = Vec::new();
+        let mut seen: std::collections::HashMap<Key<'_>, usize> = std::collections::HashMap::new();
         for d in &self.0 {
-            writeln!(f, "{d}")?;
+            if !d.is_error() {
+                let key: Key<'_> = (
+                    d.span.as_ref().map(|s| s.file.as_ref()),
+                    d.code,
+                    d.message.as_str(),
+                    d.expected.as_deref(),
+                    d.hint.as_deref(),
+                );
+                if let Some(&i) = seen.get(&key) {
+                    let place = d
+                        .span
+                        .as_ref()
+                        .map(|s| (s.line, s.column))
+                        .unwrap_or((0, 0));
+                    out[i].repeats.push(place);
+                    continue;
+                }
+                seen.insert(key, out.len());
+            }
+            out.push(Folded {
+                first: d,
+                repeats: Vec::new(),
+            });
+        }
+        out
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    /// One line per diagnostic (repeated warnings folded, see [`Diagnostics::folded`]), each
+    /// followed by its hint as `  = hint: ...`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for g in self.folded() {
+            writeln!(f, "{}{}", g.first, g.suffix())?;
+            if let Some(h) = &g.first.hint {
+                writeln!(f, "  = hint: {h}")?;
+            }
         }
         Ok(())
     }

@@ -352,6 +352,8 @@ pub struct ReproduceOptions {
     pub skip_series: bool,
     /// Multiply every protocol's tolerances by this (convergence checks).
     pub tolerance_factor: Option<f64>,
+    /// Balance the URDF's non-physical inertias ([`LoadOptions::balance_inertia`]).
+    pub balance_inertia: bool,
 }
 
 /// Why a reproduction failed.
@@ -369,10 +371,16 @@ pub enum ReproduceError {
     Paper(String),
 }
 
-fn load_model(files: &ModelFiles, group: &GroupSpec, cfg: &Config) -> Result<Model, Diagnostics> {
+fn load_model(
+    files: &ModelFiles,
+    group: &GroupSpec,
+    cfg: &Config,
+    balance_inertia: bool,
+) -> Result<Model, Diagnostics> {
     let opts = LoadOptions {
         subject: SubjectRequest::new(&group.age, &group.sex),
         variant: cfg.variant.clone(),
+        balance_inertia,
         ..Default::default()
     }
     .with_sets(&cfg.sets)?;
@@ -453,7 +461,8 @@ pub fn reproduce(
     let run_one = |&(ci, gi): &(usize, usize)| -> Result<(Model, Outcome), ReproduceError> {
         let cfg = &configs[ci];
         let group = &paper.group[gi];
-        let model = load_model(files, group, cfg).map_err(ReproduceError::Load)?;
+        let model =
+            load_model(files, group, cfg, opts.balance_inertia).map_err(ReproduceError::Load)?;
         let (study, _): (Study, _) =
             protocol::prepare(&model, &pfile).map_err(ReproduceError::Load)?;
         let out =

@@ -125,7 +125,10 @@ pub fn scale_files(
             .collect(),
     };
     let urdf_text = write_urdf(urdf, &base.subject, &header)?;
-    let muscles_text = write_muscles(&spec, &base, &kept, out_urdf_name, &header);
+    // The URDF keeps its inertias as written (scaled); a balancing the sources asked for is
+    // recorded in the written muscle file, which then loads into the same model.
+    let balance = opts.balance_inertia || spec.balance_inertia.as_ref().is_some_and(|b| b.value);
+    let muscles_text = write_muscles(&spec, &base, &kept, out_urdf_name, &header, balance);
 
     // The written files must load, without subject options, into the same model.
     let scaled_urdf = TextSource {
@@ -339,15 +342,16 @@ fn write_urdf(
     let Some(spans) = spans else {
         return Err(d);
     };
-    let robot = urdf_rs::read_from_string(&urdf.text).map_err(|e| {
-        let mut d = Diagnostics::new();
-        d.push(Diagnostic::error(
-            "urdf-error",
-            Some(spans.robot.clone()),
-            format!("the URDF reader failed: {e}"),
-        ));
-        d
-    })?;
+    let robot = urdf_rs::read_from_string(&urdf_text::text_for_urdf_rs(&urdf.text, &spans))
+        .map_err(|e| {
+            let mut d = Diagnostics::new();
+            d.push(Diagnostic::error(
+                "urdf-error",
+                Some(spans.robot.clone()),
+                format!("the URDF reader failed: {e}"),
+            ));
+            d
+        })?;
     let dropped = Dropped::of(&robot);
     // The same scaling, in the same arithmetic, as the in-memory model.
     let robot = scale_robot(robot, subject.length_scale, subject.mass_scale);
@@ -530,6 +534,7 @@ fn write_muscles(
     kept: &[(usize, Resolved)],
     out_urdf_name: &str,
     header: &Header,
+    balance_inertia: bool,
 ) -> String {
     let k = base.subject.length_scale;
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -539,9 +544,14 @@ fn write_muscles(
         .as_ref()
         .map(|n| format!(" name=\"{}\"", attr(n)))
         .unwrap_or_default();
+    let balance = if balance_inertia {
+        " balance_inertia=\"true\""
+    } else {
+        ""
+    };
     let _ = writeln!(
         out,
-        "<musclesim-model format=\"{}\"{name} urdf=\"{}\">",
+        "<musclesim-model format=\"{}\"{name} urdf=\"{}\"{balance}>",
         muscle_spec::FORMAT_VERSION,
         attr(out_urdf_name)
     );

@@ -18,7 +18,7 @@
 //!
 //! Checks and their codes: `wrong-root`, `missing-attribute`, `missing-element`,
 //! `duplicate-element`, `bad-number`, `wrong-count`, `non-finite`, `unknown-joint-type`,
-//! `unsupported-joint-type`, `limit-order`, `zero-axis`, `negative-mass`, `bad-inertia`,
+//! `unsupported-joint-type`, `limit-order`, `zero-axis`, `negative-mass`,
 //! `bad-geometry`, `duplicate-link`, `duplicate-joint`, `unknown-link`, `unknown-joint`,
 //! `multiple-parents`, `cycle`, `multiple-roots`, `no-links` (errors); `no-limit`,
 //! `mimic-joint`, `missing-limit-bound`, `unknown-element`, `unknown-attribute` (warnings).
@@ -27,11 +27,15 @@
 //! - A revolute or prismatic joint without `<limit>` is a warning (`no-limit`, treated as
 //!   unlimited), not an error: musculoskeletal models often leave ranges to the muscles.
 //! - A `<mimic>` joint is a warning (`mimic-joint`): the simulator does not couple it and it
-//!   loads as an independent coordinate.
+//!   loads as an independent coordinate. A mimic naming a joint that does not exist is a
+//!   warning too (`unknown-joint`), for the same reason.
+//! - A `<texture>` without `filename` is accepted (urdfdom does; urdf-rs does not, so
+//!   [`text_for_urdf_rs`] adds an empty one before urdf-rs reads the text).
 //! - `floating`, `planar` and `spherical` joints are errors (`unsupported-joint-type`): the
 //!   dynamics handle one-degree-of-freedom and fixed joints only.
-//! - Inertia checks allow equality in the triangle inequality within 1e-9 of the trace
-//!   (rounding): Delp's (1990) toes have Ixx + Izz = Iyy.
+//! - Whether an inertia is physical is not decided here: the rule has one owner,
+//!   [`crate::dynamics::inertia::admit`], and `compile` reports its refusals as `bad-inertia` at
+//!   the `<inertia>` tag this pass records.
 //! - Elements and attributes with a namespace prefix (`xacro:...`) are ignored silently;
 //!   unknown elements at robot level (`gazebo`, `transmission`, ...) are ignored; unknown
 //!   children of `<link>` and `<joint>` and unknown attributes of the checked elements are
@@ -50,6 +54,9 @@ pub struct UrdfIndex {
     pub links: Vec<LinkSpans>,
     /// The joints in document order (duplicates included).
     pub joints: Vec<JointSpans>,
+    /// Byte offsets just after the name of each `<texture>` tag without a `filename`
+    /// (URDF makes it optional; urdf-rs refuses the file): see [`text_for_urdf_rs`].
+    pub textures_without_filename: Vec<usize>,
 }
 
 /// Where the parts of one `<link>` are.
@@ -98,6 +105,27 @@ pub struct JointSpans {
     pub mimic: Option<Span>,
 }
 
+/// The text to give urdf-rs: `text` with ` filename=""` added to each `<texture>` tag that has
+/// none (iCub's and Romeo's `<texture />`, which urdfdom and Pinocchio accept; materials are
+/// never used here). Offsets of the text pass stay those of the original text.
+pub fn text_for_urdf_rs<'a>(text: &'a str, idx: &UrdfIndex) -> std::borrow::Cow<'a, str> {
+    if idx.textures_without_filename.is_empty() {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 12 * idx.textures_without_filename.len());
+    let mut at = 0;
+    for &offset in &idx.textures_without_filename {
+        let Some(head) = text.get(at..offset) else {
+            continue;
+        };
+        out.push_str(head);
+        out.push_str(" filename=\"\"");
+        at = offset;
+    }
+    out.push_str(text.get(at..).unwrap_or(""));
+    std::borrow::Cow::Owned(out)
+}
+
 impl UrdfIndex {
     /// The first link called `name`.
     pub fn link(&self, name: &str) -> Option<&LinkSpans> {
@@ -124,6 +152,7 @@ pub fn scan(index: &LineIndex, limits: &xml::Limits) -> (Option<UrdfIndex>, Diag
         index,
         diags: Diagnostics::new(),
         v1_2: false,
+        textures: Vec::new(),
     };
     if root.name != "robot" {
         s.diags.push(
@@ -150,6 +179,7 @@ pub fn scan(index: &LineIndex, limits: &xml::Limits) -> (Option<UrdfIndex>, Diag
         robot: root.span.clone(),
         links: Vec::new(),
         joints: Vec::new(),
+        textures_without_filename: Vec::new(),
     };
     // (joint index, child link name, parent link name) for the tree checks.
     let mut joint_links: Vec<(NameRef, NameRef)> = Vec::new();
@@ -170,6 +200,8 @@ pub fn scan(index: &LineIndex, limits: &xml::Limits) -> (Option<UrdfIndex>, Diag
         }
     }
     s.tree(&out, &joint_links, &mimics);
+    s.textures.sort_unstable();
+    out.textures_without_filename = std::mem::take(&mut s.textures);
     s.diags.sort();
     (Some(out), s.diags)
 }
@@ -206,6 +238,8 @@ struct Scanner<'a> {
     diags: Diagnostics,
     /// The robot declares URDF version 1.2 or later (limits default to infinity there).
     v1_2: bool,
+    /// See [`UrdfIndex::textures_without_filename`].
+    textures: Vec<usize>,
 }
 
 /// XML white space, which separates the numbers of one attribute.
@@ -488,23 +522,8 @@ impl Scanner<'_> {
     fn inertia(&mut self, el: &Element) {
         const NAMES: [&str; 6] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
         self.known_attrs(el, &NAMES);
-        let mut v = [0.0; 6];
-        let mut all = true;
-        for (k, name) in NAMES.iter().enumerate() {
-            match self.number(el, name, true) {
-                Some(x) => v[k] = x,
-                None => all = false,
-            }
-        }
-        if all {
-            let [ixx, ixy, ixz, iyy, iyz, izz] = v;
-            if let Some(problem) = inertia_problem(ixx, iyy, izz, ixy, ixz, iyz) {
-                self.err("bad-inertia", &el.span, problem).expected = Some(
-                    "a positive semi-definite tensor whose principal moments satisfy the \
-                     triangle inequality"
-                        .into(),
-                );
-            }
+        for name in NAMES {
+            self.number(el, name, true);
         }
     }
 
@@ -569,6 +588,11 @@ impl Scanner<'_> {
     fn material(&mut self, el: &Element) {
         if let Some(c) = el.child("color") {
             self.numbers(c, "rgba", 4, true);
+        }
+        for t in el.children_named("texture") {
+            if t.attr("filename").is_none() {
+                self.textures.push(t.name_span.offset + t.name_span.len);
+            }
         }
     }
 
@@ -870,11 +894,16 @@ impl Scanner<'_> {
         }
         for (name, span) in mimics {
             if !joints.contains_key(name.as_str()) {
+                // A warning, not an error: the mimic is ignored anyway (the joint loads as an
+                // independent coordinate), and published robots have such tags (Alex's Psyonic
+                // hands mimic `index_q1`, a joint of another file); Pinocchio loads them.
                 let hint = did_you_mean(name, joints.keys().copied());
-                let d = self.err(
+                let d = self.warn(
                     "unknown-joint",
                     span,
-                    format!("mimic names joint `{name}`, which is not defined"),
+                    format!(
+                        "mimic names joint `{name}`, which is not defined (the mimic is ignored)"
+                    ),
                 );
                 d.hint = hint;
             }
@@ -946,58 +975,6 @@ impl Scanner<'_> {
             }
         }
     }
-}
-
-/// Why the inertia tensor [[ixx ixy ixz] [ixy iyy iyz] [ixz iyz izz]] (kg m²) cannot be a
-/// rigid body's: not positive semi-definite, or principal moments breaking the triangle
-/// inequality I₁ + I₂ ≥ I₃. Both are tested with a tolerance of 1e-9 of the trace.
-pub(crate) fn inertia_problem(
-    ixx: f64,
-    iyy: f64,
-    izz: f64,
-    ixy: f64,
-    ixz: f64,
-    iyz: f64,
-) -> Option<String> {
-    let ev = symmetric_eigenvalues([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]);
-    let trace = ixx + iyy + izz;
-    let tol = 1e-9 * trace.abs().max(f64::MIN_POSITIVE);
-    let [a, b, c] = ev;
-    if a < -tol {
-        return Some(format!(
-            "inertia is not positive semi-definite (principal moments {a:.6e}, {b:.6e}, {c:.6e} kg m²)"
-        ));
-    }
-    // Sorted ascending, so only a + b >= c can fail.
-    if a + b < c - tol {
-        return Some(format!(
-            "principal moments {a:.6e} + {b:.6e} < {c:.6e} kg m² break the triangle inequality"
-        ));
-    }
-    None
-}
-
-/// Eigenvalues of a symmetric 3×3 matrix, ascending (closed form, Smith 1961).
-fn symmetric_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
-    let p1 = m[0][1].powi(2) + m[0][2].powi(2) + m[1][2].powi(2);
-    let mut e = if p1 == 0.0 {
-        [m[0][0], m[1][1], m[2][2]]
-    } else {
-        let q = (m[0][0] + m[1][1] + m[2][2]) / 3.0;
-        let p2 = (m[0][0] - q).powi(2) + (m[1][1] - q).powi(2) + (m[2][2] - q).powi(2) + 2.0 * p1;
-        let p = (p2 / 6.0).sqrt();
-        let b = |i: usize, j: usize| (m[i][j] - if i == j { q } else { 0.0 }) / p;
-        let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
-            - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
-            + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
-        let r = (det / 2.0).clamp(-1.0, 1.0);
-        let phi = r.acos() / 3.0;
-        let e1 = q + 2.0 * p * phi.cos();
-        let e3 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
-        [e3, 3.0 * q - e1 - e3, e1]
-    };
-    e.sort_by(f64::total_cmp);
-    e
 }
 
 #[cfg(test)]
@@ -1124,40 +1101,6 @@ mod tests {
                 "missing-limit-bound"
             ]
         );
-    }
-
-    #[test]
-    fn inertia_checks_hand_cases() {
-        // Delp's toes: Ixx + Izz = Iyy, equality within rounding is allowed.
-        assert_eq!(inertia_problem(0.0001, 0.0002, 0.0001, 0.0, 0.0, 0.0), None);
-        assert_eq!(inertia_problem(0.1, 0.3, 0.2, 0.0, 0.0, 0.0), None);
-        assert!(inertia_problem(0.1, 0.31, 0.2, 0.0, 0.0, 0.0).is_some());
-        assert_eq!(inertia_problem(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), None);
-        // A thin rod about its centre, rotated 45° about z: still valid.
-        let (a, c) = (1.0_f64, 0.0_f64); // moments about the rod's axes: [c, a, a]
-        let (ixx, iyy, ixy) = ((a + c) / 2.0, (a + c) / 2.0, (c - a) / 2.0);
-        assert_eq!(inertia_problem(ixx, iyy, a, ixy, 0.0, 0.0), None);
-        // Off-diagonal too large: eigenvalue -1.
-        assert!(inertia_problem(1.0, 1.0, 1.0, 2.0, 0.0, 0.0)
-            .is_some_and(|m| m.contains("semi-definite")));
-        assert!(inertia_problem(-1.0, 1.0, 1.0, 0.0, 0.0, 0.0).is_some());
-    }
-
-    #[test]
-    fn eigenvalues_of_known_matrices() {
-        let e = symmetric_eigenvalues([[2.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 5.0]]);
-        for (got, want) in e.iter().zip([1.0, 3.0, 5.0]) {
-            assert!((got - want).abs() < 1e-12, "{e:?}");
-        }
-        let e = symmetric_eigenvalues([[4.0, 1.0, 2.0], [1.0, 0.0, 3.0], [2.0, 3.0, 6.0]]);
-        // Trace and determinant are invariants: 10 and -38... checked via sum and product.
-        let det = 4.0 * (0.0 * 6.0 - 9.0) - 1.0 * (6.0 - 6.0) + 2.0 * (3.0 - 0.0);
-        assert!((e.iter().sum::<f64>() - 10.0).abs() < 1e-12);
-        assert!(
-            (e.iter().product::<f64>() - det).abs() < 1e-9,
-            "{e:?} {det}"
-        );
-        assert!(e[0] <= e[1] && e[1] <= e[2]);
     }
 
     #[test]

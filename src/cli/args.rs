@@ -134,6 +134,7 @@ pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOpti
     LoadOptions {
         subject: subject.request()?,
         variant: model.variant.clone(),
+        balance_inertia: model.urdf.balance_inertia,
         ..Default::default()
     }
     .with_sets(&model.sets)
@@ -147,9 +148,7 @@ pub fn load_model(
     opts: &LoadOptions,
 ) -> Result<Model, CliError> {
     let (m, warnings) = compile::load_files(muscles, urdf, opts)?;
-    for w in warnings.iter() {
-        eprintln!("{w}");
-    }
+    eprint!("{warnings}");
     Ok(m)
 }
 
@@ -176,10 +175,9 @@ pub fn load_urdf_or_model(
                 text,
             };
             let g = nalgebra::Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81]));
-            let (m, w) = compile::compile_urdf(&src, g).map_err(CliError::Invalid)?;
-            for d in w.iter() {
-                eprintln!("{d}");
-            }
+            let (m, w) = compile::compile_urdf_with(&src, g, opts.balance_inertia)
+                .map_err(CliError::Invalid)?;
+            eprint!("{w}");
             Ok(m)
         }
     }

@@ -22,6 +22,7 @@ pub struct Options {
     pub gravity: Option<String>,
     pub json: bool,
     pub subject: SubjectArgs,
+    pub balance_inertia: bool,
 }
 
 fn by_name(names: &[&str], values: &[f64]) -> Value {
@@ -40,6 +41,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         .transpose()?;
     let opts = LoadOptions {
         subject: o.subject.request()?,
+        balance_inertia: o.balance_inertia,
         ..Default::default()
     };
     let model: Model = load_urdf_or_model(&o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;

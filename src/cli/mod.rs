@@ -51,6 +51,18 @@ pub struct ModelArgs {
     /// `soleus.f0=3000` (repeatable; applied to the file's values before the subject rules).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub sets: Vec<String>,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
+}
+
+/// How the URDF is read.
+#[derive(Args, Debug, Clone, Default)]
+pub struct UrdfArgs {
+    /// Project link inertias that are not physical beyond round-off (a negative principal
+    /// moment, or one above the sum of the others) onto the nearest physical ones with the same
+    /// principal axes, warning with the relative change, instead of refusing them.
+    #[arg(long)]
+    pub balance_inertia: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -109,6 +121,8 @@ pub enum Command {
         /// Multiply every protocol's tolerances by this factor (0.1 = ten times tighter).
         #[arg(long, conflicts_with_all = ["rtol", "atol"])]
         tolerance_factor: Option<f64>,
+        #[command(flatten)]
+        urdf: UrdfArgs,
     },
     /// Run one or all protocols of a protocol file on one subject; write the time series and
     /// the outcome table.
@@ -159,6 +173,8 @@ pub enum Command {
         json: bool,
         #[command(flatten)]
         subject: SubjectArgs,
+        #[command(flatten)]
+        urdf_args: UrdfArgs,
     },
     /// A general forward simulation of a URDF (passive under gravity) or a URDF with muscles.
     Simulate(simulate::SimulateArgs),
@@ -193,6 +209,8 @@ pub enum Command {
         /// Output folder (created if needed; other files in it are left alone).
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        urdf_args: UrdfArgs,
     },
 }
 
@@ -228,6 +246,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             sets,
             quiet,
             tolerance_factor,
+            urdf,
         } => reproduce::run(reproduce::Options {
             model,
             out,
@@ -240,6 +259,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             sets,
             quiet,
             tolerance_factor,
+            balance_inertia: urdf.balance_inertia,
         }),
         Command::Run {
             protocols,
@@ -270,6 +290,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             gravity,
             json,
             subject,
+            urdf_args,
         } => dynamics::run(dynamics::Options {
             urdf,
             muscles,
@@ -280,6 +301,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             gravity,
             json,
             subject,
+            balance_inertia: urdf_args.balance_inertia,
         }),
         Command::Simulate(a) => simulate::run(a),
         Command::Inspect(a) => inspect::run(a),
@@ -290,6 +312,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             variant,
             sets,
             out,
+            urdf_args,
         } => scale::run(scale::Options {
             urdf,
             muscles,
@@ -297,6 +320,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             variant,
             sets,
             out,
+            balance_inertia: urdf_args.balance_inertia,
         }),
     }
 }

@@ -20,6 +20,7 @@ pub struct Options {
     pub sets: Vec<String>,
     pub quiet: bool,
     pub tolerance_factor: Option<f64>,
+    pub balance_inertia: bool,
 }
 
 pub fn run(o: Options) -> Result<i32, CliError> {
@@ -76,6 +77,7 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         sets: o.sets.clone(),
         skip_series: o.json,
         tolerance_factor: o.tolerance_factor,
+        balance_inertia: o.balance_inertia,
     };
     let rep = reproduce::reproduce(&files, &ropts).map_err(|e| match e {
         ReproduceError::Load(d) => CliError::Invalid(d),

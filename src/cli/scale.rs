@@ -8,7 +8,7 @@ use musclesim::report::output::write_file_set;
 use musclesim::scale::scale_files;
 
 use super::args::{load_options, CliError};
-use super::{ModelArgs, SubjectArgs};
+use super::{ModelArgs, SubjectArgs, UrdfArgs};
 
 /// The name of the written muscle file inside the output folder.
 pub const MUSCLES_FILE: &str = "muscles.xml";
@@ -20,6 +20,7 @@ pub struct Options {
     pub variant: Option<String>,
     pub sets: Vec<String>,
     pub out: PathBuf,
+    pub balance_inertia: bool,
 }
 
 fn read(path: &Path) -> Result<TextSource, CliError> {
@@ -41,6 +42,9 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         &ModelArgs {
             variant: o.variant.clone(),
             sets: o.sets.clone(),
+            urdf: UrdfArgs {
+                balance_inertia: o.balance_inertia,
+            },
         },
     )?;
     let urdf_name = o

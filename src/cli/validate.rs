@@ -176,8 +176,12 @@ pub fn run(
         });
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
-        for d in all.iter() {
-            println!("{}", render(d, &sources, short));
+        for g in all.folded() {
+            // The folded count goes at the end of the contract line.
+            let shown = render(g.first, &sources, short);
+            let (head, rest) = shown.split_once('\n').unwrap_or((shown.as_str(), ""));
+            let sep = if rest.is_empty() { "" } else { "\n" };
+            println!("{head}{}{sep}{rest}", g.suffix());
         }
         let files = if protocol_path.is_some() {
             "three files"

@@ -50,6 +50,7 @@ mod aba;
 mod crba;
 mod data;
 mod error;
+pub mod inertia;
 mod kinematics;
 mod rnea;
 pub mod spatial;
@@ -63,6 +64,7 @@ pub use aba::{aba, hybrid_dynamics, HybridInput};
 pub use crba::crba;
 pub use data::Data;
 pub use error::DynamicsError;
+pub use inertia::InertiaPolicy;
 pub use kinematics::{
     accumulate_point_force, center_of_mass, forward_kinematics, kinetic_energy,
     point_jacobian_into, point_velocity, point_world, potential_energy,
@@ -70,6 +72,5 @@ pub use kinematics::{
 pub use rnea::{gravity_forces, nonlinear_effects, rnea};
 pub use tree::{
     Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
-    INERTIA_TOLERANCE,
 };
 pub use urdf::{from_urdf, UrdfOptions};

@@ -1,6 +1,7 @@
 //! The kinematic tree: bodies in parent-first order, each with the joint that connects it to its
 //! parent, its placement and its inertia.
 
+use super::inertia::{self, Adjustment, InertiaPolicy, InertiaProblem};
 use super::spatial::{mat_vec, skew, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 use std::collections::HashMap;
@@ -138,15 +139,20 @@ pub enum TreeErrorKind {
     },
     /// A non-finite number in a pose or inertia.
     NonFinite,
-    /// The inertia matrix has a negative principal moment (or is not symmetric).
+    /// The inertia matrix has a negative principal moment beyond round-off (see
+    /// [`inertia::admit`]).
     InertiaNotPositiveSemiDefinite {
-        /// Principal moments, kg·m².
+        /// Principal moments, ascending, kg·m².
         principal: [f64; 3],
+        /// The round-off tolerance, kg·m².
+        tolerance: f64,
     },
-    /// One principal moment exceeds the sum of the other two.
+    /// One principal moment exceeds the sum of the other two beyond round-off.
     InertiaTriangleInequality {
-        /// Principal moments, kg·m².
+        /// Principal moments, ascending, kg·m².
         principal: [f64; 3],
+        /// The round-off tolerance, kg·m².
+        tolerance: f64,
     },
     /// Hand-built tree: the root has a parent or joint, a body's parent index is not smaller than
     /// its own, a coordinate is missing, repeated or out of range.
@@ -202,13 +208,22 @@ impl fmt::Display for TreeError {
                 write!(f, "mass {mass} kg is negative or not finite")
             }
             TreeErrorKind::NonFinite => write!(f, "value is not finite"),
-            TreeErrorKind::InertiaNotPositiveSemiDefinite { principal } => write!(
+            TreeErrorKind::InertiaNotPositiveSemiDefinite {
+                principal: [a, b, c],
+                tolerance,
+            } => write!(
                 f,
-                "inertia is not positive semi-definite (principal moments {principal:?} kg·m²)"
+                "inertia is not positive semi-definite: principal moments {a:.6e}, {b:.6e}, \
+                 {c:.6e} kg m² (round-off tolerance {tolerance:.1e} kg m²)"
             ),
-            TreeErrorKind::InertiaTriangleInequality { principal } => write!(
+            TreeErrorKind::InertiaTriangleInequality {
+                principal: [a, b, c],
+                tolerance,
+            } => write!(
                 f,
-                "principal moments {principal:?} kg·m² break the triangle inequality"
+                "principal moments {a:.6e} + {b:.6e} < {c:.6e} kg m² break the triangle \
+                 inequality by {:.3e} kg m² (round-off tolerance {tolerance:.1e} kg m²)",
+                c - a - b
             ),
             TreeErrorKind::Structure { rule } => write!(f, "{rule}"),
         }
@@ -228,28 +243,37 @@ pub enum TreeWarning {
         leader: String,
     },
     /// A link's principal moments break the triangle inequality (no rigid body has them);
-    /// accepted because `UrdfOptions::allow_triangle_violation` was set.
+    /// kept as written because the policy was [`InertiaPolicy::KeepTriangleViolation`].
     InertiaTriangleInequality {
         /// The link.
         link: String,
         /// Principal moments, kg·m².
         principal: [f64; 3],
     },
+    /// A link's inertia broke the rule beyond round-off and was projected onto the physical
+    /// tensors with the same principal axes ([`InertiaPolicy::Balance`]).
+    InertiaBalanced {
+        /// The link.
+        link: String,
+        /// Principal moments as written, ascending, kg·m².
+        before: [f64; 3],
+        /// Principal moments used, ascending, kg·m².
+        after: [f64; 3],
+        /// `‖ΔI‖_F / ‖I‖_F`.
+        relative_change: f64,
+    },
 }
 
-/// Relative tolerance of the inertia checks (semi-definiteness and triangle inequality), relative
-/// to the trace. Equality cases such as a flat body (Ixx + Izz = Iyy) pass.
-pub const INERTIA_TOLERANCE: f64 = 1e-9;
-
-/// Checks a body's mass and inertia; returns the problems found. With `triangle == false` the
-/// triangle inequality is not checked.
+/// Checks a body's mass and applies the inertia rule ([`inertia::admit`], its one owner) to
+/// its inertia about the centre of mass: the tensor to use and a warning when it was balanced or
+/// kept, or the problems found.
 pub(crate) fn check_inertia(
     link: &str,
     mass: f64,
     com: &Vector3<f64>,
     inertia: &Matrix3<f64>,
-    triangle: bool,
-) -> Vec<TreeError> {
+    policy: InertiaPolicy,
+) -> Result<(Matrix3<f64>, Option<TreeWarning>), Vec<TreeError>> {
     let mut errors = Vec::new();
     let err = |field, kind| TreeError {
         element: TreeElement::Link(link.to_string()),
@@ -262,28 +286,60 @@ pub(crate) fn check_inertia(
     if !com.iter().all(|c| c.is_finite()) {
         errors.push(err(TreeField::InertialOrigin, TreeErrorKind::NonFinite));
     }
-    if !inertia.iter().all(|c| c.is_finite()) {
-        errors.push(err(TreeField::Inertia, TreeErrorKind::NonFinite));
-        return errors;
+    let admitted = match inertia::admit(mass, inertia, policy) {
+        Ok(a) => Some(a),
+        Err(problem) => {
+            errors.push(err(
+                TreeField::Inertia,
+                match problem {
+                    InertiaProblem::NonFinite => TreeErrorKind::NonFinite,
+                    InertiaProblem::NotSymmetric { .. } => TreeErrorKind::Structure {
+                        rule: "an inertia tensor must be symmetric",
+                    },
+                    InertiaProblem::NotPositiveSemiDefinite {
+                        principal,
+                        tolerance,
+                    } => TreeErrorKind::InertiaNotPositiveSemiDefinite {
+                        principal,
+                        tolerance,
+                    },
+                    InertiaProblem::TriangleInequality {
+                        principal,
+                        tolerance,
+                    } => TreeErrorKind::InertiaTriangleInequality {
+                        principal,
+                        tolerance,
+                    },
+                },
+            ));
+            None
+        }
+    };
+    match admitted {
+        Some(a) if errors.is_empty() => {
+            let warning = match a.adjustment {
+                Adjustment::None | Adjustment::RoundOff => None,
+                Adjustment::Balanced {
+                    before,
+                    after,
+                    relative_change,
+                } => Some(TreeWarning::InertiaBalanced {
+                    link: link.to_string(),
+                    before,
+                    after,
+                    relative_change,
+                }),
+                Adjustment::KeptTriangleViolation { principal } => {
+                    Some(TreeWarning::InertiaTriangleInequality {
+                        link: link.to_string(),
+                        principal,
+                    })
+                }
+            };
+            Ok((a.inertia, warning))
+        }
+        _ => Err(errors),
     }
-    let eig = inertia.symmetric_eigenvalues();
-    let mut p = [eig[0], eig[1], eig[2]];
-    p.sort_by(f64::total_cmp);
-    let scale = p.iter().map(|x| x.abs()).sum::<f64>();
-    let tol = INERTIA_TOLERANCE * scale;
-    let asym = (inertia - inertia.transpose()).abs().max();
-    if p[0] < -tol || asym > tol {
-        errors.push(err(
-            TreeField::Inertia,
-            TreeErrorKind::InertiaNotPositiveSemiDefinite { principal: p },
-        ));
-    } else if triangle && p[2] > p[0] + p[1] + tol {
-        errors.push(err(
-            TreeField::Inertia,
-            TreeErrorKind::InertiaTriangleInequality { principal: p },
-        ));
-    }
-    errors
 }
 
 /// The joint's motion, pre-digested for the algorithms.
@@ -516,14 +572,22 @@ impl Tree {
     /// problem: `bodies[0]` is the root (no parent, fixed joint, no coordinate); every other body
     /// has a parent with a smaller index; non-fixed joints, and only they, have coordinates, which
     /// number 0..nq each once; masses and inertias are physical; names are unique.
+    /// Inertias within round-off of physical are projected silently; larger violations are
+    /// refused (see [`Tree::with_policy`]).
     pub fn new(bodies: Vec<Body>) -> Result<Tree, Vec<TreeError>> {
-        Tree::with_warnings(bodies, Vec::new(), true)
+        Tree::with_warnings(bodies, Vec::new(), InertiaPolicy::Refuse)
+    }
+
+    /// As [`Tree::new`], with the given treatment of inertias that are not physical (a balanced
+    /// or kept inertia is listed in [`Tree::warnings`]).
+    pub fn with_policy(bodies: Vec<Body>, policy: InertiaPolicy) -> Result<Tree, Vec<TreeError>> {
+        Tree::with_warnings(bodies, Vec::new(), policy)
     }
 
     pub(crate) fn with_warnings(
-        bodies: Vec<Body>,
-        warnings: Vec<TreeWarning>,
-        triangle: bool,
+        mut bodies: Vec<Body>,
+        mut warnings: Vec<TreeWarning>,
+        policy: InertiaPolicy,
     ) -> Result<Tree, Vec<TreeError>> {
         let mut errors = Vec::new();
         let structure = |element: TreeElement, field, rule| TreeError {
@@ -546,7 +610,7 @@ impl Tree {
         let mut coordinate_body = vec![usize::MAX; nq];
         let mut link_names = HashMap::new();
         let mut joint_names = HashMap::new();
-        for (i, b) in bodies.iter().enumerate() {
+        for (i, b) in bodies.iter_mut().enumerate() {
             let link = || TreeElement::Link(b.name.clone());
             let joint = || TreeElement::Joint(b.joint_name.clone());
             if link_names.insert(b.name.as_str(), i).is_some() {
@@ -629,13 +693,13 @@ impl Tree {
                     });
                 }
             }
-            errors.extend(check_inertia(
-                &b.name,
-                b.mass,
-                &b.com,
-                &b.inertia_com,
-                triangle,
-            ));
+            match check_inertia(&b.name, b.mass, &b.com, &b.inertia_com, policy) {
+                Ok((inertia, warning)) => {
+                    b.inertia_com = inertia;
+                    warnings.extend(warning);
+                }
+                Err(e) => errors.extend(e),
+            }
         }
         if !errors.is_empty() {
             return Err(errors);

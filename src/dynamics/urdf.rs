@@ -5,6 +5,7 @@
 //! names are never opened), materials, `<dynamics>`, calibration, safety controllers, effort and
 //! velocity limits, transmissions and gazebo tags.
 
+use super::inertia::InertiaPolicy;
 use super::tree::{
     check_inertia, Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField,
     TreeWarning,
@@ -22,17 +23,18 @@ pub struct UrdfOptions<'a> {
     /// takes every revolute and prismatic joint's limits as written (infinite bounds, as urdf-rs
     /// gives for absent limits in URDF ≥ 1.2, still mean unlimited).
     pub has_limit: Option<&'a dyn Fn(&str) -> bool>,
-    /// Accept inertias whose principal moments break the triangle inequality (as some
-    /// published robot files have, e.g. ANYmal C's camera and hatch links), reporting each in
-    /// `Tree::warnings` instead of refusing it. Default `false`: refuse.
-    pub allow_triangle_violation: bool,
+    /// What to do with an inertia that is not physical beyond round-off (see
+    /// [`crate::dynamics::inertia`]): refuse (default), balance, or keep a triangle violation as
+    /// written (as Pinocchio does; ANYmal C's camera and hatch links have them). Balanced and
+    /// kept inertias are listed in `Tree::warnings`.
+    pub inertia: InertiaPolicy,
 }
 
 impl std::fmt::Debug for UrdfOptions<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("UrdfOptions")
             .field("has_limit", &self.has_limit.map(|_| "fn"))
-            .field("allow_triangle_violation", &self.allow_triangle_violation)
+            .field("inertia", &self.inertia)
             .finish()
     }
 }
@@ -61,8 +63,9 @@ fn finite(p: &urdf_rs::Pose) -> bool {
 /// Every problem is collected, each naming its link or joint and field: duplicate link or joint
 /// names, a joint naming a missing link, a link with two parent joints, no root or several roots,
 /// cycles, floating/planar/spherical joints, zero or non-finite axes, non-finite origins,
-/// lower > upper limits, negative mass, inertia not positive semi-definite or breaking the
-/// triangle inequality (relative tolerance `INERTIA_TOLERANCE`).
+/// lower > upper limits, negative mass, inertia not physical beyond round-off (the rule of
+/// [`crate::dynamics::inertia::admit`], applied to each link's inertia about its centre of mass
+/// in the link frame).
 pub fn from_urdf(
     robot: &urdf_rs::Robot,
     options: &UrdfOptions<'_>,
@@ -107,18 +110,10 @@ pub fn from_urdf(
         let r = frame.rotation.to_rotation_matrix();
         let inertia = r.matrix() * inertia_origin * r.matrix().transpose();
         let com = frame.translation.vector;
-        for e in check_inertia(&link.name, mass, &com, &inertia, true) {
-            match e.kind {
-                TreeErrorKind::InertiaTriangleInequality { principal }
-                    if options.allow_triangle_violation =>
-                {
-                    warnings.push(TreeWarning::InertiaTriangleInequality {
-                        link: link.name.clone(),
-                        principal,
-                    })
-                }
-                _ => errors.push(e),
-            }
+        // Errors now, with the structural ones; the rule itself (and its warnings) is applied
+        // once, by `Tree::with_warnings`, to the tensor as written.
+        if let Err(e) = check_inertia(&link.name, mass, &com, &inertia, options.inertia) {
+            errors.extend(e);
         }
         link_inertia.push((mass, com, inertia));
     }
@@ -358,7 +353,7 @@ pub fn from_urdf(
             }
         })
         .collect();
-    Tree::with_warnings(bodies, warnings, !options.allow_triangle_violation)
+    Tree::with_warnings(bodies, warnings, options.inertia)
 }
 
 #[cfg(test)]

@@ -25,6 +25,9 @@ pub struct MuscleFile {
     pub name: Option<String>,
     /// The URDF, relative to the muscle file.
     pub urdf: Spanned<String>,
+    /// `balance_inertia`: balance the URDF's non-physical inertias instead of refusing them
+    /// (see [`crate::dynamics::inertia`]).
+    pub balance_inertia: Option<Spanned<bool>>,
     pub gravity: Option<Spanned<[f64; 3]>>,
     pub settings: BTreeMap<Setting, Spanned<SettingValue>>,
     pub defaults: BTreeMap<Param, Spanned<f64>>,
@@ -143,7 +146,7 @@ pub fn parse(file: &str, text: &str) -> Result<(MuscleFile, Diagnostics), Diagno
     }
 }
 
-const ROOT_ATTRS: &[&str] = &["format", "name", "urdf"];
+const ROOT_ATTRS: &[&str] = &["format", "name", "urdf", "balance_inertia"];
 const ROOT_CHILDREN: &[&str] = &[
     "gravity", "settings", "defaults", "muscle", "subjects", "subject", "variants",
 ];
@@ -176,6 +179,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
     }
     let name = r.string("name").map(|s| s.value);
     let urdf = r.required_string("urdf", d);
+    let balance_inertia = r.boolean("balance_inertia", d);
     r.finish(ROOT_ATTRS, d);
     check_children(root, ROOT_CHILDREN, d);
 
@@ -372,6 +376,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         root: root.span.clone(),
         name,
         urdf: urdf?,
+        balance_inertia,
         gravity,
         settings,
         defaults,

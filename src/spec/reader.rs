@@ -84,6 +84,31 @@ impl<'a> AttrReader<'a> {
         self.number(name, diags)
     }
 
+    /// An optional boolean (`true`, `false`, `1`, `0`: XML Schema's `xs:boolean`); anything else
+    /// is a `bad-value` error at the value.
+    pub fn boolean(&mut self, name: &str, diags: &mut Diagnostics) -> Option<Spanned<bool>> {
+        let a = self.find(name)?;
+        let value = match a.value.as_str() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            other => {
+                diags.push(
+                    Diagnostic::error(
+                        "bad-value",
+                        Some(a.value_span.clone()),
+                        format!("`{name}` is `{other}`, not a boolean"),
+                    )
+                    .with_expected("`true` or `false`"),
+                );
+                return None;
+            }
+        };
+        Some(Spanned {
+            value,
+            span: a.value_span.clone(),
+        })
+    }
+
     /// Three numbers separated by white space.
     pub fn vector3(&mut self, name: &str, diags: &mut Diagnostics) -> Option<Spanned<[f64; 3]>> {
         let a = self.find(name)?;

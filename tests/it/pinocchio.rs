@@ -4,8 +4,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops compare several parallel arrays
 use musclesim::dynamics::{
-    aba, crba, forward_kinematics, from_urdf, gravity_forces, rnea, Data, Tree, TreeElement,
-    TreeErrorKind, TreeWarning, UrdfOptions,
+    aba, crba, forward_kinematics, from_urdf, gravity_forces, rnea, Data, InertiaPolicy, Tree,
+    TreeElement, TreeErrorKind, TreeWarning, UrdfOptions,
 };
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
@@ -179,7 +179,7 @@ fn solo12_matches_pinocchio() {
 #[test]
 fn anymal_c_matches_pinocchio() {
     // Five of ANYmal C's links have principal moments no rigid body has: refused by default,
-    // every one named; accepted with warnings on request.
+    // every one named; kept as written (as Pinocchio does) with warnings on request.
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/dynamics/robots/anymal_c/anymal_c.urdf");
     let robot = urdf_rs::read_file(&path).expect("parse");
@@ -203,7 +203,7 @@ fn anymal_c_matches_pinocchio() {
         ]
     );
     let options = UrdfOptions {
-        allow_triangle_violation: true,
+        inertia: InertiaPolicy::KeepTriangleViolation,
         ..UrdfOptions::default()
     };
     let tree = from_urdf(&robot, &options).expect("accepted");

@@ -1,7 +1,10 @@
 //! The URDF corpus: every file in `tests/data/urdf_bad/` must produce exactly the diagnostics
 //! listed in its sibling `.expected` file (`code line column`, one a line, in position order);
-//! every file in `tests/data/urdf_good/` must produce no error and load in urdf-rs.
+//! every file in `tests/data/urdf_good/` must produce no error and load in urdf-rs. The
+//! diagnostics are those of loading the URDF alone (`compile_urdf`): the text pass, then, when
+//! it found no error, the tree's rules (the inertia rule among them).
 
+use musclesim::compile::{compile_urdf, TextSource};
 use musclesim::diagnostics::LineIndex;
 use musclesim::urdf_text::scan;
 use musclesim::xml::Limits;
@@ -24,8 +27,11 @@ fn files(dir: &str) -> Vec<PathBuf> {
 fn run(path: &Path) -> (Vec<String>, String) {
     let text = std::fs::read_to_string(path).unwrap();
     let name = path.file_name().unwrap().to_string_lossy().to_string();
-    let idx = LineIndex::new(name, text);
-    let (_, diags) = scan(&idx, &Limits::default());
+    let idx = LineIndex::new(name.clone(), text.clone());
+    let src = TextSource { name, text };
+    let diags = match compile_urdf(&src, nalgebra::Vector3::new(0.0, 0.0, -9.81)) {
+        Ok((_, d)) | Err(d) => d,
+    };
     let mut lines = Vec::new();
     let mut shown = String::new();
     for d in diags.iter() {
