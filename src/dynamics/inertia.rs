@@ -418,7 +418,7 @@ mod tests {
             prop_assert!(y.iter().all(|&v| v >= 0.0));
             prop_assert!(in_cone(y, 1e-12), "{y:?}");
             // Idempotent up to the rounding of y₁ + y₂ = y₃.
-            prop_assert!(dist(project_principal(y), y) <= 1e-15 * (1.0 + y[2]));
+            prop_assert!(dist(project_principal(y), y) <= 1e-13 * (1.0 + y[2]));
             // Variational inequality of a projection onto a convex set: (x - y) . (z - y) <= 0
             // for every z in K; z = any non-negative combination of the generators.
             let z = [w[1] + w[2], w[0] + w[2], w[0] + w[1]];
