@@ -9,6 +9,14 @@ mod cli;
 use clap::Parser;
 
 fn main() {
+    // A reader that goes away (`musclesim inspect ... | head`) ends the command quietly, as it
+    // ends every Unix filter, instead of a panic in `println!` on the broken pipe: restore the
+    // default SIGPIPE action that the Rust runtime sets to ignored.
+    // SAFETY: called first, before any thread exists; `signal` only changes this process's
+    // disposition of SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let args = cli::Cli::parse();
     let code = match cli::run(args) {
         Ok(code) => code,

@@ -673,3 +673,44 @@ fn validate_says_when_the_named_urdf_differs() {
     );
     assert!(t.contains("muscles-mismatch: warning:"), "{t}");
 }
+
+/// `musclesim inspect ... | head -1`: a reader that goes away ends the command quietly (by
+/// SIGPIPE, as any Unix filter), never with a panic on the broken pipe (exit 101 before).
+#[test]
+fn a_closed_stdout_pipe_ends_the_command_without_a_panic() {
+    use std::io::Read;
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = Command::new(bin())
+        .args([
+            "inspect",
+            "models/thelen2003/ankle.urdf",
+            "models/thelen2003/muscles.xml",
+            "--joint",
+            "ankle_r",
+            "--from-deg",
+            "-90",
+            "--to-deg",
+            "90",
+            "--step-deg",
+            "0.01",
+        ])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The read end is dropped here: the next writes hit a broken pipe.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_ne!(out.status.code(), Some(101), "{stderr}");
+    assert_eq!(
+        out.status.signal(),
+        Some(13),
+        "ended by SIGPIPE: {:?}",
+        out.status
+    );
+}
