@@ -18,7 +18,7 @@
 //!
 //! Checks and their codes: `wrong-root`, `missing-attribute`, `missing-element`,
 //! `duplicate-element`, `bad-number`, `wrong-count`, `non-finite`, `unknown-joint-type`,
-//! `unsupported-joint-type`, `limit-order`, `zero-axis`, `negative-mass`,
+//! `unsupported-joint-type`, `limit-order`, `zero-axis`, `negative-mass`, `mass-out-of-range`,
 //! `bad-geometry`, `duplicate-link`, `duplicate-joint`, `unknown-link`, `unknown-joint`,
 //! `multiple-parents`, `cycle`, `multiple-roots`, `no-links` (errors); `no-limit`,
 //! `mimic-joint`, `missing-limit-bound`, `unknown-element`, `unknown-attribute` (warnings).
@@ -44,6 +44,11 @@
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::xml::{self, Attr, Element};
 use std::collections::HashMap;
+
+/// The largest link mass accepted, kg: far above any body or machine a URDF describes (a
+/// large ship is about 1e8 kg), and far below where products of masses, lengths and speeds
+/// overflow.
+pub const MAX_MASS: f64 = 1e9;
 
 /// Spans of the links and joints of one URDF file, for semantic errors found later.
 #[derive(Clone, Debug, PartialEq)]
@@ -486,10 +491,19 @@ impl Scanner<'_> {
                         .unwrap_or_else(|| m.span.clone()),
                 );
                 if let Some(v) = self.number(m, "value", true) {
+                    let span = spans.mass.clone().unwrap_or_else(|| m.span.clone());
                     if v < 0.0 {
-                        let span = spans.mass.clone().unwrap_or_else(|| m.span.clone());
                         self.err("negative-mass", &span, format!("mass {v} kg is negative"))
                             .expected = Some("a mass >= 0 kg".into());
+                    } else if v > MAX_MASS {
+                        // Checked here, at the mass: a mass such as 1e308 kg overflows the
+                        // articulated inertias and was reported as an axis that moves none.
+                        self.err(
+                            "mass-out-of-range",
+                            &span,
+                            format!("mass {v:e} kg is above the largest mass musclesim simulates ({MAX_MASS:e} kg)"),
+                        )
+                        .expected = Some(format!("a mass between 0 and {MAX_MASS:e} kg"));
                     }
                 }
             }

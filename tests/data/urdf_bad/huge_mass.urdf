@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<robot name="r">
+  <link name="a"/>
+  <link name="b">
+    <inertial>
+      <mass value="1e308"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
