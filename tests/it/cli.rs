@@ -1,17 +1,18 @@
-//! The command line as a user runs it: exit codes, output formats, error messages.
+//! The command line as a user runs it: exit codes, output formats, error messages. Its helpers
+//! (`bin`, `root`, `run`, `text`) serve the other command-line test modules too.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn bin() -> PathBuf {
+pub(crate) fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_musclesim"))
 }
 
-fn root() -> &'static Path {
+pub(crate) fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn run(args: &[&str]) -> Output {
+pub(crate) fn run(args: &[&str]) -> Output {
     Command::new(bin())
         .args(args)
         .current_dir(root())
@@ -19,7 +20,7 @@ fn run(args: &[&str]) -> Output {
         .expect("musclesim runs")
 }
 
-fn text(o: &Output) -> String {
+pub(crate) fn text(o: &Output) -> String {
     format!(
         "{}{}",
         String::from_utf8_lossy(&o.stdout),

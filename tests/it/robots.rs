@@ -23,6 +23,8 @@ enum Expect {
 }
 use Expect::*;
 
+use crate::cli::text;
+
 /// Measured on 6.0.0 with the rule of src/dynamics/inertia.rs. iCub (both files) has inertias
 /// within round-off of physical (the head: mass 1.34 kg, principal moments ±2.4e-35 kg m²) and
 /// loads; the rest that need the flag have placeholder or hand-written tensors far from
@@ -212,14 +214,6 @@ fn musclesim(args: &[&str]) -> Output {
         .current_dir(corpus())
         .output()
         .expect("musclesim runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 
 /// Diagnostic lines `file:line:column: code: ...` with this code.
