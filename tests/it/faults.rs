@@ -151,7 +151,21 @@ fn the_step_limit_is_an_error_that_says_so() {
 /// Start `reproduce` into `out` with every file write slowed, and return once its own staging
 /// folder (in `dir`) holds a file: the process is then mid-write.
 fn slowed_reproduce_mid_write(dir: &Path, out: &Path) -> std::process::Child {
-    let child = Command::new(bin())
+    use std::os::unix::process::CommandExt;
+    let mut cmd = Command::new(bin());
+    // The child must start with the default action for the signals the test sends, whatever
+    // the test itself inherited: a shell starts background jobs with SIGINT ignored and `nohup`
+    // ignores SIGHUP, and musclesim (rightly) leaves an inherited "ignore" alone.
+    // SAFETY: between fork and exec only async-signal-safe `signal` calls are made.
+    unsafe {
+        cmd.pre_exec(|| {
+            for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+                libc::signal(sig, libc::SIG_DFL);
+            }
+            Ok(())
+        });
+    }
+    let child = cmd
         .args([
             "reproduce",
             "--quiet",
