@@ -33,7 +33,7 @@
 //! drawn; its length equals this geodesic when P_z = S_z and exceeds it otherwise
 //! (measured against OpenSim in `tests/it/geometry.rs`).
 
-use super::{check_points, Arc, Endpoint, Engagement, Quadrant, WrapError, WrapResult};
+use super::{check_outside, check_points, Arc, Engagement, Quadrant, WrapError, WrapResult};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::TAU;
 
@@ -77,18 +77,7 @@ impl Cylinder {
         let r = self.radius;
         let (pp, ss) = (p.xy(), s.xy());
         let (rp, rs) = (pp.norm(), ss.norm());
-        if rp < r {
-            return Err(WrapError::Inside {
-                which: Endpoint::First,
-                depth: r - rp,
-            });
-        }
-        if rs < r {
-            return Err(WrapError::Inside {
-                which: Endpoint::Second,
-                depth: r - rs,
-            });
-        }
+        check_outside(rp, rs, r)?;
         // Closest approach of the segment's line to the axis (a segment parallel to the axis
         // never engages, as in OpenSim, whose line intersection fails then).
         let d = ss - pp;
@@ -220,6 +209,7 @@ impl Cylinder {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::wrap::Endpoint;
 
     fn cyl(q: Quadrant) -> Cylinder {
         Cylinder::new(0.02, 0.1, q).unwrap()

@@ -249,6 +249,20 @@ pub(crate) fn check_points(p: &Vector3<f64>, s: &Vector3<f64>) -> Result<(), Wra
     }
 }
 
+/// Check shared by the cylinder and the sphere: each end point's distance from the surface's
+/// axis or centre (`dp`, `ds`, m) is at least the radius `r`; else `Inside` with the depth.
+pub(crate) fn check_outside(dp: f64, ds: f64, r: f64) -> Result<(), WrapError> {
+    for (which, dist) in [(Endpoint::First, dp), (Endpoint::Second, ds)] {
+        if dist < r {
+            return Err(WrapError::Inside {
+                which,
+                depth: r - dist,
+            });
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,7 +22,7 @@
 //! points of the two different ways round (measured in [`super`]'s docs); musclesim's long way
 //! is a geodesic with the positive arc length R (2 pi - gamma - alpha_P - alpha_S).
 
-use super::{check_points, Arc, Endpoint, Engagement, Quadrant, WrapError, WrapResult};
+use super::{check_outside, check_points, Arc, Engagement, Quadrant, WrapError, WrapResult};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
@@ -53,18 +53,7 @@ impl Sphere {
         check_points(p, s)?;
         let r = self.radius;
         let (np, ns) = (p.norm(), s.norm());
-        if np < r {
-            return Err(WrapError::Inside {
-                which: Endpoint::First,
-                depth: r - np,
-            });
-        }
-        if ns < r {
-            return Err(WrapError::Inside {
-                which: Endpoint::Second,
-                depth: r - ns,
-            });
-        }
+        check_outside(np, ns, r)?;
         let d = s - p;
         let dd = d.norm_squared();
         if !(dd > 0.0) {
