@@ -50,6 +50,8 @@ pub mod spec;
 pub mod study;
 pub mod subject;
 pub mod trajectory;
-pub mod urdf_text;
 pub mod values;
-pub mod xml;
+
+// The text readers moved under `spec/`; these aliases keep the old paths working while the
+// callers move over.
+pub use spec::{urdf as urdf_text, xml};
