@@ -188,10 +188,11 @@ pub fn run(
         } else {
             "both files"
         };
+        // The summary goes with the diagnostics it sums up (issue 15 item 7), on stdout.
         if errors == 0 {
-            eprintln!("ok: {files} load ({warnings} warning(s))");
+            println!("ok: {files} load ({warnings} warning(s))");
         } else {
-            eprintln!("{errors} error(s), {warnings} warning(s)");
+            println!("{errors} error(s), {warnings} warning(s)");
         }
     }
     Ok(if errors > 0 { 1 } else { 0 })

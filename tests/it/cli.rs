@@ -715,3 +715,32 @@ fn a_closed_stdout_pipe_ends_the_command_without_a_panic() {
         out.status
     );
 }
+
+/// Issue 15 item 7: `validate` printed its diagnostics on stdout and its summary line on
+/// stderr, so `validate ... > log` split one report over two streams.
+#[test]
+fn validate_writes_diagnostics_and_summary_to_one_stream() {
+    let bad = run(&[
+        "validate",
+        "tests/data/muscles_bad/ankle.urdf",
+        "tests/data/muscles_bad/unknown_link.xml",
+    ]);
+    assert_eq!(bad.status.code(), Some(1), "{}", text(&bad));
+    let out = String::from_utf8_lossy(&bad.stdout);
+    assert!(out.contains(": unknown-link:"), "{out}");
+    let last = out.lines().last().unwrap_or("");
+    assert!(
+        last.ends_with("warning(s)") && last.contains("error(s)"),
+        "{out}"
+    );
+    assert_eq!(String::from_utf8_lossy(&bad.stderr), "", "stderr");
+    let ok = run(&[
+        "validate",
+        "models/thelen2003/ankle.urdf",
+        "models/thelen2003/muscles.xml",
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{}", text(&ok));
+    let out = String::from_utf8_lossy(&ok.stdout);
+    assert!(out.contains("ok: both files load ("), "{out}");
+    assert_eq!(String::from_utf8_lossy(&ok.stderr), "", "stderr");
+}
