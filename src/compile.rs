@@ -7,7 +7,7 @@ use std::path::{Path as FsPath, PathBuf};
 use nalgebra::Vector3;
 use sha2::{Digest, Sha256};
 
-use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
 use crate::dynamics::{
     from_urdf, InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
     UrdfOptions,
@@ -21,19 +21,11 @@ use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
 use crate::spec::params::{
     parse_override_name, Param, PassiveChoice, PennationChoice, Setting, SettingValue, TendonChoice,
 };
+use crate::spec::urdf::UrdfIndex;
+use crate::spec::{ModelSpec, Sources, UrdfSpec};
 use crate::subject::{self, Resolved, SubjectRequest};
-use crate::urdf_text::{self, UrdfIndex};
-use crate::xml;
 
-/// Largest input file read, bytes.
-pub const MAX_FILE_BYTES: u64 = crate::limits::MAX_FILE_BYTES;
-
-/// A source text and the name it is reported under.
-#[derive(Clone, Debug)]
-pub struct TextSource {
-    pub name: String,
-    pub text: String,
-}
+pub use crate::spec::source::{is_content_error, read_text, LoadError, TextSource, MAX_FILE_BYTES};
 
 /// What to build: which subject, which variant, which overrides.
 #[derive(Clone, Debug, Default)]
@@ -102,133 +94,6 @@ pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
     })
 }
 
-/// Why a load failed: the files could not be read (exit 2) or their content is wrong (exit 1).
-#[derive(Debug)]
-pub enum LoadError {
-    Io(Diagnostic),
-    Invalid(Diagnostics),
-}
-
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Io(d) => write!(f, "{d}"),
-            LoadError::Invalid(d) => write!(f, "{d}"),
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
-
-impl From<Diagnostics> for LoadError {
-    fn from(d: Diagnostics) -> Self {
-        LoadError::Invalid(d)
-    }
-}
-
-/// Read a text file with the size cap; errors name the file. Every input file (URDF, muscle,
-/// protocol, excitation and comparison CSV, `paper.toml`) is read here. The cap is enforced on
-/// the bytes read (at most `MAX_FILE_BYTES + 1`), not on the file's reported size, which is 0
-/// for devices, pipes and `/dev/stdin`; those are read like any file.
-pub fn read_text(path: &FsPath) -> Result<String, Diagnostic> {
-    use std::io::Read;
-    let shown = path.display().to_string();
-    let io = |e: std::io::Error| {
-        Diagnostic::error("io-error", None, format!("cannot read `{shown}`: {e}"))
-    };
-    let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(Diagnostic::error(
-            "file-too-large",
-            None,
-            format!(
-                "`{shown}` is larger than the {MAX_FILE_BYTES}-byte (64 MiB) limit on input files"
-            ),
-        ));
-    }
-    if let Some(order) = utf16_order(&bytes) {
-        return Err(Diagnostic::error(
-            "not-utf8",
-            Some(Span {
-                file: shown.as_str().into(),
-                line: 1,
-                column: 1,
-                offset: 0,
-                len: 0,
-            }),
-            format!("`{shown}` is UTF-16 ({order}) text, not UTF-8"),
-        )
-        .with_expected("UTF-8 text")
-        .with_hint(format!(
-            "convert it, for example `iconv -f UTF-16{} -t UTF-8`",
-            if order.starts_with("big") { "BE" } else { "LE" }
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        let bad = e.utf8_error().valid_up_to();
-        // The prefix before the first bad byte is valid UTF-8: count lines and characters in it.
-        let prefix = std::str::from_utf8(&e.as_bytes()[..bad]).unwrap_or("");
-        let line_start = prefix.rfind('\n').map(|i| i + 1).unwrap_or(0);
-        let line = prefix.matches('\n').count() + 1;
-        let column = prefix[line_start..].chars().count() + 1;
-        Diagnostic::error(
-            "not-utf8",
-            Some(Span {
-                file: shown.as_str().into(),
-                line: u32::try_from(line).unwrap_or(u32::MAX),
-                column: u32::try_from(column).unwrap_or(u32::MAX),
-                offset: bad,
-                len: 1,
-            }),
-            format!(
-                "`{shown}` is not UTF-8 text: byte 0x{:02x} at line {line}, column {column} \
-                 starts no UTF-8 character",
-                e.as_bytes().get(bad).copied().unwrap_or(0)
-            ),
-        )
-        .with_expected("UTF-8 text")
-    })
-}
-
-/// Whether a read failure is about the file's content (an input error, exit 1) rather than
-/// about reaching the file (I/O, exit 2).
-pub fn is_content_error(d: &Diagnostic) -> bool {
-    d.code == "not-utf8"
-}
-
-/// `Some("little-endian")` / `Some("big-endian")` when `bytes` look like UTF-16: a UTF-16
-/// byte-order mark, or (without one) NUL bytes at every other position of the first
-/// characters, as ASCII text in UTF-16 has; `None` otherwise.
-fn utf16_order(bytes: &[u8]) -> Option<&'static str> {
-    match bytes {
-        [0xff, 0xfe, ..] => return Some("little-endian"),
-        [0xfe, 0xff, ..] => return Some("big-endian"),
-        _ => {}
-    }
-    let head = &bytes[..bytes.len().min(64) & !1];
-    if head.len() < 4 {
-        return None;
-    }
-    let pairs = head.chunks_exact(2);
-    let n = pairs.len();
-    let (mut even_nul, mut odd_nul) = (0, 0);
-    for p in pairs {
-        even_nul += usize::from(p[0] == 0 && p[1] != 0);
-        odd_nul += usize::from(p[1] == 0 && p[0] != 0);
-    }
-    if odd_nul * 4 >= n * 3 {
-        Some("little-endian")
-    } else if even_nul * 4 >= n * 3 {
-        Some("big-endian")
-    } else {
-        None
-    }
-}
-
 /// The URDF a muscle file names, relative to the muscle file's folder.
 pub fn urdf_path_of(muscles_path: &FsPath, muscles_text: &str) -> Result<PathBuf, LoadError> {
     let (spec, _) = muscle_spec::parse(&muscles_path.display().to_string(), muscles_text)?;
@@ -242,24 +107,18 @@ pub fn load_files(
     urdf: Option<&FsPath>,
     options: &LoadOptions,
 ) -> Result<(Model, Diagnostics), LoadError> {
-    let mtext = read_text(muscles).map_err(LoadError::Io)?;
-    let urdf_path = match urdf {
-        Some(u) => u.to_path_buf(),
-        None => urdf_path_of(muscles, &mtext)?,
-    };
-    let utext = read_text(&urdf_path).map_err(LoadError::Io)?;
-    compile(
-        &TextSource {
-            name: urdf_path.display().to_string(),
-            text: utext,
-        },
-        &TextSource {
-            name: muscles.display().to_string(),
-            text: mtext,
-        },
-        options,
-    )
-    .map_err(LoadError::Invalid)
+    load_files_from(&Sources::new(), muscles, urdf, options)
+}
+
+/// [`load_files`], each file read and parsed once through the command's `sources`.
+pub fn load_files_from(
+    sources: &Sources,
+    muscles: &FsPath,
+    urdf: Option<&FsPath>,
+    options: &LoadOptions,
+) -> Result<(Model, Diagnostics), LoadError> {
+    let spec = ModelSpec::read(sources, muscles, urdf)?;
+    compile_spec(&spec, options).map_err(LoadError::Invalid)
 }
 
 /// The hex SHA-256 of a text.
@@ -275,29 +134,21 @@ pub fn compile(
     muscles: &TextSource,
     options: &LoadOptions,
 ) -> Result<(Model, Diagnostics), Diagnostics> {
-    let mut d = Diagnostics::new();
     // Both files are read before giving up, so one run reports the problems of both.
-    let spec = match muscle_spec::parse(&muscles.name, &muscles.text) {
-        Ok((s, w)) => {
-            d.extend(w);
-            Some(s)
-        }
-        Err(e) => {
-            d.extend(e);
-            None
-        }
-    };
-    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
-    let (uspans, udiags) = urdf_text::scan(&uindex, &xml::Limits::default());
-    d.extend(udiags);
-    let (Some(spec), Some(uspans)) = (spec, uspans) else {
-        return Err(d);
-    };
-    if d.has_errors() {
-        return Err(d);
-    }
+    let spec = ModelSpec::parse(urdf.clone(), muscles.clone())?;
+    compile_spec(&spec, options)
+}
+
+/// [`compile`] on files parsed once ([`ModelSpec`]): a command that compiles several subjects
+/// or variants parses its files once and compiles the spec each time.
+pub fn compile_spec(
+    spec: &ModelSpec,
+    options: &LoadOptions,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    let mut d = spec.warnings();
+    let file = &spec.muscles.file;
     let resolved = match subject::resolve(
-        &spec,
+        file,
         &options.subject,
         options.variant.as_deref(),
         &options.overrides,
@@ -309,11 +160,10 @@ pub fn compile(
         }
     };
     let policy = inertia_policy(
-        options.balance_inertia || spec.balance_inertia.as_ref().is_some_and(|b| b.value),
+        options.balance_inertia || file.balance_inertia.as_ref().is_some_and(|b| b.value),
     );
-    let tree = match tree_from_text(
-        urdf,
-        &uspans,
+    let tree = match tree_from_spec(
+        &spec.urdf,
         &TreeScale {
             length: resolved.subject.length_scale,
             mass: resolved.subject.mass_scale,
@@ -324,7 +174,14 @@ pub fn compile(
         Some(t) => t,
         None => return Err(d),
     };
-    let model = build(&spec, &tree, resolved, urdf, muscles, &mut d);
+    let model = build(
+        file,
+        &tree,
+        resolved,
+        &spec.urdf.source,
+        &spec.muscles.source,
+        &mut d,
+    );
     match model {
         Some(m) if !d.has_errors() => {
             let warnings = d.clone();
@@ -354,17 +211,16 @@ struct TreeScale {
     mass: f64,
 }
 
-/// The URDF checked (text pass), read by urdf-rs, scaled and built into a tree; `None` with
-/// the errors in `d` on failure.
-fn tree_from_text(
-    urdf: &TextSource,
-    uspans: &UrdfIndex,
+/// The parsed URDF scaled and built into a tree; `None` with the errors in `d` on failure.
+fn tree_from_spec(
+    urdf: &UrdfSpec,
     scale: &TreeScale,
     inertia: InertiaPolicy,
     d: &mut Diagnostics,
 ) -> Option<Tree> {
-    let robot = match urdf_rs::read_from_string(&urdf_text::text_for_urdf_rs(&urdf.text, uspans)) {
-        Ok(r) => r,
+    let uspans = &urdf.index;
+    let robot = match &urdf.robot {
+        Ok(r) => r.clone(),
         Err(e) => {
             d.push(Diagnostic::error(
                 "urdf-error",
@@ -446,22 +302,22 @@ pub fn compile_urdf_with(
     gravity: Vector3<f64>,
     balance_inertia: bool,
 ) -> Result<(Model, Diagnostics), Diagnostics> {
-    let mut d = Diagnostics::new();
-    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
-    let (uspans, udiags) = urdf_text::scan(&uindex, &xml::Limits::default());
-    d.extend(udiags);
-    let Some(uspans) = uspans else {
-        return Err(d);
-    };
-    if d.has_errors() {
-        return Err(d);
-    }
+    compile_urdf_spec(&UrdfSpec::parse(urdf.clone())?, gravity, balance_inertia)
+}
+
+/// [`compile_urdf_with`] on a URDF parsed once.
+pub fn compile_urdf_spec(
+    urdf: &UrdfSpec,
+    gravity: Vector3<f64>,
+    balance_inertia: bool,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    let mut d = urdf.warnings.clone();
     let unscaled = TreeScale {
         length: 1.0,
         mass: 1.0,
     };
     let policy = inertia_policy(balance_inertia);
-    let Some(tree) = tree_from_text(urdf, &uspans, &unscaled, policy, &mut d) else {
+    let Some(tree) = tree_from_spec(urdf, &unscaled, policy, &mut d) else {
         return Err(d);
     };
     let coordinates = coordinates_of(&tree);
@@ -486,8 +342,8 @@ pub fn compile_urdf_with(
         settings: Default::default(),
         sources: vec![SourceFile {
             role: "urdf",
-            path: urdf.name.clone(),
-            sha256: sha256_hex(&urdf.text),
+            path: urdf.source.name.clone(),
+            sha256: sha256_hex(&urdf.source.text),
         }],
         warnings: d.clone(),
         notes: Vec::new(),

@@ -6,6 +6,7 @@
 //! all data (`models/thelen2003/paper.toml`); this module only evaluates them.
 
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -15,6 +16,7 @@ use crate::diagnostics::{Diagnostic, Diagnostics};
 use crate::model::{Model, SourceFile};
 use crate::protocol::{self, Outcome, RunOptions, RunStats, Study};
 use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, TorqueReference};
+use crate::spec::{ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 use crate::subject::SubjectRequest;
 
 /// The shipped model of the paper, embedded in the binary.
@@ -32,6 +34,8 @@ pub struct ModelFiles {
     pub muscles: TextSource,
     pub protocols: TextSource,
     pub paper: TextSource,
+    /// The URDF and the muscle file parsed, once (see [`ModelFiles::model_spec`]).
+    parsed: OnceLock<Result<ModelSpec, Diagnostics>>,
 }
 
 impl ModelFiles {
@@ -46,37 +50,46 @@ impl ModelFiles {
             muscles: t("muscles.xml", embedded::MUSCLES),
             protocols: t("protocols.xml", embedded::PROTOCOLS),
             paper: t("paper.toml", embedded::PAPER),
+            parsed: OnceLock::new(),
         }
+    }
+
+    /// The URDF and the muscle file parsed (on the first call; every later call and every
+    /// compile of every job takes the same parse).
+    pub fn model_spec(&self) -> Result<&ModelSpec, Diagnostics> {
+        self.parsed
+            .get_or_init(|| ModelSpec::parse(self.urdf.clone(), self.muscles.clone()))
+            .as_ref()
+            .map_err(Clone::clone)
     }
 
     /// A model folder holding `muscles.xml`, `protocols.xml` and `paper.toml` (the URDF is the
     /// one the muscle file names).
     pub fn from_dir(dir: &std::path::Path) -> Result<Self, Diagnostic> {
-        let read = |name: &str| -> Result<TextSource, Diagnostic> {
-            let p = dir.join(name);
-            Ok(TextSource {
-                name: p.display().to_string(),
-                text: compile::read_text(&p)?,
-            })
-        };
+        ModelFiles::from_dir_with(&Sources::new(), dir)
+    }
+
+    /// [`ModelFiles::from_dir`], each file read once through `sources` (and the URDF and the
+    /// muscle file parsed once).
+    pub fn from_dir_with(sources: &Sources, dir: &std::path::Path) -> Result<Self, Diagnostic> {
+        let read = |name: &str| sources.read(&dir.join(name));
+        let muscles_path = dir.join("muscles.xml");
         let muscles = read("muscles.xml")?;
-        let urdf_path =
-            compile::urdf_path_of(&dir.join("muscles.xml"), &muscles.text).map_err(|e| {
-                Diagnostic::error(
-                    "bad-model",
-                    None,
-                    format!("cannot find the URDF of {}: {e}", muscles.name),
-                )
-            })?;
-        let urdf = TextSource {
-            name: urdf_path.display().to_string(),
-            text: compile::read_text(&urdf_path)?,
-        };
+        let parsed = ParsedMuscles::parse(muscles.clone()).map_err(|e| {
+            Diagnostic::error(
+                "bad-model",
+                None,
+                format!("cannot find the URDF of {}: {e}", muscles.name),
+            )
+        })?;
+        let urdf = sources.read(&parsed.urdf_path(&muscles_path))?;
+        let spec = ModelSpec::join(UrdfSpec::parse(urdf.clone()), Ok(parsed));
         Ok(ModelFiles {
             urdf,
             muscles,
             protocols: read("protocols.xml")?,
             paper: read("paper.toml")?,
+            parsed: OnceLock::from(spec),
         })
     }
 
@@ -384,7 +397,7 @@ fn load_model(
         ..Default::default()
     }
     .with_sets(&cfg.sets)?;
-    compile::compile(&files.urdf, &files.muscles, &opts).map(|(m, _)| m)
+    compile::compile_spec(files.model_spec()?, &opts).map(|(m, _)| m)
 }
 
 /// Run the reproduction.
@@ -397,9 +410,9 @@ pub fn reproduce(
     let (pfile, mut warnings) = protocol_spec::parse(&files.protocols.name, &files.protocols.text)
         .map_err(ReproduceError::Load)?;
     // The default variant, from the muscle file.
-    let (mfile, w) = crate::spec::muscles::parse(&files.muscles.name, &files.muscles.text)
-        .map_err(ReproduceError::Load)?;
-    warnings.extend(w);
+    let spec = files.model_spec().map_err(ReproduceError::Load)?;
+    let mfile = &spec.muscles.file;
+    warnings.extend(spec.muscles.warnings.clone());
     let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
     let run_base = RunOptions {
         rtol: opts.rtol,

@@ -6,6 +6,7 @@ use std::path::Path;
 use musclesim::compile::{self, LoadError, LoadOptions};
 use musclesim::diagnostics::Diagnostics;
 use musclesim::model::Model;
+use musclesim::spec::Sources;
 use musclesim::subject::SubjectRequest;
 use musclesim::{limits, values};
 
@@ -143,11 +144,12 @@ pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOpti
 
 /// Load a model from files, printing its warnings to stderr.
 pub fn load_model(
+    sources: &Sources,
     muscles: &Path,
     urdf: Option<&Path>,
     opts: &LoadOptions,
 ) -> Result<Model, CliError> {
-    let (m, warnings) = compile::load_files(muscles, urdf, opts)?;
+    let (m, warnings) = compile::load_files_from(sources, muscles, urdf, opts)?;
     eprint!("{warnings}");
     Ok(m)
 }
@@ -155,6 +157,7 @@ pub fn load_model(
 /// A URDF alone (gravity from `--gravity`, else (0, 0, -9.81)) or a URDF with a muscle file
 /// (gravity from the muscle file unless `--gravity` says otherwise), printing warnings.
 pub fn load_urdf_or_model(
+    sources: &Sources,
     urdf: &Path,
     muscles: Option<&Path>,
     opts: &LoadOptions,
@@ -162,18 +165,14 @@ pub fn load_urdf_or_model(
 ) -> Result<Model, CliError> {
     match muscles {
         Some(m) => {
-            let mut model = load_model(m, Some(urdf), opts)?;
+            let mut model = load_model(sources, m, Some(urdf), opts)?;
             if let Some(g) = gravity {
                 model.gravity = nalgebra::Vector3::from(g);
             }
             Ok(model)
         }
         None => {
-            let text = compile::read_text(urdf).map_err(CliError::from_read)?;
-            let src = compile::TextSource {
-                name: urdf.display().to_string(),
-                text,
-            };
+            let src = sources.read(urdf).map_err(CliError::from_read)?;
             let g = nalgebra::Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81]));
             let (m, w) = compile::compile_urdf_with(&src, g, opts.balance_inertia)
                 .map_err(CliError::Invalid)?;

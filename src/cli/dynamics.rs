@@ -8,6 +8,7 @@ use serde_json::{json, Map, Value};
 use musclesim::compile::LoadOptions;
 use musclesim::dynamics::{self, Data};
 use musclesim::model::Model;
+use musclesim::spec::Sources;
 
 use super::args::{load_urdf_or_model, parse_joint_list, parse_vector3, CliError};
 use super::SubjectArgs;
@@ -33,7 +34,7 @@ fn by_name(names: &[&str], values: &[f64]) -> Value {
     Value::Object(m)
 }
 
-pub fn run(o: Options) -> Result<i32, CliError> {
+pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let gravity_arg = o
         .gravity
         .as_deref()
@@ -44,7 +45,8 @@ pub fn run(o: Options) -> Result<i32, CliError> {
         balance_inertia: o.balance_inertia,
         ..Default::default()
     };
-    let model: Model = load_urdf_or_model(&o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;
+    let model: Model =
+        load_urdf_or_model(sources, &o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;
     let names = model.coordinate_names();
     let q = parse_joint_list(o.q.as_deref(), &names, "--q")?;
     let v = parse_joint_list(o.v.as_deref(), &names, "--v")?;

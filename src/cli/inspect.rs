@@ -16,6 +16,7 @@ use musclesim::model::Model;
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
 use musclesim::report::csv as rcsv;
 use musclesim::report::output::write_file;
+use musclesim::spec::Sources;
 
 use super::args::{load_model, load_options, parse_joint_list, CliError};
 use super::{ModelArgs, SubjectArgs};
@@ -229,7 +230,7 @@ fn write(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(), CliError> 
     write_file(path, bytes, inputs).map_err(|e| CliError::Io(e.to_string()))
 }
 
-pub fn run(a: InspectArgs) -> Result<i32, CliError> {
+pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
     if !(a.step_deg.is_finite() && a.step_deg > 0.0) {
         return Err(CliError::Usage(format!(
             "--step-deg must be a positive number, found {}",
@@ -237,7 +238,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
         )));
     }
     let opts = load_options(&a.subject, &a.model)?;
-    let model = load_model(&a.muscles, Some(&a.urdf), &opts)?;
+    let model = load_model(sources, &a.muscles, Some(&a.urdf), &opts)?;
     let mut inputs = vec![a.urdf.clone(), a.muscles.clone()];
     inputs.extend(a.compare.clone());
     inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
@@ -365,7 +366,7 @@ pub fn run(a: InspectArgs) -> Result<i32, CliError> {
 
     let mut reference = None;
     if let Some(path) = &a.compare {
-        let text = musclesim::compile::read_text(path).map_err(CliError::from_read)?;
+        let text = sources.read(path).map_err(CliError::from_read)?.text;
         let rows = check::parse_moment_arm_reference(&text)
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map);

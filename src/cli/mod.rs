@@ -12,6 +12,7 @@ mod validate;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use musclesim::spec::Sources;
 
 pub use args::CliError;
 
@@ -216,6 +217,11 @@ pub enum Command {
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<i32, CliError> {
+    run_with(cli, &Sources::new())
+}
+
+/// Run a parsed command line, reading every input file through `sources`.
+pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
     match cli.command {
         Command::Validate {
             urdf,
@@ -226,13 +232,16 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             subject,
             model,
         } => validate::run(
-            &urdf,
-            &muscles,
-            protocols.as_deref(),
-            json,
-            short,
-            &subject,
-            &model,
+            sources,
+            &validate::Options {
+                urdf: &urdf,
+                muscles: &muscles,
+                protocols: protocols.as_deref(),
+                json,
+                short,
+                subject: &subject,
+                model: &model,
+            },
         ),
         Command::Reproduce {
             model,
@@ -247,20 +256,23 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             quiet,
             tolerance_factor,
             urdf,
-        } => reproduce::run(reproduce::Options {
-            model,
-            out,
-            json,
-            variant,
-            no_choices,
-            rtol,
-            atol,
-            jobs,
-            sets,
-            quiet,
-            tolerance_factor,
-            balance_inertia: urdf.balance_inertia,
-        }),
+        } => reproduce::run(
+            sources,
+            reproduce::Options {
+                model,
+                out,
+                json,
+                variant,
+                no_choices,
+                rtol,
+                atol,
+                jobs,
+                sets,
+                quiet,
+                tolerance_factor,
+                balance_inertia: urdf.balance_inertia,
+            },
+        ),
         Command::Run {
             protocols,
             protocol,
@@ -271,6 +283,7 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             jobs,
             json,
         } => run::run(
+            sources,
             &protocols,
             protocol,
             &subject,
@@ -291,20 +304,23 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             json,
             subject,
             urdf_args,
-        } => dynamics::run(dynamics::Options {
-            urdf,
-            muscles,
-            q,
-            v,
-            a,
-            tau,
-            gravity,
-            json,
-            subject,
-            balance_inertia: urdf_args.balance_inertia,
-        }),
-        Command::Simulate(a) => simulate::run(a),
-        Command::Inspect(a) => inspect::run(a),
+        } => dynamics::run(
+            sources,
+            dynamics::Options {
+                urdf,
+                muscles,
+                q,
+                v,
+                a,
+                tau,
+                gravity,
+                json,
+                subject,
+                balance_inertia: urdf_args.balance_inertia,
+            },
+        ),
+        Command::Simulate(a) => simulate::run(sources, a),
+        Command::Inspect(a) => inspect::run(sources, a),
         Command::Scale {
             urdf,
             muscles,
@@ -313,14 +329,147 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
             sets,
             out,
             urdf_args,
-        } => scale::run(scale::Options {
-            urdf,
-            muscles,
-            subject,
-            variant,
-            sets,
-            out,
-            balance_inertia: urdf_args.balance_inertia,
-        }),
+        } => scale::run(
+            sources,
+            scale::Options {
+                urdf,
+                muscles,
+                subject,
+                variant,
+                sets,
+                out,
+                balance_inertia: urdf_args.balance_inertia,
+            },
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    const URDF: &str = "models/thelen2003/ankle.urdf";
+    const MUSCLES: &str = "models/thelen2003/muscles.xml";
+    const PROTOCOLS: &str = "models/thelen2003/protocols.xml";
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("musclesim-reads-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    /// Run one command line through a fresh `Sources`; its exit code and the reads it made.
+    fn reads_of(args: &[&str]) -> (i32, BTreeMap<PathBuf, usize>) {
+        let cli =
+            Cli::try_parse_from(std::iter::once("musclesim").chain(args.iter().copied())).unwrap();
+        let sources = Sources::new();
+        let code = run_with(cli, &sources).unwrap();
+        (code, sources.reads())
+    }
+
+    /// Every file read once, and exactly the files `expected`.
+    fn assert_once(args: &[&str], expected: &[&str]) {
+        let (code, reads) = reads_of(args);
+        assert_eq!(code, 0, "{args:?}");
+        let want: BTreeMap<PathBuf, usize> =
+            expected.iter().map(|p| (PathBuf::from(p), 1)).collect();
+        assert_eq!(reads, want, "{args:?}");
+    }
+
+    /// Issue 12 item 3: the muscle file was read and parsed 2-4 times per command (to find the
+    /// URDF, to compile, again for `validate`'s spans, per job in `reproduce`). Every command
+    /// now reads each of its files once, through one `Sources`.
+    #[test]
+    fn every_command_reads_each_file_once() {
+        assert_once(&["validate", URDF, MUSCLES], &[URDF, MUSCLES]);
+        assert_once(
+            &["validate", URDF, MUSCLES, PROTOCOLS, "--short"],
+            &[URDF, MUSCLES, PROTOCOLS],
+        );
+        assert_once(&["inspect", URDF, MUSCLES], &[URDF, MUSCLES]);
+        let reference = "tests/data/delp1990/delp1990_ankle_moment_arms.csv";
+        assert_once(
+            &[
+                "inspect",
+                URDF,
+                MUSCLES,
+                "--compare",
+                reference,
+                "--map",
+                "dorsiflexors=tib_ant_r,soleus=soleus_r,gastrocnemius=med_gas_r,other_plantarflexors=tib_post_r",
+            ],
+            &[URDF, MUSCLES, reference],
+        );
+        // `run` finds the muscle file next to the protocol file, and the URDF the muscle file
+        // names next to it.
+        assert_once(
+            &[
+                "run",
+                PROTOCOLS,
+                "--protocol",
+                "twitch",
+                "--jobs",
+                "1",
+                "--json",
+            ],
+            &[PROTOCOLS, MUSCLES, URDF],
+        );
+        let out = tmp("simulate").join("run.csv");
+        assert_once(
+            &[
+                "simulate",
+                URDF,
+                MUSCLES,
+                "--t-end",
+                "0.05",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[URDF, MUSCLES],
+        );
+        assert_once(&["dynamics", URDF, "--json"], &[URDF]);
+        assert_once(&["dynamics", URDF, MUSCLES, "--json"], &[URDF, MUSCLES]);
+        let out = tmp("scale").join("old");
+        assert_once(
+            &[
+                "scale",
+                URDF,
+                MUSCLES,
+                "--age",
+                "old",
+                "--sex",
+                "male",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[URDF, MUSCLES],
+        );
+    }
+
+    /// `reproduce --model DIR` reads the model folder's four files once; its jobs (one per
+    /// variant and group) compile the one parse.
+    #[test]
+    fn reproduce_reads_each_file_once() {
+        assert_once(
+            &[
+                "reproduce",
+                "--model",
+                "models/thelen2003",
+                "--json",
+                "--variant",
+                "literal",
+                "--no-choices",
+                "--jobs",
+                "1",
+            ],
+            &[
+                "models/thelen2003/ankle.urdf",
+                "models/thelen2003/muscles.xml",
+                "models/thelen2003/paper.toml",
+                "models/thelen2003/protocols.xml",
+            ],
+        );
     }
 }

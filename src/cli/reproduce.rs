@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use musclesim::report::{self, output, tables};
 use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions};
+use musclesim::spec::Sources;
 
 use super::args::{set_jobs, CliError};
 
@@ -23,7 +24,7 @@ pub struct Options {
     pub balance_inertia: bool,
 }
 
-pub fn run(o: Options) -> Result<i32, CliError> {
+pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let start = Instant::now();
     set_jobs(o.jobs)?;
     for (name, v) in [
@@ -41,7 +42,9 @@ pub fn run(o: Options) -> Result<i32, CliError> {
     }
     let files = match &o.model {
         None => ModelFiles::embedded(),
-        Some(dir) => ModelFiles::from_dir(dir).map_err(|d| CliError::Io(d.to_string()))?,
+        Some(dir) => {
+            ModelFiles::from_dir_with(sources, dir).map_err(|d| CliError::Io(d.to_string()))?
+        }
     };
     // The output rule is checked before any work: a refused --out costs nothing.
     let inputs: Vec<PathBuf> = files
@@ -124,7 +127,11 @@ pub fn run(o: Options) -> Result<i32, CliError> {
 }
 
 fn default_variant(files: &ModelFiles) -> Option<String> {
-    musclesim::spec::muscles::parse(&files.muscles.name, &files.muscles.text)
-        .ok()
-        .and_then(|(f, _)| f.default_variant.map(|v| v.value))
+    files.model_spec().ok().and_then(|s| {
+        s.muscles
+            .file
+            .default_variant
+            .as_ref()
+            .map(|v| v.value.clone())
+    })
 }

@@ -6,13 +6,14 @@ use musclesim::compile;
 use musclesim::protocol::{self, RunOptions};
 use musclesim::report::output::{self, FolderWriter};
 use musclesim::report::{csv as rcsv, tables, timeseries};
-use musclesim::spec::protocols;
+use musclesim::spec::{protocols, Sources};
 
 use super::args::{load_model, load_options, set_jobs, CliError};
 use super::{ModelArgs, SubjectArgs};
 
 #[allow(clippy::too_many_arguments)]
 pub fn run(
+    sources: &Sources,
     protocols_path: &Path,
     only: Option<String>,
     subject: &SubjectArgs,
@@ -23,7 +24,10 @@ pub fn run(
     json: bool,
 ) -> Result<i32, CliError> {
     set_jobs(jobs)?;
-    let text = compile::read_text(protocols_path).map_err(CliError::from_read)?;
+    let text = sources
+        .read(protocols_path)
+        .map_err(CliError::from_read)?
+        .text;
     let name = protocols_path.display().to_string();
     let (pf, warnings) = protocols::parse(&name, &text).map_err(CliError::Invalid)?;
     for w in warnings.iter() {
@@ -34,7 +38,7 @@ pub fn run(
         .unwrap_or(Path::new("."))
         .join(&pf.muscles.value);
     let opts = load_options(subject, margs)?;
-    let model = load_model(&muscles, None, &opts)?;
+    let model = load_model(sources, &muscles, None, &opts)?;
     let mut inputs = vec![protocols_path.to_path_buf()];
     inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
     if let Some(dir) = out {

@@ -1,11 +1,11 @@
 //! `musclesim scale URDF MUSCLES --age A --sex S [--height H] [--mass M] --out DIR`: write the
 //! URDF and the muscle file of one subject with every parameter resolved.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use musclesim::compile::{self, TextSource};
 use musclesim::report::output::write_file_set;
 use musclesim::scale::scale_files;
+use musclesim::spec::Sources;
 
 use super::args::{load_options, CliError};
 use super::{ModelArgs, SubjectArgs, UrdfArgs};
@@ -23,14 +23,7 @@ pub struct Options {
     pub balance_inertia: bool,
 }
 
-fn read(path: &Path) -> Result<TextSource, CliError> {
-    Ok(TextSource {
-        name: path.display().to_string(),
-        text: compile::read_text(path).map_err(CliError::from_read)?,
-    })
-}
-
-pub fn run(o: Options) -> Result<i32, CliError> {
+pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     if o.subject.age.is_none() || o.subject.sex.is_none() {
         return Err(CliError::Usage(
             "scale needs the subject: give both --age and --sex (for example --age old --sex female)"
@@ -58,8 +51,8 @@ pub fn run(o: Options) -> Result<i32, CliError> {
             "the URDF is called `{MUSCLES_FILE}`, the name of the written muscle file: rename it"
         )));
     }
-    let urdf = read(&o.urdf)?;
-    let muscles = read(&o.muscles)?;
+    let urdf = sources.read(&o.urdf).map_err(CliError::from_read)?;
+    let muscles = sources.read(&o.muscles).map_err(CliError::from_read)?;
     let files = scale_files(&urdf, &muscles, &opts, &urdf_name).map_err(CliError::Invalid)?;
 
     let inputs = [o.urdf.clone(), o.muscles.clone()];

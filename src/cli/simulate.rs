@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use musclesim::compile::{self, LoadOptions};
+use musclesim::compile::LoadOptions;
 use musclesim::integrate::{ObserverAction, StepView};
 use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
@@ -12,6 +12,7 @@ use musclesim::report::output::write_file;
 use musclesim::report::tables::VERSION;
 use musclesim::report::timeseries::record_outputs;
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
+use musclesim::spec::Sources;
 use musclesim::trajectory::Trajectory;
 
 use super::args::{
@@ -83,13 +84,13 @@ fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError>
 
 /// Read an excitation CSV: `time,excitation` rows (one header line and `#` comments allowed).
 /// Its content errors are input errors (exit 1) with their code, line and column.
-pub fn read_excitation_csv(path: &Path) -> Result<ExcitationFn, CliError> {
-    let text = compile::read_text(path).map_err(CliError::from_read)?;
+pub fn read_excitation_csv(sources: &Sources, path: &Path) -> Result<ExcitationFn, CliError> {
+    let text = sources.read(path).map_err(CliError::from_read)?.text;
     musclesim::values::parse_excitation_csv(&text, &path.display().to_string())
         .map_err(CliError::Invalid)
 }
 
-pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
+pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
     if !(a.t_end > 0.0 && a.t_end.is_finite()) {
         return Err(usage(format!(
             "--t-end must be positive, found {}",
@@ -125,7 +126,7 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
         .map(|g| parse_vector3(g, "--gravity"))
         .transpose()?;
     let opts: LoadOptions = load_options(&a.subject, &a.model)?;
-    let model: Model = load_urdf_or_model(&a.urdf, a.muscles.as_deref(), &opts, gravity)?;
+    let model: Model = load_urdf_or_model(sources, &a.urdf, a.muscles.as_deref(), &opts, gravity)?;
     let mut cfg = RunConfig::new(&model, a.t_end);
     cfg.motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
     // Which flag set each joint's motion and each muscle's excitation: a second setting of
@@ -231,7 +232,7 @@ pub fn run(a: SimulateArgs) -> Result<i32, CliError> {
         cfg.excitations[i] = match v.parse::<f64>() {
             Ok(x) if (0.0..=1.0).contains(&x) => ExcitationFn::constant(x),
             Ok(x) => return Err(usage(format!("--excitation: {x} is outside [0, 1]"))),
-            Err(_) => read_excitation_csv(Path::new(v))?,
+            Err(_) => read_excitation_csv(sources, Path::new(v))?,
         };
     }
     cfg.integrator.rtol = a.rtol;

@@ -4,19 +4,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use musclesim::check;
-use musclesim::compile::{self, TextSource};
+use musclesim::compile::{self, LoadOptions};
 use musclesim::diagnostics::{Diagnostic, Diagnostics, LineIndex};
-use musclesim::spec::protocols;
+use musclesim::model::Model;
+use musclesim::protocol::Study;
+use musclesim::spec::{protocols, ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 
 use super::args::{load_options, CliError};
 use super::{ModelArgs, SubjectArgs};
-
-fn read(path: &Path) -> Result<TextSource, CliError> {
-    Ok(TextSource {
-        name: path.display().to_string(),
-        text: compile::read_text(path).map_err(CliError::from_read)?,
-    })
-}
 
 /// Render one diagnostic: the contract line, then the source line with a marker (clipped
 /// around the column, see [`Diagnostic::render`]), then the hint.
@@ -83,92 +78,143 @@ fn named_file_differs(
     })
 }
 
-pub fn run(
-    urdf: &Path,
-    muscles: &Path,
-    protocol_path: Option<&Path>,
-    json: bool,
-    short: bool,
-    subject: &SubjectArgs,
-    model: &ModelArgs,
-) -> Result<i32, CliError> {
-    let opts = load_options(subject, model)?;
-    let u = read(urdf)?;
-    let m = read(muscles)?;
-    let mut sources = BTreeMap::new();
-    sources.insert(
-        u.name.clone(),
-        LineIndex::new(u.name.as_str(), u.text.as_str()),
-    );
-    sources.insert(
-        m.name.clone(),
-        LineIndex::new(m.name.as_str(), m.text.as_str()),
-    );
-    let mut all = Diagnostics::new();
+/// What `validate` is asked to check.
+pub struct Options<'a> {
+    pub urdf: &'a Path,
+    pub muscles: &'a Path,
+    pub protocols: Option<&'a Path>,
+    pub json: bool,
+    pub short: bool,
+    pub subject: &'a SubjectArgs,
+    pub model: &'a ModelArgs,
+}
+
+/// Everything found so far: the texts by name (for the source excerpts), the diagnostics in
+/// the order found, and what loaded.
+struct Findings {
+    texts: BTreeMap<String, LineIndex>,
+    all: Diagnostics,
+    spec: Option<ModelSpec>,
+    model: Option<Model>,
+}
+
+pub fn run(sources: &Sources, o: &Options<'_>) -> Result<i32, CliError> {
+    let opts = load_options(o.subject, o.model)?;
+    let mut f = load(sources, o, &opts)?;
+    let study = match o.protocols {
+        Some(pp) => check_protocols(sources, pp, o.muscles, &mut f)?,
+        None => None,
+    };
+    // Semantic checks over the protocols' angles (else the URDF limits), on a model that loads.
+    if let (Some(model), Some(spec), false) = (&f.model, &f.spec, f.all.has_errors()) {
+        let ranges = match &study {
+            Some(s) => check::Ranges::from_study(model, s),
+            None => check::Ranges::from_limits(model),
+        };
+        f.all
+            .extend(check::semantic_warnings(model, &spec.muscles.file, &ranges));
+    }
+    let files = if o.protocols.is_some() {
+        "three files"
+    } else {
+        "both files"
+    };
+    Ok(report(&f, o, files))
+}
+
+/// Read the URDF and the muscle file once each, parse each once, and compile them.
+fn load(sources: &Sources, o: &Options<'_>, opts: &LoadOptions) -> Result<Findings, CliError> {
+    let u = sources.read(o.urdf).map_err(CliError::from_read)?;
+    let m = sources.read(o.muscles).map_err(CliError::from_read)?;
+    let mut f = Findings {
+        texts: BTreeMap::new(),
+        all: Diagnostics::new(),
+        spec: None,
+        model: None,
+    };
+    for t in [&u, &m] {
+        let index = LineIndex::new(t.name.as_str(), t.text.as_str());
+        f.texts.insert(t.name.clone(), index);
+    }
+    let muscles = ParsedMuscles::parse(m);
     // `run` and `reproduce --model` follow the muscle file's `urdf=`; validate checks the URDF
     // it is given, and says when the two differ.
-    if let Ok((spec, _)) = musclesim::spec::muscles::parse(&m.name, &m.text) {
-        all.0.extend(named_file_differs(
-            &spec.urdf,
-            muscles,
-            urdf,
+    if let Ok(p) = &muscles {
+        f.all.0.extend(named_file_differs(
+            &p.file.urdf,
+            o.muscles,
+            o.urdf,
             "URDF",
             "urdf-mismatch",
         ));
     }
-    let loaded = match compile::compile(&u, &m, &opts) {
-        Ok((model, w)) => {
-            all.extend(w);
-            Some(model)
+    match ModelSpec::join(UrdfSpec::parse(u), muscles) {
+        Ok(spec) => {
+            match compile::compile_spec(&spec, opts) {
+                Ok((model, w)) => {
+                    f.all.extend(w);
+                    f.model = Some(model);
+                }
+                Err(d) => f.all.extend(d),
+            }
+            f.spec = Some(spec);
+        }
+        Err(d) => f.all.extend(d),
+    }
+    Ok(f)
+}
+
+/// Read and check the protocol file `pp` (against the model when it loaded); the study when
+/// it prepares.
+fn check_protocols(
+    sources: &Sources,
+    pp: &Path,
+    muscles: &Path,
+    f: &mut Findings,
+) -> Result<Option<Study>, CliError> {
+    let p = sources.read(pp).map_err(CliError::from_read)?;
+    f.texts.insert(
+        p.name.clone(),
+        LineIndex::new(p.name.as_str(), p.text.as_str()),
+    );
+    let pf = match protocols::parse(&p.name, &p.text) {
+        Ok((pf, w)) => {
+            f.all.extend(w);
+            pf
         }
         Err(d) => {
-            all.extend(d);
-            None
+            f.all.extend(d);
+            return Ok(None);
         }
     };
-    let mut study = None;
-    if let Some(pp) = protocol_path {
-        let p = read(pp)?;
-        sources.insert(
-            p.name.clone(),
-            LineIndex::new(p.name.as_str(), p.text.as_str()),
-        );
-        match protocols::parse(&p.name, &p.text) {
-            Ok((pf, w)) => {
-                all.extend(w);
-                all.0.extend(named_file_differs(
-                    &pf.muscles,
-                    pp,
-                    muscles,
-                    "muscle file",
-                    "muscles-mismatch",
-                ));
-                if let Some(model) = &loaded {
-                    match musclesim::protocol::prepare(model, &pf) {
-                        Ok((s, w)) => {
-                            all.extend(w);
-                            study = Some(s);
-                        }
-                        Err(d) => all.extend(d),
-                    }
-                }
-            }
-            Err(d) => all.extend(d),
+    f.all.0.extend(named_file_differs(
+        &pf.muscles,
+        pp,
+        muscles,
+        "muscle file",
+        "muscles-mismatch",
+    ));
+    let Some(model) = &f.model else {
+        return Ok(None);
+    };
+    match musclesim::protocol::prepare(model, &pf) {
+        Ok((s, w)) => {
+            f.all.extend(w);
+            Ok(Some(s))
+        }
+        Err(d) => {
+            f.all.extend(d);
+            Ok(None)
         }
     }
-    // Semantic checks over the protocols' angles (else the URDF limits), on a model that loads.
-    if let (Some(model), false) = (&loaded, all.has_errors()) {
-        if let Ok((file, _)) = musclesim::spec::muscles::parse(&m.name, &m.text) {
-            let ranges = match &study {
-                Some(s) => check::Ranges::from_study(model, s),
-                None => check::Ranges::from_limits(model),
-            };
-            all.extend(check::semantic_warnings(model, &file, &ranges));
-        }
-    }
+}
+
+/// Print the diagnostics and the summary (or the JSON report) on stdout; the exit code.
+fn report(f: &Findings, o: &Options<'_>, files: &str) -> i32 {
+    let all = &f.all;
     let errors = all.errors().count();
     let warnings = all.warnings().count();
-    if json {
+    if o.json {
         let v = serde_json::json!({
             "errors": errors,
             "warnings": warnings,
@@ -178,16 +224,11 @@ pub fn run(
     } else {
         for g in all.folded() {
             // The folded count goes at the end of the contract line.
-            let shown = render(g.first, &sources, short);
+            let shown = render(g.first, &f.texts, o.short);
             let (head, rest) = shown.split_once('\n').unwrap_or((shown.as_str(), ""));
             let sep = if rest.is_empty() { "" } else { "\n" };
             println!("{head}{}{sep}{rest}", g.suffix());
         }
-        let files = if protocol_path.is_some() {
-            "three files"
-        } else {
-            "both files"
-        };
         // The summary goes with the diagnostics it sums up (issue 15 item 7), on stdout.
         if errors == 0 {
             println!("ok: {files} load ({warnings} warning(s))");
@@ -195,5 +236,9 @@ pub fn run(
             println!("{errors} error(s), {warnings} warning(s)");
         }
     }
-    Ok(if errors > 0 { 1 } else { 0 })
+    if errors > 0 {
+        1
+    } else {
+        0
+    }
 }

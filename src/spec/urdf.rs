@@ -4,7 +4,7 @@
 //! act on. urdf-rs keeps no positions, silently drops vector components that do not parse
 //! (`xyz="0 0.1 O.2 0.3"` loads as (0, 0.1, 0.3)), reads a missing `<limit>` as [0, 0] and
 //! ignores misspelt elements. So the text is verified here, on the positioned tree of
-//! [`crate::xml`], and every problem is reported at the line and column at fault. The result
+//! [`super::xml`], and every problem is reported at the line and column at fault. The result
 //! is a [`UrdfIndex`] of the spans of links and joints, for semantic errors found later.
 //!
 //! | URDF quantity | Rust name | unit |
@@ -41,8 +41,9 @@
 //!   children of `<link>` and `<joint>` and unknown attributes of the checked elements are
 //!   warnings with a "did you mean" hint, because urdf-rs drops them without a word.
 
+use super::source::TextSource;
+use super::xml::{self, Attr, Element};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
-use crate::xml::{self, Attr, Element};
 use std::collections::HashMap;
 
 /// The largest link mass accepted, kg: far above any body or machine a URDF describes (a
@@ -129,6 +130,41 @@ pub fn text_for_urdf_rs<'a>(text: &'a str, idx: &UrdfIndex) -> std::borrow::Cow<
     }
     out.push_str(text.get(at..).unwrap_or(""));
     std::borrow::Cow::Owned(out)
+}
+
+/// A URDF parsed once: its text, the spans of its links and joints, the robot urdf-rs reads
+/// from it, and the warnings of the text pass.
+#[derive(Clone, Debug)]
+pub struct UrdfSpec {
+    pub source: TextSource,
+    pub index: UrdfIndex,
+    /// The robot as urdf-rs reads it (after [`text_for_urdf_rs`]), or urdf-rs's message when
+    /// it refuses a text the pass accepted (reported by `compile` as `urdf-error`).
+    pub robot: Result<urdf_rs::Robot, String>,
+    pub warnings: Diagnostics,
+}
+
+impl UrdfSpec {
+    /// Parse `source`: the text pass ([`scan`]), then urdf-rs on the same text. On failure
+    /// every diagnostic of the text pass (errors and warnings).
+    pub fn parse(source: TextSource) -> Result<UrdfSpec, Diagnostics> {
+        let line_index = LineIndex::new(source.name.as_str(), source.text.as_str());
+        let (index, warnings) = scan(&line_index, &xml::Limits::default());
+        let Some(index) = index else {
+            return Err(warnings);
+        };
+        if warnings.has_errors() {
+            return Err(warnings);
+        }
+        let robot = urdf_rs::read_from_string(&text_for_urdf_rs(&source.text, &index))
+            .map_err(|e| e.to_string());
+        Ok(UrdfSpec {
+            source,
+            index,
+            robot,
+            warnings,
+        })
+    }
 }
 
 impl UrdfIndex {
