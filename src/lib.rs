@@ -19,7 +19,7 @@
 //! - [`dynamics`] is rigid-body dynamics on the URDF tree; [`path`] computes musculotendon
 //!   lengths, speeds and moment arms; [`muscle`] is the Thelen (2003) musculotendon model.
 //! - [`simulate`] integrates muscles and free coordinates together with [`integrate`];
-//!   [`trajectory`] keeps the dense solution; [`protocol`] runs the dynamometer experiments.
+//!   [`integrate::Trajectory`] keeps the dense solution; [`protocol`] runs the dynamometer experiments.
 //!
 //! The library never prints and does not depend on the command-line parser.
 
@@ -49,7 +49,9 @@ pub mod simulate;
 pub mod spec;
 pub mod study;
 pub mod subject;
-pub mod trajectory;
+/// The dense solution now lives in [`integrate::trajectory`] (it knows nothing of muscles);
+/// this path is kept for the callers that name it.
+pub use integrate::trajectory;
 pub mod values;
 
 // The text readers moved under `spec/`; these aliases keep the old paths working while the

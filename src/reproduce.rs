@@ -564,7 +564,7 @@ fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, 
         .get(&m.group)
         .ok_or_else(|| format!("no group `{}`", m.group))?
         .values
-        .get(&m.measure)
+        .get(m.measure.as_str())
         .copied()
         .ok_or_else(|| {
             format!(

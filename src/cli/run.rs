@@ -117,7 +117,7 @@ pub fn run(
         "# values in SI units: s, N m, W, rad (keys ending _deg: degrees)\nmeasure,value\n",
     );
     for (k, v) in &outcome.values {
-        csv.push_str(&format!("{},{v:?}\n", rcsv::field(k)));
+        csv.push_str(&format!("{},{v:?}\n", rcsv::field(k.as_str())));
     }
     if json {
         let v = serde_json::json!({
@@ -144,7 +144,7 @@ pub fn run(
         let io = |e: musclesim::report::output::OutputError| CliError::Io(e.to_string());
         w.write("outcomes.csv", csv.as_bytes()).map_err(io)?;
         for (key, s) in &outcome.series {
-            let text = timeseries::series_csv(&header, key, s);
+            let text = timeseries::series_csv(&header, key.as_str(), s);
             w.write(&format!("series/{key}.csv"), text.as_bytes())
                 .map_err(io)?;
         }

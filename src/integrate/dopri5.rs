@@ -256,9 +256,9 @@ impl Scheme for Stages {
 #[cfg(test)]
 mod tests {
     use super::super::error::NonFiniteQuantity;
-    use super::super::events::{locate_crossing, CrossingSearch, Direction};
     use super::super::settings::AbsoluteTolerance;
     use super::super::test_problems::*;
+    use super::super::trajectory::Trajectory;
     use super::*;
     use std::f64::consts::PI;
 
@@ -536,24 +536,21 @@ mod tests {
         let mut d = Dopri5::new(2);
         let settings = Settings::with_tolerances(1e-12, 1e-12);
         let mut y = [1.0, 0.0];
-        let mut scratch = [0.0; 2];
-        let mut found = Vec::new();
-        let search = CrossingSearch {
-            direction: Direction::Either,
-            samples: 4,
-            t_tol: 1e-13,
-        };
+        let mut traj = Trajectory::new(2);
         d.integrate(&mut sys, &Span::new(0.0, 5.0), &mut y, &settings, |v| {
-            if let Some(c) = locate_crossing(v, &search, &mut scratch, |_, u| u[0]) {
-                found.push(c);
-            }
+            traj.push(v);
             ObserverAction::Continue
         })
         .unwrap();
-        assert_eq!(found.len(), 2);
-        assert!(!found[0].rising && found[1].rising);
-        let e0 = (found[0].t - PI / 2.0).abs();
-        let e1 = (found[1].t - 1.5 * PI).abs();
+        let x = |_: f64, u: &[f64]| -> Result<f64, ()> { Ok(u[0]) };
+        let fall = traj.first_crossing(0.0, 0.0, false, 4, 1e-13, x).unwrap();
+        let fall = fall.expect("x falls through 0 at pi/2");
+        let rise = traj
+            .first_crossing(fall + 0.1, 0.0, true, 4, 1e-13, x)
+            .unwrap();
+        let rise = rise.expect("x rises through 0 at 3 pi/2");
+        let e0 = (fall - PI / 2.0).abs();
+        let e1 = (rise - 1.5 * PI).abs();
         eprintln!("event errors: {e0:.2e}, {e1:.2e}");
         assert!(e0 < 1e-10 && e1 < 1e-10, "{e0} {e1}");
     }

@@ -22,8 +22,9 @@
 //!
 //! An observer is called once per accepted step with a [`StepView`] (`t_old`, `t_new`, both
 //! states, `interpolate`, `interpolate_component`, `interpolate_derivative`); it samples
-//! outputs on a grid and finds events with [`locate_crossing`], [`locate_extremum`] and
-//! [`locate_component_extremum`] without forcing steps.
+//! outputs on a grid, or records the whole solution in a [`Trajectory`], whose peak, threshold
+//! crossing and integral searches run on the dense output after the run, without forcing
+//! steps (one search implementation, used by the protocols' measures).
 //!
 //! # Symbols
 //! | symbol | Rust name | unit |
@@ -66,11 +67,8 @@ pub use dopri5::Dopri5;
 pub use error::{IntegrateError, NonFiniteQuantity};
 pub use settings::{AbsoluteTolerance, ErrorNorm, ObserverAction, Outcome, Settings, Span, Stats};
 pub use system::{finite_difference_jacobian, FiniteDifferenceScratch, OdeSystem};
-pub mod events;
-pub use events::{
-    locate_component_extremum, locate_crossing, locate_extremum, Crossing, CrossingSearch,
-    Direction, Extremum, ExtremumKind,
-};
+pub mod trajectory;
+pub use trajectory::Trajectory;
 mod lu;
 pub mod method;
 pub mod rosenbrock;

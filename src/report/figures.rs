@@ -6,8 +6,9 @@ use std::fmt::Write as _;
 use super::csv;
 
 use crate::plot::{palette, Chart, Figure, Series};
-use crate::protocol::{fmt_speed, Outcome, Series as DataSeries};
+use crate::protocol::{fmt_speed, Outcome, Quantity, Series as DataSeries, SeriesKey};
 use crate::reproduce::{FigureSpec, Reproduction};
+use crate::spec::protocols::Mode;
 
 /// A figure and the CSV of its curves.
 pub struct Drawn {
@@ -149,7 +150,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                     let mut k = 0;
                     for g in &f.groups {
                         let Some(o) = outcome(rep, g) else { continue };
-                        if let Some(s) = o.series.get(&format!("{iso}.{d}")) {
+                        if let Some(s) = o.series.get(format!("{iso}.{d}").as_str()) {
                             c.series.push(Series::line(
                                 format!("{}: isometric", group_label(rep, g)),
                                 xy(s, "angle_deg", "torque_nm"),
@@ -161,7 +162,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                             for mode in ["shortening", "lengthening"] {
                                 let key =
                                     format!("{kin}.{d}.{mode}_{}", fmt_speed(sp.to_radians()));
-                                if let Some(s) = o.series.get(&key) {
+                                if let Some(s) = o.series.get(key.as_str()) {
                                     let label =
                                         format!("{}: {sp} deg/s {mode}", group_label(rep, g));
                                     let pts = xy(s, "angle_deg", "torque_nm");
@@ -197,17 +198,25 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                     ));
                     for (k, g) in f.groups.iter().enumerate() {
                         let Some(o) = outcome(rep, g) else { continue };
-                        let Some(iso) = o.values.get(&format!("{norm}.{d}.peak_torque")) else {
+                        let iso_key = SeriesKey::new(norm, d, None).measure(Quantity::PeakTorque);
+                        let Some(iso) = o.values.get(&iso_key) else {
                             continue;
                         };
                         let mut pts = vec![(0.0, 1.0)];
                         for (key, v) in &o.values {
-                            let prefix = format!("{kin}.{d}.");
-                            let Some(rest) = key.strip_prefix(&prefix) else { continue };
-                            let Some(tag) = rest.strip_suffix(".peak_torque") else { continue };
-                            let Some((mode, sp)) = tag.split_once('_') else { continue };
-                            let Ok(sp) = sp.parse::<f64>() else { continue };
-                            let x = if mode == "lengthening" { sp } else { -sp };
+                            let s = key.series();
+                            let Some(sweep) = s.sweep() else { continue };
+                            if s.protocol() != kin
+                                || s.direction() != d
+                                || key.quantity() != Quantity::PeakTorque
+                            {
+                                continue;
+                            }
+                            let sp = sweep.speed_deg_s();
+                            let x = match sweep.mode {
+                                Mode::Lengthening => sp,
+                                Mode::Shortening => -sp,
+                            };
                             pts.push((x, v / iso));
                         }
                         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -230,7 +239,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                 "net passive torque (N m, + = dorsiflexion)",
             );
             for (k, g) in f.groups.iter().enumerate() {
-                if let Some(s) = outcome(rep, g).and_then(|o| o.series.get(&key)) {
+                if let Some(s) = outcome(rep, g).and_then(|o| o.series.get(key.as_str())) {
                     c.series.push(Series::line(
                         group_label(rep, g),
                         xy(s, &xk, &yk),

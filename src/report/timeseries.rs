@@ -151,7 +151,7 @@ pub fn series_csv(header: &[String], title: &str, s: &Series) -> String {
 /// segments' inertia and gravity; 0 for free coordinates, whose acceleration is given instead).
 pub fn record_outputs(
     sim: &mut crate::simulate::Simulator<'_>,
-    traj: &crate::trajectory::Trajectory,
+    traj: &crate::integrate::Trajectory,
     dt: f64,
 ) -> Result<Table, crate::simulate::SimError> {
     let model = sim.model;

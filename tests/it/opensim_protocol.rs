@@ -70,7 +70,7 @@ fn musclesim_series(model: &Model, protocol: &str, key: &str) -> (Vec<f64>, Vec<
     (
         s.column("time_s").expect("time").to_vec(),
         s.column("torque_nm").expect("torque").to_vec(),
-        out.values[&format!("{key}.peak_torque")],
+        out.values[format!("{key}.peak_torque").as_str()],
     )
 }
 

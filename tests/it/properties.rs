@@ -253,12 +253,17 @@ proptest! {
     }
 
     #[test]
-    fn outcome_json_round_trips(values in prop::collection::btree_map("[a-z_.]{1,20}", -1e12f64..1e12, 0..20)) {
+    fn outcome_json_round_trips(values in prop::collection::btree_map("[a-z_]{1,9}\\.[a-z_.]{1,9}", -1e12f64..1e12, 0..20)) {
+        // Every key the protocols write has a quantity last.
+        let values = values
+            .into_iter()
+            .map(|(k, v)| (format!("{k}.peak_torque").parse().unwrap(), v))
+            .collect();
         let o = musclesim::protocol::Outcome { values, ..Default::default() };
         let text = serde_json::to_string(&o).unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         for (k, x) in &o.values {
-            prop_assert_eq!(v["values"][k].as_f64(), Some(*x));
+            prop_assert_eq!(v["values"][k.as_str()].as_f64(), Some(*x));
         }
     }
 }

@@ -118,12 +118,12 @@ fn females_follow_males_exactly() {
         let f = &rep.default_result().outcomes[old].values;
         for (key, vm) in m {
             let vf = f[key];
-            if key.ends_with("torque") || key.ends_with(".power") {
+            if matches!(key.quantity().unit(), "N m" | "W") {
                 assert!(
                     (vf - k * vm).abs() <= 1e-6 * vm.abs().max(1e-3),
                     "{key}: female {vf} vs male {vm} x {k}"
                 );
-            } else if key.ends_with("time") || key.ends_with("t50") {
+            } else if key.quantity().unit() == "s" {
                 assert!(
                     (vf - vm).abs() <= 1e-6,
                     "{key}: female {vf} s vs male {vm} s"

@@ -297,10 +297,11 @@ fn scaled_old_female_simulates_like_the_in_memory_one_and_times_match_the_male()
     let mut compared = 0;
     let mut worst = 0.0f64;
     for (k, m) in &times.values {
-        if !(k.ends_with(".contraction_time")
-            || k.ends_with(".half_relaxation_time")
-            || k.ends_with(".t50"))
-        {
+        use musclesim::protocol::Quantity;
+        if !matches!(
+            k.quantity(),
+            Quantity::ContractionTime | Quantity::HalfRelaxationTime | Quantity::T50
+        ) {
             continue;
         }
         let f = written.values[k];

@@ -4,9 +4,16 @@
 //!
 //! Each step stores `t_old`, `t_new`, `y_old` and the four coefficient vectors of the
 //! integrator's continuous extension `u(t) = y_old + s (q1 + (1 - s) (q2 + s (q3 + (1 - s) q4)))`
-//! with `s = (t - t_old) / h` (see [`crate::integrate::StepView`]).
+//! with `s = (t - t_old) / h` (see [`StepView`]).
+//!
+//! This is musclesim's one implementation of event searches on a solution (it replaced a
+//! per-step set, `integrate/events.rs`, that only tests used): a search here sees the steps on
+//! both sides of a step end, so a peak or crossing that falls on a step boundary, where a
+//! per-step search looks at two half-brackets and finds neither, is still located. The
+//! protocols' measures (`protocol::measure`) are built on it. Accuracy: the interpolant's
+//! (4th order for DOPRI5, 3rd for RODAS) plus the search tolerance `t_tol`.
 
-use crate::integrate::StepView;
+use super::dense::StepView;
 
 /// Dense solution of one run.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -251,5 +258,88 @@ impl Trajectory {
             }
         }
         Ok(sum)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One step on [t0, t1] whose interpolant is `y0 + s (q1 + (1 - s) q2)` (q3 = q4 = 0).
+    fn push_step(traj: &mut Trajectory, t0: f64, t1: f64, y0: f64, q1: f64, q2: f64) {
+        let (ys, y1, a, b, z) = ([y0], [y0 + q1], [q1], [q2], [0.0]);
+        traj.push(&StepView {
+            t_old: t0,
+            t_new: t1,
+            y_old: &ys,
+            y_new: &y1,
+            q: [&a, &b, &z, &z],
+        });
+    }
+
+    fn value(_: f64, y: &[f64]) -> Result<f64, ()> {
+        Ok(y[0])
+    }
+
+    #[test]
+    fn crossing_of_linear_interpolant_is_exact() {
+        // u(t) = t on [0, 1].
+        let mut traj = Trajectory::new(1);
+        push_step(&mut traj, 0.0, 1.0, 0.0, 1.0, 0.0);
+        let level = |t: f64, y: &[f64]| -> Result<f64, ()> { value(t, y).map(|v| v - 0.3) };
+        let t = traj
+            .first_crossing(0.0, 0.0, true, 1, 1e-13, level)
+            .unwrap();
+        assert!((t.unwrap() - 0.3).abs() < 1e-12, "{t:?}");
+        // Never falls through 0.3.
+        let none = traj
+            .first_crossing(0.0, 0.0, false, 4, 1e-13, level)
+            .unwrap();
+        assert_eq!(none, None);
+    }
+
+    #[test]
+    fn double_crossing_inside_one_step_needs_samples() {
+        // u(s) = 4 s (1 - s): peak 1 at s = 0.5, back to 0 at the step end.
+        let mut traj = Trajectory::new(1);
+        push_step(&mut traj, 0.0, 1.0, 0.0, 0.0, 4.0);
+        let one = traj
+            .first_crossing(0.0, 0.75, true, 1, 1e-13, value)
+            .unwrap();
+        assert_eq!(one, None, "the ends alone do not bracket it");
+        let t = traj
+            .first_crossing(0.0, 0.75, true, 4, 1e-13, value)
+            .unwrap();
+        // 4 s (1 - s) = 0.75 -> s = 0.25.
+        assert!((t.unwrap() - 0.25).abs() < 1e-12, "{t:?}");
+        let (tm, m) = traj.maximum(4, 1e-12, value).unwrap();
+        assert!((tm - 0.5).abs() < 1e-7, "{tm}");
+        assert!((m - 1.0).abs() < 1e-15, "{m}");
+    }
+
+    #[test]
+    fn peak_on_a_step_boundary_is_found() {
+        // u = t on [0, 1], then 2 - t on [1, 2]: the peak 1 is the shared step end, where a
+        // per-step search sees a monotone half in each step.
+        let mut traj = Trajectory::new(1);
+        push_step(&mut traj, 0.0, 1.0, 0.0, 1.0, 0.0);
+        push_step(&mut traj, 1.0, 2.0, 1.0, -1.0, 0.0);
+        let (t, v) = traj.maximum(1, 1e-12, value).unwrap();
+        assert!((t - 1.0).abs() < 1e-9 && (v - 1.0).abs() < 1e-9, "{t} {v}");
+        // The fall through 0.5 lies in the second step, after the peak.
+        let half = traj.first_crossing(t, 0.5, false, 2, 1e-13, value).unwrap();
+        assert!((half.unwrap() - 1.5).abs() < 1e-12, "{half:?}");
+    }
+
+    #[test]
+    fn integral_is_exact_for_a_quadratic_over_steps() {
+        // u(s) = 4 s (1 - s) on [0, 2] in one step (s = t / 2): integral 4/3.
+        let mut traj = Trajectory::new(1);
+        push_step(&mut traj, 0.0, 2.0, 0.0, 0.0, 4.0);
+        let i = traj.integral(0.0, 2.0, value).unwrap();
+        assert!((i - 4.0 / 3.0).abs() < 1e-14, "{i}");
+        // Over part of the step: int_0^1 4 (t/2)(1 - t/2) dt = 2/3.
+        let i = traj.integral(0.0, 1.0, value).unwrap();
+        assert!((i - 2.0 / 3.0).abs() < 1e-14, "{i}");
     }
 }

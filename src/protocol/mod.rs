@@ -1,0 +1,284 @@
+//! Dynamometer protocols: protocol file + model -> outcomes.
+//!
+//! Implements the experiments of Thelen (2003), Methods, "Ankle Simulations", with the
+//! measures of `tests/data/modelling_choices.md`: twitch (contraction time, one-half relaxation
+//! time: Table 3), rapid isometric (peak torque, T50: Table 4), the isometric torque-angle curve
+//! (Fig. 4), isokinetic exertions (torque-angle curves, peak torque per velocity: Figs. 4-5 and
+//! the Results text) and mean power (Table 5). Every angle, speed, excitation and measure comes
+//! from the protocol file.
+//!
+//! Torque is the net moment of all muscles (active and passive) about the tested joint, signed
+//! positive in the tested direction. Agonists are the muscles whose moment arm about the tested
+//! joint has the direction's sign at the reference angle (the test angle, or the middle of the
+//! range); the rest are antagonists, and muscles that do not cross the joint are not excited.
+
+//!
+//! One file per kind: [`twitch`], [`isometric`] (rapid isometric, and the run both isometric
+//! kinds share), [`torque_angle`], [`isokinetic`] and [`power`]; [`measure`] is the shared
+//! simulation and the measures on its recorded solution; [`key`] names every outcome.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+
+use crate::model::Model;
+use crate::simulate::SimError;
+use crate::spec::protocols::{Mode, ProtocolKind, TorqueReference};
+
+pub mod isokinetic;
+pub mod isometric;
+pub mod key;
+pub mod measure;
+pub mod power;
+mod prepare;
+pub mod torque_angle;
+pub mod twitch;
+
+pub use key::{fmt_speed, MeasureKey, Quantity, SeriesKey, Sweep};
+pub use prepare::{prepare, Direction, Study};
+
+/// Sampled curves behind a figure: named columns of equal length.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Series {
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl Series {
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+}
+
+/// Work done.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RunStats {
+    pub simulations: usize,
+    pub steady_state_solves: usize,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub evaluations: usize,
+    pub simulated_seconds: f64,
+}
+
+impl RunStats {
+    pub fn add(&mut self, o: &RunStats) {
+        self.simulations += o.simulations;
+        self.steady_state_solves += o.steady_state_solves;
+        self.steps += o.steps;
+        self.rejected_steps += o.rejected_steps;
+        self.evaluations += o.evaluations;
+        self.simulated_seconds += o.simulated_seconds;
+    }
+}
+
+/// Results of one or more protocols: measured values (in their [`Quantity`]'s unit) and
+/// series, each under its typed key.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Outcome {
+    pub values: BTreeMap<MeasureKey, f64>,
+    pub series: BTreeMap<SeriesKey, Series>,
+    pub stats: RunStats,
+}
+
+impl Outcome {
+    /// Record a measured value.
+    pub fn insert(&mut self, key: MeasureKey, value: f64) {
+        self.values.insert(key, value);
+    }
+
+    pub fn merge(&mut self, o: Outcome) {
+        self.values.extend(o.values);
+        self.series.extend(o.series);
+        self.stats.add(&o.stats);
+    }
+}
+
+/// A failure of one protocol run, with the protocol and test it happened in.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("protocol `{protocol}`, {test}: {source}")]
+pub struct ProtocolError {
+    pub protocol: String,
+    pub test: String,
+    #[source]
+    pub source: SimError,
+}
+
+/// One independent simulation or solve of a study.
+#[derive(Clone, Debug)]
+struct Job {
+    protocol: usize,
+    test: usize,
+    /// Isokinetic: (speed rad/s, mode).
+    sweep: Option<(f64, Mode)>,
+}
+
+/// Options of a study run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Only the protocol with this name.
+    pub protocol: Option<String>,
+    /// Override the file's integrator tolerances.
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    /// Run the independent simulations in parallel (rayon); results are identical either way.
+    pub parallel: bool,
+    /// Override the twitch pulse's first-order lag (s) of every twitch protocol.
+    pub twitch_lag: Option<f64>,
+    /// Override the torque reference of every protocol.
+    pub torque: Option<TorqueReference>,
+    /// Multiply every protocol's tolerances by this (for convergence checks).
+    pub tolerance_factor: Option<f64>,
+    /// Keep only the outcome values, not the sampled series behind the figures.
+    pub skip_series: bool,
+}
+
+/// Run every protocol of the study (or the one named) on the model.
+pub fn run_study(
+    model: &Model,
+    study: &Study,
+    opts: &RunOptions,
+) -> Result<Outcome, ProtocolError> {
+    let mut jobs = Vec::new();
+    for (pi, p) in study.file.protocols.iter().enumerate() {
+        if let Some(name) = &opts.protocol {
+            if &p.name.value != name {
+                continue;
+            }
+        }
+        for ti in 0..p.tests.len() {
+            if p.kind == ProtocolKind::Isokinetic {
+                for &speed in &p.speeds {
+                    for &mode in &p.modes {
+                        jobs.push(Job {
+                            protocol: pi,
+                            test: ti,
+                            sweep: Some((speed, mode)),
+                        });
+                    }
+                }
+                // The power run may use a speed not in the list.
+                if let Some(pw) = &p.power {
+                    if !p
+                        .speeds
+                        .iter()
+                        .any(|&s| p.modes.iter().any(|&m| pw.measures(s, m)))
+                    {
+                        jobs.push(Job {
+                            protocol: pi,
+                            test: ti,
+                            sweep: Some((pw.speed, pw.mode)),
+                        });
+                    }
+                }
+            } else {
+                jobs.push(Job {
+                    protocol: pi,
+                    test: ti,
+                    sweep: None,
+                });
+            }
+        }
+    }
+    let run = |j: &Job| run_job(model, study, opts, j);
+    let results: Vec<Result<Outcome, ProtocolError>> = if opts.parallel {
+        jobs.par_iter().map(run).collect()
+    } else {
+        jobs.iter().map(run).collect()
+    };
+    let mut out = Outcome::default();
+    for r in results {
+        out.merge(r?);
+    }
+    Ok(out)
+}
+
+/// Which muscles are agonists (+1), antagonists (-1) or neither (0) in a direction at the
+/// coordinates `q`.
+pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Vec<i8> {
+    if let Some(a) = &dir.agonists {
+        return (0..model.muscles.len())
+            .map(|m| if a.contains(&m) { 1 } else { -1 })
+            .collect();
+    }
+    let mut data = crate::dynamics::Data::new(&model.tree);
+    let nq = model.nq();
+    let mut arms = vec![0.0; nq];
+    if crate::dynamics::forward_kinematics(&model.tree, &mut data, q).is_err() {
+        return vec![0; model.muscles.len()];
+    }
+    model
+        .muscles
+        .iter()
+        .map(|u| {
+            u.path.evaluate(&data, q, &vec![0.0; nq], &mut arms);
+            let r = arms[dir.coordinate] * dir.sign;
+            if r > 0.0 {
+                1
+            } else if r < 0.0 {
+                -1
+            } else {
+                0
+            }
+        })
+        .collect()
+}
+
+fn run_job(
+    model: &Model,
+    study: &Study,
+    opts: &RunOptions,
+    job: &Job,
+) -> Result<Outcome, ProtocolError> {
+    let p = &study.file.protocols[job.protocol];
+    let t = &p.tests[job.test];
+    let dir = study
+        .directions
+        .iter()
+        .find(|d| d.name == t.direction.value)
+        .cloned()
+        .ok_or_else(|| ProtocolError {
+            protocol: p.name.value.clone(),
+            test: t.direction.value.clone(),
+            source: SimError::Setup(format!("unknown direction `{}`", t.direction.value)),
+        })?;
+    let test_name = match job.sweep {
+        Some((s, m)) => format!("{} {} {:.0} deg/s", dir.label, m.name(), s.to_degrees()),
+        None => dir.label.clone(),
+    };
+    let wrap = |e: SimError| ProtocolError {
+        protocol: p.name.value.clone(),
+        test: test_name.clone(),
+        source: e,
+    };
+    let cx = measure::Context {
+        model,
+        study,
+        opts,
+        protocol: p,
+        direction: &dir,
+        torque: opts.torque.unwrap_or(p.torque),
+    };
+    let angle = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);
+    let out = match p.kind {
+        ProtocolKind::Twitch => twitch::twitch(&cx, angle),
+        ProtocolKind::RapidIsometric => isometric::rapid(&cx, angle),
+        ProtocolKind::TorqueAngle => torque_angle::torque_angle(&cx),
+        ProtocolKind::Isokinetic => {
+            let (speed, mode) = job.sweep.unwrap_or((1.0, Mode::Shortening));
+            isokinetic::isokinetic(&cx, speed, mode)
+        }
+    }
+    .map_err(wrap)?;
+    // The last guard: no outcome leaves here NaN or infinite (exit 0 with a NaN is a silent
+    // wrong result).
+    if let Some((k, v)) = out.values.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(wrap(measure::unmeasurable(
+            k.as_str(),
+            format!("the run gave {v}"),
+        )));
+    }
+    Ok(out)
+}

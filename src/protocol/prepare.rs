@@ -1,0 +1,175 @@
+//! A protocol file checked against a model: every joint and muscle it names resolved, test
+//! angles and ranges outside the URDF limits warned about.
+
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
+use crate::model::Model;
+use crate::spec::protocols::{IntegratorSpec, ProtocolFile};
+use crate::spec::reader::one_of;
+
+/// A tested direction, resolved against a model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Direction {
+    pub name: String,
+    pub label: String,
+    pub coordinate: usize,
+    pub sign: f64,
+    /// Explicit agonists (muscle indices), when the file names them.
+    pub agonists: Option<Vec<usize>>,
+}
+
+/// A protocol file checked against a model.
+#[derive(Clone, Debug)]
+pub struct Study {
+    pub file: ProtocolFile,
+    pub holds: Vec<(usize, f64)>,
+    pub directions: Vec<Direction>,
+    pub integrator: IntegratorSpec,
+}
+
+/// Check that every joint and muscle a protocol file names exists in the model.
+pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics), Diagnostics> {
+    let mut d = Diagnostics::new();
+    let joints = model.coordinate_names();
+    let muscles = model.muscle_names();
+    let find_joint = |name: &crate::spec::reader::Spanned<String>, d: &mut Diagnostics| {
+        let r = model.coordinate(&name.value).map(|c| c.0);
+        if r.is_none() {
+            let mut diag = Diagnostic::error(
+                "unknown-joint",
+                Some(name.span.clone()),
+                format!("the model has no moving joint `{}`", name.value),
+            )
+            .with_expected(one_of(&joints));
+            if let Some(h) = did_you_mean(&name.value, joints.iter().copied()) {
+                diag = diag.with_hint(h);
+            }
+            d.push(diag);
+        }
+        r
+    };
+    let mut holds = Vec::new();
+    for h in &file.holds {
+        if let Some(c) = find_joint(&h.joint, &mut d) {
+            if let Some(w) = outside_limits(model, c, h.value, &h.value_span, "hold") {
+                d.push(w);
+            }
+            holds.push((c, h.value));
+        }
+    }
+    let mut directions = Vec::new();
+    for dir in &file.directions {
+        let Some(c) = find_joint(&dir.joint, &mut d) else {
+            continue;
+        };
+        let agonists = dir.agonists.as_ref().map(|a| {
+            a.iter()
+                .filter_map(|n| {
+                    let m = model.muscle(&n.value).map(|m| m.0);
+                    if m.is_none() {
+                        let mut diag = Diagnostic::error(
+                            "unknown-muscle",
+                            Some(n.span.clone()),
+                            format!(
+                                "direction `{}` names unknown agonist `{}`",
+                                dir.name.value, n.value
+                            ),
+                        )
+                        .with_expected(one_of(&muscles));
+                        if let Some(h) = did_you_mean(&n.value, muscles.iter().copied()) {
+                            diag = diag.with_hint(h);
+                        }
+                        d.push(diag);
+                    }
+                    m
+                })
+                .collect()
+        });
+        directions.push(Direction {
+            name: dir.name.value.clone(),
+            label: dir.label.clone(),
+            coordinate: c,
+            sign: dir.sign,
+            agonists,
+        });
+    }
+    // Test angles and ranges outside the URDF limits: warnings, not errors (OpenSim models
+    // exceed limits by design where a coordinate is not clamped; musclesim uses the angle as
+    // given).
+    for p in &file.protocols {
+        for t in &p.tests {
+            let Some(dir) = file
+                .directions
+                .iter()
+                .find(|x| x.name.value == t.direction.value)
+            else {
+                continue;
+            };
+            let Some(c) = model.coordinate(&dir.joint.value).map(|c| c.0) else {
+                continue;
+            };
+            let what = format!("protocol `{}` test angle", p.name.value);
+            if let Some(a) = &t.angle {
+                if let Some(w) = outside_limits(model, c, a.value, &a.span, &what) {
+                    d.push(w);
+                }
+            }
+            let what = format!("protocol `{}` range", p.name.value);
+            // Once per protocol and joint, not once per test of it.
+            let w = [p.from, p.to]
+                .into_iter()
+                .flatten()
+                .find_map(|v| outside_limits(model, c, v, &p.span, &what));
+            if let Some(w) = w.filter(|w| !d.iter().any(|x| x == w)) {
+                d.push(w);
+            }
+        }
+    }
+    if d.has_errors() {
+        return Err(d);
+    }
+    Ok((
+        Study {
+            integrator: file.integrator.clone(),
+            file: file.clone(),
+            holds,
+            directions,
+        },
+        d,
+    ))
+}
+
+/// An `outside-limits` warning when `value` (rad or m) of coordinate `c` lies outside its
+/// URDF limits.
+fn outside_limits(
+    model: &Model,
+    c: usize,
+    value: f64,
+    span: &crate::diagnostics::Span,
+    what: &str,
+) -> Option<Diagnostic> {
+    let coord = &model.coordinates[c];
+    let (lo, hi) = coord.limits?;
+    if (lo..=hi).contains(&value) {
+        return None;
+    }
+    let (v, lo, hi, unit) = if coord.revolute {
+        (value.to_degrees(), lo.to_degrees(), hi.to_degrees(), "deg")
+    } else {
+        (value, lo, hi, "m")
+    };
+    let fmt = |x: f64| format!("{}", (x * 1e6).round() / 1e6);
+    Some(
+        Diagnostic::warning(
+            "outside-limits",
+            Some(span.clone()),
+            format!(
+                "{what} {} {unit} of joint `{}` is outside its URDF limits [{}, {}] {unit}",
+                fmt(v),
+                coord.name,
+                fmt(lo),
+                fmt(hi)
+            ),
+        )
+        .with_hint("musclesim does not clamp coordinates: the value is used as given"),
+    )
+}

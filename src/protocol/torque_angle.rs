@@ -1,0 +1,105 @@
+//! The isometric torque-angle curve (Thelen 2003, Fig. 4): at each angle of the range, the
+//! steady state of every muscle (activation at the excitation's final value, fibers in static
+//! equilibrium, [`muscle::equilibrium`]) and the net torque, without a simulation.
+
+use crate::muscle;
+use crate::simulate::SimError;
+
+use super::key::{Quantity, SeriesKey};
+use super::measure::Context;
+use super::{Outcome, Series};
+
+/// Peak torque and its angle over the range, and the curve (deg, N m).
+pub fn torque_angle(cx: &Context<'_>) -> Result<Outcome, SimError> {
+    let (model, p, dir) = (cx.model, cx.protocol, cx.direction);
+    let (Some(from), Some(to), Some(step)) = (p.from, p.to, p.step) else {
+        return Err(SimError::Setup(
+            "a torque-angle protocol needs from, to and step".into(),
+        ));
+    };
+    let mut q = cx.base_q();
+    q[dir.coordinate] = 0.5 * (from + to);
+    let roles = super::roles(model, dir, &q);
+    let n = ((to - from).abs() / step).round() as usize;
+    let dirn = (to - from).signum();
+    let mut angles = Vec::with_capacity(n + 1);
+    let mut torques = Vec::with_capacity(n + 1);
+    let mut scratch = Scratch {
+        data: crate::dynamics::Data::new(&model.tree),
+        arms: vec![0.0; model.nq()],
+        zeros: vec![0.0; model.nq()],
+    };
+    for i in 0..=n {
+        let angle = from + dirn * step * i as f64;
+        q[dir.coordinate] = angle;
+        angles.push(angle.to_degrees());
+        torques.push(dir.sign * steady_torque(cx, &roles, &q, &mut scratch)?);
+    }
+    let key = SeriesKey::new(&p.name.value, &dir.name, None);
+    let (imax, peak) =
+        torques.iter().enumerate().fold(
+            (0, f64::NEG_INFINITY),
+            |b, (i, v)| if *v > b.1 { (i, *v) } else { b },
+        );
+    let mut out = Outcome::default();
+    out.insert(key.measure(Quantity::PeakTorque), peak);
+    out.insert(
+        key.measure(Quantity::PeakAngleDeg),
+        angles.get(imax).copied().unwrap_or(f64::NAN),
+    );
+    out.stats.steady_state_solves = (n + 1) * model.muscles.len();
+    out.series.insert(
+        key,
+        Series {
+            columns: vec![("angle_deg".into(), angles), ("torque_nm".into(), torques)],
+        },
+    );
+    Ok(out)
+}
+
+/// Buffers of the sweep, sized once.
+struct Scratch {
+    data: crate::dynamics::Data,
+    /// Moment arms of one muscle per coordinate (m or 1).
+    arms: Vec<f64>,
+    /// Coordinate speeds: all zero.
+    zeros: Vec<f64>,
+}
+
+/// `sum_m r_m F_m` about the tested coordinate at the posture `q`, every muscle in its steady
+/// state at its role's final excitation (N m, unsigned).
+fn steady_torque(
+    cx: &Context<'_>,
+    roles: &[i8],
+    q: &[f64],
+    s: &mut Scratch,
+) -> Result<f64, SimError> {
+    let (model, p, j) = (cx.model, cx.protocol, cx.direction.coordinate);
+    let Scratch { data, arms, zeros } = s;
+    crate::dynamics::forward_kinematics(&model.tree, data, q).map_err(|e| SimError::Dynamics {
+        t: 0.0,
+        detail: e.to_string(),
+    })?;
+    let mut tau = 0.0;
+    for (m, unit) in model.muscles.iter().enumerate() {
+        let e = unit.path.evaluate(data, q, zeros, arms);
+        let u = match roles[m] {
+            1 => p.agonists.final_value(),
+            -1 => p.antagonists.final_value(),
+            _ => 0.0,
+        };
+        let a = u.max(unit.muscle.settings.minimum_activation);
+        let lm = match unit.muscle.settings.tendon_model {
+            muscle::TendonModel::Compliant => muscle::equilibrium(&unit.muscle, a, e.length)
+                .map_err(|err| SimError::Equilibrium {
+                    muscle: unit.muscle.name.clone(),
+                    t: 0.0,
+                    detail: err.to_string(),
+                })?,
+            muscle::TendonModel::Rigid => 0.0,
+        };
+        let ev = muscle::evaluate(&unit.muscle, a, lm, e.length, 0.0);
+        tau += arms[j] * ev.tendon_force;
+    }
+    Ok(tau)
+}
