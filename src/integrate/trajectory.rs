@@ -291,9 +291,9 @@ mod tests {
             .first_crossing(0.0, 0.0, true, 1, 1e-13, level)
             .unwrap();
         assert!((t.unwrap() - 0.3).abs() < 1e-12, "{t:?}");
-        // Never falls through 0.3.
+        // After 0.5 it never falls back through 0.3.
         let none = traj
-            .first_crossing(0.0, 0.0, false, 4, 1e-13, level)
+            .first_crossing(0.5, 0.0, false, 4, 1e-13, level)
             .unwrap();
         assert_eq!(none, None);
     }

@@ -217,23 +217,19 @@ impl FromStr for SeriesKey {
         let (protocol, rest) = s
             .split_once('.')
             .ok_or_else(|| bad("no `.` between the protocol and the direction"))?;
-        let sweep = rest.rsplit_once('.').and_then(|(dir, tag)| {
-            let (mode, speed) = tag.split_once('_')?;
-            let mode = match mode {
-                "shortening" => Mode::Shortening,
-                "lengthening" => Mode::Lengthening,
-                _ => return None,
-            };
-            let deg: f64 = speed.parse().ok()?;
-            Some((
-                dir,
-                tag,
-                Sweep {
-                    mode,
-                    speed: deg.to_radians(),
-                },
-            ))
-        });
+        // The sweep is the last `.shortening_<speed>` or `.lengthening_<speed>` (a speed may
+        // have decimals, so not simply the part after the last dot).
+        let sweep = [Mode::Shortening, Mode::Lengthening]
+            .into_iter()
+            .filter_map(|mode| {
+                let at = rest.rfind(&format!(".{}_", mode.name()))?;
+                let tag = &rest[at + 1..];
+                let deg: f64 = tag[mode.name().len() + 1..].parse().ok()?;
+                let speed = deg.to_radians();
+                Some((at, &rest[..at], tag, Sweep { mode, speed }))
+            })
+            .max_by_key(|x| x.0)
+            .map(|(_, dir, tag, sweep)| (dir, tag, sweep));
         let key = match sweep {
             Some((dir, tag, sweep)) => {
                 let key = SeriesKey::new(protocol, dir, Some(sweep));
@@ -367,10 +363,7 @@ mod tests {
         let e = "isokinetic.pf.shortening_12.5.peak_torque"
             .parse::<MeasureKey>()
             .unwrap_err();
-        assert!(
-            e.why.contains("`lengthening_12.500`") || e.why.contains("shortening_12.500"),
-            "{e}"
-        );
+        assert!(e.why.contains("`shortening_12.500`"), "{e}");
     }
 
     #[test]
