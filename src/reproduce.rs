@@ -15,7 +15,7 @@ use crate::compile::{self, LoadOptions, TextSource};
 use crate::diagnostics::{Diagnostic, Diagnostics};
 use crate::model::{Model, SourceFile};
 use crate::protocol::{self, Outcome, RunOptions, RunStats, Study};
-use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, TorqueReference};
+use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, Labels, TorqueReference};
 use crate::spec::{ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 use crate::subject::SubjectRequest;
 
@@ -110,10 +110,20 @@ impl ModelFiles {
     }
 }
 
+/// The format of `paper.toml` this musclesim reads: 2 added `format`, `note`, `[[table]]`
+/// and `[[finding]]` (the words and checks the report once had in Rust).
+pub const PAPER_FORMAT: i64 = 2;
+
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaperSpec {
+    /// The format version, [`PAPER_FORMAT`].
+    pub format: i64,
     pub title: String,
+    /// A sentence the report's summary adds after its legend (about the groups, for example).
+    pub note: Option<String>,
+    /// The paper's tables in report order; every cell names one.
+    pub table: Vec<TableSpec>,
     pub protocols: String,
     pub tolerance_percent: f64,
     pub tolerance_points: f64,
@@ -124,6 +134,39 @@ pub struct PaperSpec {
     pub choice: Vec<ChoiceSpec>,
     #[serde(default)]
     pub figure: Vec<FigureSpec>,
+    /// The paper's qualitative findings, checked on the default variant's cells.
+    #[serde(default)]
+    pub finding: Vec<FindingSpec>,
+}
+
+/// One of the paper's tables.
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableSpec {
+    /// As the cells' `table` names it (for example `Table 3`).
+    pub name: String,
+    /// A path name ([`crate::names`]): the CSV file's name without `.csv`.
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+}
+
+/// A qualitative finding: a claim that holds when every comparison does.
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FindingSpec {
+    pub claim: String,
+    pub all: Vec<Comparison>,
+}
+
+/// `cell` (or 100 minus it, with `complement`: the loss a ratio cell implies) is greater than
+/// `exceeds`; both are cell ids, in the cells' units.
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Comparison {
+    pub cell: toml::Spanned<String>,
+    pub exceeds: toml::Spanned<String>,
+    #[serde(default)]
+    pub complement: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
@@ -165,7 +208,8 @@ pub struct Miss {
 #[serde(deny_unknown_fields)]
 pub struct CellSpec {
     pub id: String,
-    pub table: String,
+    /// One of the paper file's `[[table]]` names.
+    pub table: toml::Spanned<String>,
     pub row: String,
     pub column: String,
     pub json: String,
@@ -252,6 +296,10 @@ pub struct FigureSpec {
     pub joint: Option<String>,
     pub from_deg: Option<f64>,
     pub to_deg: Option<f64>,
+    /// A note under the chart.
+    pub note: Option<String>,
+    /// The y axis title, instead of the kind's own (`series_xy`, `moment_arms`).
+    pub y_title: Option<String>,
 }
 
 /// The prefix of a deserialisation error that is a `bad-name`.
@@ -271,18 +319,87 @@ fn path_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<String, D::Error>
     }
 }
 
+/// The `format` key alone, read before the rest so that an older file is told so first.
+#[derive(Deserialize)]
+struct FormatOnly {
+    format: Option<toml::Spanned<i64>>,
+}
+
 /// Parse `paper.toml`; an error points at the line of the fault.
 pub fn parse_paper(src: &TextSource) -> Result<PaperSpec, Diagnostic> {
-    toml::from_str::<PaperSpec>(&src.text).map_err(|e| {
-        let span = e.span().map(|s| {
-            crate::diagnostics::LineIndex::new(src.name.as_str(), src.text.as_str())
-                .span(s.start, s.len())
-        });
+    let index = crate::diagnostics::LineIndex::new(src.name.as_str(), src.text.as_str());
+    let at = |r: std::ops::Range<usize>| Some(index.span(r.start, r.len()));
+    let toml_error = |e: toml::de::Error| {
+        let span = e.span().and_then(at);
         match e.message().strip_prefix(BAD_NAME) {
             Some(m) => Diagnostic::error("bad-name", span, m.to_string()),
             None => Diagnostic::error("bad-paper-file", span, e.message().to_string()),
         }
-    })
+    };
+    let format = toml::from_str::<FormatOnly>(&src.text).map_err(toml_error)?;
+    let (found, span) = match &format.format {
+        Some(f) => (format!("format {}", f.get_ref()), at(f.span())),
+        None => ("no `format` key (format 1)".to_string(), None),
+    };
+    if format.format.as_ref().map(|f| *f.get_ref()) != Some(PAPER_FORMAT) {
+        return Err(Diagnostic::error(
+            "unsupported-format",
+            span,
+            format!("the paper file has {found}; this musclesim reads format {PAPER_FORMAT}"),
+        )
+        .with_expected(format!("`format = {PAPER_FORMAT}`"))
+        .with_hint("format 2 adds `note`, `[[table]]` (name, file) and `[[finding]]` (claim, all = [{ cell, exceeds }]): see models/thelen2003/paper.toml"));
+    }
+    let spec = toml::from_str::<PaperSpec>(&src.text).map_err(toml_error)?;
+    check_paper(&spec, &at)?;
+    Ok(spec)
+}
+
+/// Every cell's table is listed, and every finding compares cells that exist.
+fn check_paper(
+    spec: &PaperSpec,
+    at: &dyn Fn(std::ops::Range<usize>) -> Option<crate::diagnostics::Span>,
+) -> Result<(), Diagnostic> {
+    let tables: Vec<&str> = spec.table.iter().map(|t| t.name.as_str()).collect();
+    if let Some(c) = spec
+        .cell
+        .iter()
+        .find(|c| !tables.contains(&c.table.get_ref().as_str()))
+    {
+        return Err(Diagnostic::error(
+            "unknown-table",
+            at(c.table.span()),
+            format!(
+                "cell `{}` is in table `{}`, which no `[[table]]` lists",
+                c.id,
+                c.table.get_ref()
+            ),
+        )
+        .with_expected(crate::spec::reader::one_of(&tables)));
+    }
+    let ids: Vec<&str> = spec.cell.iter().map(|c| c.id.as_str()).collect();
+    for f in &spec.finding {
+        for id in f.all.iter().flat_map(|c| [&c.cell, &c.exceeds]) {
+            if !ids.contains(&id.get_ref().as_str()) {
+                let mut d = Diagnostic::error(
+                    "unknown-cell",
+                    at(id.span()),
+                    format!(
+                        "finding `{}` compares cell `{}`, which the file does not define",
+                        f.claim,
+                        id.get_ref()
+                    ),
+                )
+                .with_expected("the `id` of a `[[cell]]`");
+                if let Some(h) = crate::diagnostics::did_you_mean(id.get_ref(), ids.iter().copied())
+                {
+                    d = d.with_hint(h);
+                }
+                return Err(d);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One configuration: a variant, or a modelling choice on top of the default variant.
@@ -325,6 +442,8 @@ pub struct Reproduction {
     pub holds: Vec<(String, f64)>,
     /// Protocols with their own integrator settings (after the run's overrides).
     pub protocol_integrators: Vec<(String, IntegratorSpec)>,
+    /// The protocol file's words for its directions and joints.
+    pub labels: Labels,
 }
 
 impl Reproduction {
@@ -536,6 +655,7 @@ pub fn reproduce(
                 Some((p.name.value.clone(), i))
             })
             .collect(),
+        labels: Labels::of(&pfile),
         holds: pfile
             .holds
             .iter()

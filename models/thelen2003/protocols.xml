@@ -5,7 +5,7 @@
   Angles are signed coordinate values in degrees (ankle_r > 0 = dorsiflexion, knee_r < 0 =
   flexion); times in s; speeds in deg/s.
 -->
-<musclesim-protocols format="1" muscles="muscles.xml"
+<musclesim-protocols format="2" muscles="muscles.xml"
     xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
     xsi:noNamespaceSchemaLocation="../../schemas/protocols.xsd">
 
@@ -15,10 +15,10 @@
   <!-- "In all simulations, the knee was kept at 20 degrees of flexion." -->
   <hold joint="knee_r" angle_deg="-20"/>
 
-  <!-- Tested directions. Agonists are the muscles whose moment arm about the joint has the
+  <!-- Tested directions (format 2: `joint_label` is the joint's name in reports). Agonists are the muscles whose moment arm about the joint has the
        direction's sign at the test angle; the others are antagonists. -->
-  <direction name="df" label="dorsiflexion" joint="ankle_r" sign="1"/>
-  <direction name="pf" label="plantarflexion" joint="ankle_r" sign="-1"/>
+  <direction name="df" label="dorsiflexion" joint="ankle_r" joint_label="ankle" sign="1"/>
+  <direction name="pf" label="plantarflexion" joint="ankle_r" joint_label="ankle" sign="-1"/>
 
   <!-- Table 3, Fig. 3: 5 ms unit pulse; contraction time = onset to peak torque,
        half-relaxation = peak to the first fall to half the peak. -->

@@ -40,14 +40,6 @@ fn xy(s: &DataSeries, x: &str, y: &str) -> Vec<(f64, f64)> {
     }
 }
 
-fn direction_label(d: &str) -> &str {
-    match d {
-        "df" => "dorsiflexion",
-        "pf" => "plantarflexion",
-        o => o,
-    }
-}
-
 /// Curves to CSV: one block per curve, `curve,x,y`.
 fn curves_csv(header: &[String], x: &str, y: &str, charts: &[Chart]) -> String {
     let mut out = String::new();
@@ -93,13 +85,15 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
             let charts: Vec<Chart> = series
                 .iter()
                 .map(|key| {
-                    let dir = key.rsplit('.').next().unwrap_or("");
+                    let key: SeriesKey = key
+                        .parse()
+                        .unwrap_or_else(|_| SeriesKey::new(key, "", None));
+                    let dir = key.direction();
+                    let joint = rep
+                        .labels
+                        .joint(rep.labels.joint_of(dir).unwrap_or("joint"));
                     let mut c = Chart::new(
-                        format!(
-                            "{} ({})",
-                            direction_label(dir),
-                            key.split('.').next().unwrap_or("")
-                        ),
+                        format!("{} ({})", rep.labels.direction(dir), key.protocol()),
                         "time (s)",
                         if f.columns.iter().any(|c| c.contains("excitation")) {
                             "torque (N m) / excitation x 100"
@@ -109,7 +103,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                     );
                     let mut k = 0;
                     for g in &f.groups {
-                        let Some(s) = outcome(rep, g).and_then(|o| o.series.get(*key)) else {
+                        let Some(s) = outcome(rep, g).and_then(|o| o.series.get(&key)) else {
                             continue;
                         };
                         for col in &f.columns {
@@ -120,7 +114,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                                 }
                                 format!("{}: agonist excitation x 100", group_label(rep, g))
                             } else {
-                                format!("{}: net ankle torque", group_label(rep, g))
+                                format!("{}: net {joint} torque", group_label(rep, g))
                             };
                             c.series.push(if col.contains("excitation") {
                                 Series::dashed(label, pts, palette(k))
@@ -143,8 +137,9 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                 .iter()
                 .map(|d| {
                     let mut c = Chart::new(
-                        direction_label(d).to_string(),
-                        "ankle angle (deg, + = dorsiflexion)",
+                        rep.labels.direction(d).to_string(),
+                        rep.labels
+                            .angle_axis(rep.labels.joint_of(d).unwrap_or("joint")),
                         "peak-effort torque (N m)",
                     );
                     let mut k = 0;
@@ -188,14 +183,13 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                 .directions
                 .iter()
                 .map(|d| {
+                    let joint = rep.labels.joint(rep.labels.joint_of(d).unwrap_or("joint"));
                     let mut c = Chart::new(
-                        direction_label(d).to_string(),
-                        "ankle velocity (deg/s, + = lengthening, - = shortening)",
-                        "peak torque / rapid-isometric peak torque",
+                        rep.labels.direction(d).to_string(),
+                        format!("{joint} velocity (deg/s, + = lengthening, - = shortening)"),
+                        format!("peak torque / {} peak torque", norm.replace('_', "-")),
                     );
-                    c.note = Some(format!(
-                        "normalised by the rapid-isometric peak torque at the Table 4 angle ({norm})"
-                    ));
+                    c.note = f.note.clone();
                     for (k, g) in f.groups.iter().enumerate() {
                         let Some(o) = outcome(rep, g) else { continue };
                         let iso_key = SeriesKey::new(norm, d, None).measure(Quantity::PeakTorque);
@@ -220,7 +214,8 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                             pts.push((x, v / iso));
                         }
                         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                        c.series.push(Series::line(group_label(rep, g), pts, palette(k)));
+                        c.series
+                            .push(Series::line(group_label(rep, g), pts, palette(k)));
                     }
                     c
                 })
@@ -233,10 +228,20 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                 f.x.clone().unwrap_or_default(),
                 f.y.clone().unwrap_or_default(),
             );
+            let joint = key
+                .parse::<SeriesKey>()
+                .ok()
+                .and_then(|k| rep.labels.joint_of(k.direction()).map(str::to_string))
+                .unwrap_or_else(|| "joint".into());
             let mut c = Chart::new(
                 f.title.clone(),
-                "ankle angle (deg, + = dorsiflexion)",
-                "net passive torque (N m, + = dorsiflexion)",
+                rep.labels.angle_axis(&joint),
+                f.y_title
+                    .clone()
+                    .unwrap_or_else(|| match rep.labels.positive(&joint) {
+                        Some(p) => format!("net torque (N m, + = {p})"),
+                        None => "net torque (N m)".into(),
+                    }),
             );
             for (k, g) in f.groups.iter().enumerate() {
                 if let Some(s) = outcome(rep, g).and_then(|o| o.series.get(key.as_str())) {
@@ -255,10 +260,16 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
             let model = rep.default_result().models.get(&first.key)?;
             let joint = model.coordinate(f.joint.as_deref().unwrap_or(""))?.0;
             let (from, to) = (f.from_deg.unwrap_or(15.0), f.to_deg.unwrap_or(-45.0));
+            let name = &model.coordinates[joint].name;
             let mut c = Chart::new(
-                format!("moment arms about {}", model.coordinates[joint].name),
-                "ankle angle (deg, + = dorsiflexion)",
-                "moment arm (mm, + = dorsiflexor)",
+                format!("moment arms about {name}"),
+                rep.labels.angle_axis(name),
+                f.y_title
+                    .clone()
+                    .unwrap_or_else(|| match rep.labels.positive(name) {
+                        Some(p) => format!("moment arm (mm, + = {p} moment)"),
+                        None => "moment arm (mm)".into(),
+                    }),
             );
             let mut q = vec![0.0; model.nq()];
             for (name, v) in &rep.holds {

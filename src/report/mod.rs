@@ -73,13 +73,9 @@ pub fn write_results(
         "report.md".into(),
         tables::report_md(rep, &names).as_bytes(),
     )?;
-    for (t, f) in [
-        ("Table 3", "table3.csv"),
-        ("Table 4", "table4.csv"),
-        ("Table 5", "table5.csv"),
-        ("Results text", "results_text.csv"),
-    ] {
-        put(&mut w, f.into(), tables::table_csv(rep, t).as_bytes())?;
+    for t in &rep.paper.table {
+        let csv = tables::table_csv(rep, &t.name);
+        put(&mut w, format!("{}.csv", t.file), csv.as_bytes())?;
     }
     let json =
         serde_json::to_string_pretty(&tables::reproduction_json(rep, f64::NAN)).map_err(|e| {

@@ -73,7 +73,7 @@ fn table_md(rep: &Reproduction, table: &str, out: &mut String) {
     rule.push_str("---|---|");
     let _ = writeln!(out, "{head}\n{rule}");
     for (i, c) in rep.paper.cell.iter().enumerate() {
-        if c.table != table {
+        if c.table.get_ref() != table {
             continue;
         }
         let _ = write!(out, "| {} {}, {} | {} |", c.id, c.row, c.column, c.paper);
@@ -128,7 +128,11 @@ pub fn report_md(rep: &Reproduction, figures: &[String]) -> String {
         }
         let _ = writeln!(out, "- variant `{}`: {w}/{n} within", variant_title(rep, r));
     }
-    out.push_str("\nEach value column is musclesim's; `diff` is the difference from the paper's simulated value (percent for values, points for ratios and losses); `(miss)` marks a cell outside the tolerance. Females' torques and powers follow the males' exactly (x 0.75 x 1.62/1.75) and their times are equal.\n\n");
+    out.push_str("\nEach value column is musclesim's; `diff` is the difference from the paper's simulated value (percent for values, points for ratios and losses); `(miss)` marks a cell outside the tolerance.");
+    if let Some(note) = &rep.paper.note {
+        let _ = write!(out, " {note}");
+    }
+    out.push_str("\n\n");
     out.push_str("## Provenance\n\n");
     for p in provenance(rep) {
         let _ = writeln!(out, "- {p}");
@@ -146,9 +150,9 @@ pub fn report_md(rep: &Reproduction, figures: &[String]) -> String {
         "- work: {} simulations ({:.1} simulated seconds), {} steady-state solves, {} integrator steps ({} rejected), {} derivative evaluations\n",
         s.simulations, s.simulated_seconds, s.steady_state_solves, s.steps, s.rejected_steps, s.evaluations
     );
-    for t in ["Table 3", "Table 4", "Table 5", "Results text"] {
-        let _ = writeln!(out, "## {t}\n");
-        table_md(rep, t, &mut out);
+    for t in &rep.paper.table {
+        let _ = writeln!(out, "## {}\n", t.name);
+        table_md(rep, &t.name, &mut out);
     }
     // Declared misses.
     let misses: Vec<&CellSpec> = rep.paper.cell.iter().filter(|c| c.miss.is_some()).collect();
@@ -238,35 +242,21 @@ fn value(rep: &Reproduction, id: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// The paper's qualitative findings, checked on the default variant.
+/// The paper's qualitative findings (`[[finding]]` of the paper file), checked on the default
+/// variant: each claim with whether every one of its comparisons holds.
 pub fn qualitative(rep: &Reproduction) -> Vec<(String, bool)> {
-    let v = |id: &str| value(rep, id);
-    vec![
-        (
-            "old adults have longer twitch contraction and half-relaxation times (DF and PF)"
-                .into(),
-            v("T3_DF_CT_old") > v("T3_DF_CT_young")
-                && v("T3_PF_CT_old") > v("T3_PF_CT_young")
-                && v("T3_DF_HRT_old") > v("T3_DF_HRT_young")
-                && v("T3_PF_HRT_old") > v("T3_PF_HRT_young"),
-        ),
-        (
-            "old adults have a longer T50 (DF and PF)".into(),
-            v("T4_DF_T50_old") > v("T4_DF_T50_young") && v("T4_PF_T50_old") > v("T4_PF_T50_young"),
-        ),
-        (
-            "plantarflexion strength losses: shortening > isometric > lengthening".into(),
-            v("TX_OM_loss_sho120") > v("TX_OM_loss_iso")
-                && v("TX_OM_loss_iso") > v("TX_OM_loss_len120"),
-        ),
-        (
-            "power losses exceed the isometric strength loss (DF and PF, males and females)".into(),
-            (100.0 - v("T5_PF_ratio_M")) > v("TX_OM_loss_iso")
-                && (100.0 - v("T5_DF_ratio_M")) > v("TX_OM_loss_iso")
-                && (100.0 - v("T5_PF_ratio_F")) > v("TX_OM_loss_iso")
-                && (100.0 - v("T5_DF_ratio_F")) > v("TX_OM_loss_iso"),
-        ),
-    ]
+    rep.paper
+        .finding
+        .iter()
+        .map(|f| {
+            let holds = f.all.iter().all(|c| {
+                let a = value(rep, c.cell.get_ref());
+                let a = if c.complement { 100.0 - a } else { a };
+                a > value(rep, c.exceeds.get_ref())
+            });
+            (f.claim.clone(), holds)
+        })
+        .collect()
 }
 
 /// One CSV for a paper table: a row per cell, a column per variant.
@@ -289,7 +279,7 @@ pub fn table_csv(rep: &Reproduction, table: &str) -> String {
     }
     let _ = writeln!(out, "{head},within_default");
     for (i, c) in rep.paper.cell.iter().enumerate() {
-        if c.table != table {
+        if c.table.get_ref() != table {
             continue;
         }
         let _ = write!(
@@ -347,7 +337,7 @@ pub fn reproduction_json(rep: &Reproduction, wall_seconds: f64) -> serde_json::V
 pub fn terminal_tables(rep: &Reproduction) -> String {
     let mut out = String::new();
     let names: Vec<String> = rep.variants.iter().map(|r| variant_title(rep, r)).collect();
-    for t in ["Table 3", "Table 4", "Table 5", "Results text"] {
+    for t in rep.paper.table.iter().map(|t| t.name.as_str()) {
         let _ = writeln!(out, "{t}");
         let _ = write!(out, "  {:<58} {:>7}", "cell", "paper");
         for n in &names {
@@ -355,7 +345,7 @@ pub fn terminal_tables(rep: &Reproduction) -> String {
         }
         out.push('\n');
         for (i, c) in rep.paper.cell.iter().enumerate() {
-            if c.table != t {
+            if c.table.get_ref() != t {
                 continue;
             }
             let label = format!("{}, {}", c.row, c.column);

@@ -9,11 +9,16 @@ use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, 
 use crate::names::check_path_name;
 use crate::xml::{self, Element};
 
-pub const FORMAT_VERSION: u32 = 1;
+/// The format written by this musclesim: 2 adds `joint_label` on `<direction>`.
+pub const FORMAT_VERSION: u32 = 2;
+/// The oldest format read: a format 1 file loads unchanged (without `joint_label`).
+pub const OLDEST_FORMAT: u32 = 1;
 
 #[derive(Clone, Debug)]
 pub struct ProtocolFile {
     pub index: LineIndex,
+    /// The format version the file declares (read: [`OLDEST_FORMAT`]..=[`FORMAT_VERSION`]).
+    pub format: u32,
     /// The muscle file, relative to the protocol file.
     pub muscles: Spanned<String>,
     pub integrator: IntegratorSpec,
@@ -74,6 +79,78 @@ pub struct DirectionSpec {
     pub sign: f64,
     /// Explicit agonists (overrides the moment-arm rule), when given, each with its span.
     pub agonists: Option<Vec<Spanned<String>>>,
+    /// The joint's name in reports (format 2), when given.
+    pub joint_label: Option<Spanned<String>>,
+}
+
+/// What the protocol file says of its directions and joints, in the words reports use.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Labels {
+    /// (direction name, label, joint, joint label when given, sign)
+    directions: Vec<(String, String, String, Option<String>, f64)>,
+}
+
+impl Labels {
+    /// The labels of a protocol file.
+    pub fn of(file: &ProtocolFile) -> Self {
+        Labels {
+            directions: file
+                .directions
+                .iter()
+                .map(|d| {
+                    (
+                        d.name.value.clone(),
+                        d.label.clone(),
+                        d.joint.value.clone(),
+                        d.joint_label.as_ref().map(|l| l.value.clone()),
+                        d.sign,
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// The label of direction `name` (the name itself when the file has no such direction).
+    pub fn direction<'a>(&'a self, name: &'a str) -> &'a str {
+        self.directions
+            .iter()
+            .find(|d| d.0 == name)
+            .map(|d| d.1.as_str())
+            .unwrap_or(name)
+    }
+
+    /// The joint direction `name` moves, when the file has the direction.
+    pub fn joint_of(&self, name: &str) -> Option<&str> {
+        self.directions
+            .iter()
+            .find(|d| d.0 == name)
+            .map(|d| d.2.as_str())
+    }
+
+    /// The label of `joint`: the `joint_label` of one of its directions, else its name.
+    pub fn joint<'a>(&'a self, joint: &'a str) -> &'a str {
+        self.directions
+            .iter()
+            .filter(|d| d.2 == joint)
+            .find_map(|d| d.3.as_deref())
+            .unwrap_or(joint)
+    }
+
+    /// The label of the direction that moves `joint` positively, when the file has one.
+    pub fn positive(&self, joint: &str) -> Option<&str> {
+        self.directions
+            .iter()
+            .find(|d| d.2 == joint && d.4 > 0.0)
+            .map(|d| d.1.as_str())
+    }
+
+    /// The title of an axis of `joint`'s angle: `ankle angle (deg, + = dorsiflexion)`.
+    pub fn angle_axis(&self, joint: &str) -> String {
+        match self.positive(joint) {
+            Some(p) => format!("{} angle (deg, + = {p})", self.joint(joint)),
+            None => format!("{} angle (deg)", self.joint(joint)),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -472,15 +549,20 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
         return None;
     }
     let mut r = AttrReader::new(root);
+    let mut format = FORMAT_VERSION;
     if let Some(f) = r.required_number("format", d) {
-        if f.value != FORMAT_VERSION as f64 {
+        if (OLDEST_FORMAT..=FORMAT_VERSION).any(|v| f.value == v as f64) {
+            format = f.value as u32;
+        } else {
             d.push(
                 err(
                     "unsupported-format",
                     &f.span,
                     format!("format version {} is not supported", f.value),
                 )
-                .with_expected(format!("format=\"{FORMAT_VERSION}\"")),
+                .with_expected(format!(
+                    "format=\"{FORMAT_VERSION}\" (format {OLDEST_FORMAT} files are read too)"
+                )),
             );
         }
     }
@@ -563,7 +645,14 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                         .map(|(span, value)| Spanned { value, span })
                         .collect()
                 });
-                r.finish(&["name", "label", "joint", "sign", "agonists"], d);
+                // `joint_label` is format 2; in a format 1 file it is an unknown attribute.
+                let joint_label = if format >= 2 {
+                    r.string("joint_label")
+                } else {
+                    None
+                };
+                let attrs = ["name", "label", "joint", "sign", "agonists", "joint_label"];
+                r.finish(&attrs[..if format >= 2 { 6 } else { 5 }], d);
                 check_children(c, &[], d);
                 if let Some(s) = &sign {
                     if s.value != 1.0 && s.value != -1.0 {
@@ -591,6 +680,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                         joint,
                         sign: sign.value,
                         agonists,
+                        joint_label,
                     });
                 }
             }
@@ -615,6 +705,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
         }
     }
     check_counts(root, &integrator, &protocols, d);
+    check_joint_labels(&directions, d);
     // Tests must name defined directions, and a tested joint cannot also be held (the
     // protocol drives it: the hold would be ignored for that protocol and kept for the others).
     let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
@@ -663,12 +754,45 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
     }
     Some(ProtocolFile {
         index: index.clone(),
+        format,
         muscles: muscles?,
         integrator,
         holds,
         directions,
         protocols,
     })
+}
+
+/// Directions of one joint that give it different `joint_label`s: `conflicting-joint-label`
+/// at the later one (reports would take one of them silently).
+fn check_joint_labels(directions: &[DirectionSpec], d: &mut Diagnostics) {
+    for (i, b) in directions.iter().enumerate() {
+        let Some(lb) = &b.joint_label else { continue };
+        let first = directions[..i].iter().find(|a| {
+            a.joint.value == b.joint.value
+                && a.joint_label
+                    .as_ref()
+                    .is_some_and(|la| la.value != lb.value)
+        });
+        if let Some(a) = first {
+            let la = a
+                .joint_label
+                .as_ref()
+                .map(|l| l.value.as_str())
+                .unwrap_or("");
+            d.push(
+                err(
+                    "conflicting-joint-label",
+                    &lb.span,
+                    format!(
+                        "direction `{}` labels joint `{}` `{}`, but direction `{}` labels it `{la}`",
+                        b.name.value, b.joint.value, lb.value, a.name.value
+                    ),
+                )
+                .with_expected(format!("joint_label=\"{la}\" (one label per joint)")),
+            );
+        }
+    }
 }
 
 const PROTOCOL_ATTRS: &[&str] = &[

@@ -15,6 +15,7 @@ mod paths;
 mod pinocchio;
 mod properties;
 mod reference;
+mod report_labels;
 mod robots;
 mod scale;
 mod simulator;
