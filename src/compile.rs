@@ -13,14 +13,10 @@ use crate::dynamics::{
     UrdfOptions,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
-use crate::muscle::{
-    Muscle, MuscleParams, MuscleSettings, PassiveForceBelowOptimal, PennationModel, TendonModel,
-};
+use crate::muscle::{Muscle, PennationModel};
 use crate::path::{Condition, Path, PathPoint, TreeTopology};
-use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
-use crate::spec::params::{
-    parse_override_name, Param, PassiveChoice, PennationChoice, Setting, SettingValue, TendonChoice,
-};
+use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override, Stage};
+use crate::spec::params::{parse_override_name, Param, Setting};
 use crate::spec::urdf::UrdfIndex;
 use crate::spec::{ModelSpec, Sources, UrdfSpec};
 use crate::subject::{self, Resolved, SubjectRequest};
@@ -41,11 +37,22 @@ pub struct LoadOptions {
 }
 
 impl LoadOptions {
-    /// Parse `name=value` overrides as given on the command line.
-    pub fn with_sets(mut self, sets: &[String]) -> Result<Self, Diagnostics> {
+    /// Parse `name=value` overrides as given on the command line (`--set`: before the subject
+    /// rules).
+    pub fn with_sets(self, sets: &[String]) -> Result<Self, Diagnostics> {
+        self.with_stage_sets(sets, Stage::BeforeRules)
+    }
+
+    /// Parse `--set-after name=value` overrides: applied after the subject rules.
+    pub fn with_sets_after(self, sets: &[String]) -> Result<Self, Diagnostics> {
+        self.with_stage_sets(sets, Stage::AfterRules)
+    }
+
+    /// Parse `name=value` overrides of one stage.
+    pub fn with_stage_sets(mut self, sets: &[String], stage: Stage) -> Result<Self, Diagnostics> {
         let mut d = Diagnostics::new();
         for s in sets {
-            match parse_set(s) {
+            match parse_override(s, stage) {
                 Ok(o) => self.overrides.push(o),
                 Err(e) => d.push(e),
             }
@@ -60,9 +67,18 @@ impl LoadOptions {
 
 /// One `--set name=value`.
 pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
+    parse_override(s, Stage::BeforeRules)
+}
+
+/// One `--set name=value` (`stage` before the rules) or `--set-after name=value`.
+pub fn parse_override(s: &str, stage: Stage) -> Result<Override, Diagnostic> {
+    let flag = match stage {
+        Stage::BeforeRules => "--set",
+        Stage::AfterRules => "--set-after",
+    };
     let Some((name, value)) = s.split_once('=') else {
         return Err(
-            Diagnostic::error("bad-set", None, format!("`--set {s}` has no `=`")).with_expected(
+            Diagnostic::error("bad-set", None, format!("`{flag} {s}` has no `=`")).with_expected(
                 "`name=value`, for example `minimum_activation=0.01` or `soleus.f0=3000`",
             ),
         );
@@ -71,7 +87,7 @@ pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
         let mut names: Vec<&str> = Setting::names().collect();
         names.extend(Param::names());
         let last = name.rsplit('.').next().unwrap_or(name);
-        let mut d = Diagnostic::error("unknown-parameter", None, format!("--set: {m}"))
+        let mut d = Diagnostic::error("unknown-parameter", None, format!("{flag}: {m}"))
             .with_expected("a setting, a parameter, or `muscle.parameter`");
         if let Some(h) = did_you_mean(last, names.iter().copied()) {
             d = d.with_hint(h);
@@ -82,7 +98,7 @@ pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
         Diagnostic::error(
             "bad-setting",
             None,
-            format!("--set {name}: `{}` is not valid", value.trim()),
+            format!("{flag} {name}: `{}` is not valid", value.trim()),
         )
         .with_expected(what)
     })?;
@@ -90,7 +106,8 @@ pub fn parse_set(s: &str) -> Result<Override, Diagnostic> {
         target,
         value: value.trim().to_string(),
         span: None,
-        origin: format!("--set {name}"),
+        origin: format!("{flag} {name}"),
+        stage,
     })
 }
 
@@ -443,40 +460,6 @@ fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
     }
 }
 
-fn muscle_settings(r: &Resolved) -> MuscleSettings {
-    let num = |s: Setting| match r.settings.get(&s) {
-        Some(SettingValue::Number(v)) => *v,
-        _ => match subject::default_setting(s) {
-            SettingValue::Number(v) => v,
-            _ => f64::NAN,
-        },
-    };
-    MuscleSettings {
-        minimum_activation: num(Setting::MinimumActivation),
-        pennation_model: match r.settings.get(&Setting::PennationModel) {
-            Some(SettingValue::Pennation(PennationChoice::FixedAngle)) => {
-                PennationModel::FixedAngle
-            }
-            _ => PennationModel::ConstantThickness,
-        },
-        tendon_model: match r.settings.get(&Setting::TendonModel) {
-            Some(SettingValue::Tendon(TendonChoice::Rigid)) => TendonModel::Rigid,
-            _ => TendonModel::Compliant,
-        },
-        fv_extrapolation_threshold: num(Setting::FvExtrapolationThreshold),
-        fv_activation_floor: num(Setting::FvActivationFloor),
-        minimum_fiber_length_ratio: num(Setting::MinimumFiberLengthRatio),
-        maximum_pennation: num(Setting::MaximumPennationDeg).to_radians(),
-        passive_force_below_optimal: match r.settings.get(&Setting::PassiveForceBelowOptimal) {
-            Some(SettingValue::PassiveBelowOptimal(PassiveChoice::AsPrinted)) => {
-                PassiveForceBelowOptimal::AsPrinted
-            }
-            _ => PassiveForceBelowOptimal::Zero,
-        },
-        ..MuscleSettings::default()
-    }
-}
-
 fn build(
     spec: &MuscleFile,
     tree: &Tree,
@@ -490,7 +473,7 @@ fn build(
     let coordinates = coordinates_of(tree);
     let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
     let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
-    let settings = muscle_settings(&resolved);
+    let settings = resolved.settings.to_settings();
     let k = resolved.subject.length_scale;
 
     let mut units = Vec::new();
@@ -602,27 +585,11 @@ fn build(
             );
             continue;
         }
-        let params = MuscleParams {
-            f0: rm.get(Param::F0),
-            l0: rm.get(Param::L0),
-            tendon_slack: rm.tendon_slack,
-            pennation: rm.get(Param::PennationDeg).to_radians(),
-            vmax: rm.get(Param::Vmax),
-            tau_act: rm.get(Param::TauAct),
-            tau_deact: rm.get(Param::TauDeact),
-            eps0_muscle: rm.get(Param::Eps0Muscle),
-            flen: rm.get(Param::Flen),
-            k_pe: rm.get(Param::KPe),
-            gamma: rm.get(Param::Gamma),
-            a_f: rm.get(Param::AF),
-            eps0_tendon: rm.get(Param::Eps0Tendon),
-            f_toe: rm.get(Param::FToe),
-            k_toe: rm.get(Param::KToe),
-        };
+        let params = rm.params.to_params();
         // Constant thickness needs the pennation below its maximum: say it in the file's
         // degrees, at the attribute (Muscle::new would say it in radians, at the muscle).
         let max_deg = settings.maximum_pennation.to_degrees();
-        let pennation_deg = rm.get(Param::PennationDeg);
+        let pennation_deg = rm.params.pennation_deg;
         if settings.pennation_model == PennationModel::ConstantThickness && pennation_deg >= max_deg
         {
             let span = ms
@@ -647,6 +614,19 @@ fn build(
                      pennation_model=\"fixed_angle\"",
                 ),
             );
+            continue;
+        }
+        // Every range was checked at its attribute; what is left is what depends on several
+        // values after the rules (fv_extrapolation_threshold above 1/flen): all of it is said.
+        let errors = Muscle::check(&ms.name.value, &params, &settings);
+        for e in &errors {
+            d.push(Diagnostic::error(
+                "bad-muscle",
+                Some(ms.span.clone()),
+                format!("{e} (after the subject rules and overrides)"),
+            ));
+        }
+        if !errors.is_empty() {
             continue;
         }
         match Muscle::new(ms.name.value.clone(), params, settings.clone()) {
@@ -678,7 +658,10 @@ fn build(
         muscles: units,
         subject: resolved.subject,
         variant: resolved.variant,
-        settings: resolved.settings,
+        settings: Setting::ALL
+            .iter()
+            .map(|s| (*s, resolved.settings.get(*s)))
+            .collect(),
         sources: vec![
             SourceFile {
                 role: "urdf",

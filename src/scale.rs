@@ -12,8 +12,9 @@
 //! |----------------------------|-----------------------------------|---------------|
 //! | k = height / ref. height   | `Subject::length_scale`           | 1             |
 //! | mass ratio (k^3 or m/m_ref)| `Subject::mass_scale`             | 1             |
-//! | L0^M (scaled by k)         | `Param::L0`                       | m             |
-//! | L_s^T / L0^M (invariant)   | `Param::TendonSlackRatio`         | 1             |
+//! | L0^M (scaled by k)         | `ParamSet::l0`                    | m             |
+//! | L_s^T / L0^M (invariant)   | `TendonSlack::Ratio`              | 1             |
+//! | L_s^T (scaled by k)        | `TendonSlack::Length`             | m             |
 //! | F0^M (after age, sex)      | `Param::F0`                       | N             |
 //! | tau_deact, V_max, ...      | `Param::TauDeact`, `Param::Vmax`  | s, L0/s       |
 //! | path point                 | `<point xyz>` (scaled by k)       | m             |
@@ -23,9 +24,10 @@
 //! - The muscle file has a `<subject>` record and no `<subjects>` rules: loading it with
 //!   subject options is the `no-subject-rules` error, so nothing is ever scaled twice.
 //!   `<defaults>` is not written: every muscle carries all fifteen parameters.
-//! - A muscle whose tendon slack length was given in metres (`tendon_slack`) and stays
-//!   absolute after the overrides is written with `tendon_slack` (scaled), not a ratio:
-//!   `ratio x L0` would not always reproduce the same metres to the last bit.
+//! - Each tendon slack is written in the form the resolved parameters carry
+//!   ([`crate::muscle::TendonSlack`]): a length given in metres (`tendon_slack`) that no
+//!   override or rule turned into a ratio is written as `tendon_slack` (scaled), a ratio as
+//!   `tendon_slack_ratio` (invariant): nothing is guessed from the numbers.
 //! - Variants are kept with each override re-expressed as the value it resolves to for this
 //!   subject (a variant's `f0` override becomes the F0 after the age and sex rules), so
 //!   `--variant V` on the written file equals `--variant V` on the source for this subject.
@@ -46,8 +48,9 @@ use std::fmt::Write as _;
 use crate::compile::{self, scale_robot, sha256_hex, LoadOptions, TextSource};
 use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex};
 use crate::model::Model;
+use crate::muscle::TendonSlack;
 use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
-use crate::spec::params::{OverrideTarget, Param, Setting, SettingValue};
+use crate::spec::params::{OverrideTarget, Param, Setting};
 use crate::subject::{self, Resolved, Subject};
 use crate::urdf_text::{self, UrdfIndex};
 use crate::xml;
@@ -514,20 +517,6 @@ fn urdf_xml(
     out
 }
 
-/// A setting's value as the file spells it (numbers in round-trip form).
-fn setting_text(v: &SettingValue) -> String {
-    match v {
-        SettingValue::Number(x) => num(*x),
-        other => other.to_string(),
-    }
-}
-
-/// Whether the resolved tendon slack length is written as `tendon_slack` (metres) rather than
-/// as `tendon_slack_ratio`: only when `ratio x L0` does not reproduce it exactly.
-fn slack_as_length(m: &subject::ResolvedMuscle) -> bool {
-    m.get(Param::TendonSlackRatio) * m.get(Param::L0) != m.tendon_slack
-}
-
 fn write_muscles(
     spec: &MuscleFile,
     base: &Resolved,
@@ -563,12 +552,8 @@ fn write_muscles(
     let _ = writeln!(out, "  <gravity xyz=\"{}\"/>", vec3(&g));
     out.push_str("  <settings");
     for s in Setting::ALL {
-        let v = base
-            .settings
-            .get(&s)
-            .copied()
-            .unwrap_or_else(|| subject::default_setting(s));
-        let _ = write!(out, "\n            {}=\"{}\"", s.name(), setting_text(&v));
+        let v = base.settings.get(s);
+        let _ = write!(out, "\n            {}=\"{v}\"", s.name());
     }
     out.push_str("/>\n");
     let s = &base.subject;
@@ -589,13 +574,14 @@ fn write_muscles(
 
     for (ms, rm) in spec.muscles.iter().zip(&base.muscles) {
         let _ = write!(out, "  <muscle name=\"{}\"", attr(&ms.name.value));
-        let as_length = slack_as_length(rm);
         for p in Param::ALL {
-            if p == Param::TendonSlackRatio && as_length {
-                let _ = write!(out, " tendon_slack=\"{}\"", num(rm.tendon_slack));
-            } else {
-                let _ = write!(out, " {}=\"{}\"", p.name(), num(rm.get(p)));
-            }
+            // The slack in the form the file gave it (a length stays a length).
+            let (name, v) = match (p, rm.params.tendon_slack) {
+                (Param::TendonSlackRatio, TendonSlack::Length(l)) => ("tendon_slack", l),
+                (Param::TendonSlackRatio, TendonSlack::Ratio(r)) => (p.name(), r),
+                _ => (p.name(), rm.params.get(p)),
+            };
+            let _ = write!(out, " {name}=\"{}\"", num(v));
         }
         if !ms.acknowledge.is_empty() {
             let _ = write!(out, " acknowledge=\"{}\"", attr(&ms.acknowledge.join(" ")));
@@ -673,12 +659,8 @@ fn variant_sets(
     for o in sets {
         match &o.target {
             OverrideTarget::Setting(s) => {
-                let v = resolved
-                    .settings
-                    .get(s)
-                    .copied()
-                    .unwrap_or_else(|| subject::default_setting(*s));
-                push(s.name().to_string(), setting_text(&v), &mut out);
+                let v = resolved.settings.get(*s);
+                push(s.name().to_string(), v.to_string(), &mut out);
             }
             OverrideTarget::Param { muscle, param } => {
                 for (ms, rm) in spec.muscles.iter().zip(&resolved.muscles) {
@@ -687,7 +669,7 @@ fn variant_sets(
                     }
                     push(
                         format!("{}.{}", ms.name.value, param.name()),
-                        num(rm.get(*param)),
+                        num(rm.params.get(*param)),
                         &mut out,
                     );
                 }

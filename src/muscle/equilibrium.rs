@@ -2,7 +2,7 @@
 
 use super::model::Muscle;
 use super::params::{MuscleError, TendonModel};
-use super::state::{fiber_length_for_along, MAX_TENDON_STRAIN};
+use super::state::{along_taut, fiber_length_for_along, tendon_strain};
 
 /// Most iterations of the root finder (Brent's method; bisection alone needs about 60 on the
 /// initial bracket at double precision).
@@ -16,8 +16,7 @@ const MAX_ITERATIONS: usize = 300;
 fn balance(m: &Muscle, a_eff: f64, lm_norm: f64, lmt: f64) -> f64 {
     let lm = lm_norm.max(m.d.lm_min_norm);
     let cos = m.cos_pennation(lm);
-    let strain =
-        (lmt / m.params.tendon_slack - lm * cos * m.d.l0_over_ls - 1.0).min(MAX_TENDON_STRAIN);
+    let strain = tendon_strain(m, lm, cos, lmt);
     m.tendon_force_norm(strain) - cos * (a_eff * m.active_force_length(lm) + m.passive_force(lm))
 }
 
@@ -36,9 +35,7 @@ fn effective_activation(m: &Muscle, a: f64) -> f64 {
 /// length in L0.
 pub fn equilibrium_residual(m: &Muscle, a: f64, lm_norm: f64, lmt: f64) -> f64 {
     match m.settings.tendon_model {
-        TendonModel::Rigid => {
-            lm_norm - fiber_length_for_along(m, (lmt - m.params.tendon_slack) / m.params.l0)
-        }
+        TendonModel::Rigid => lm_norm - fiber_length_for_along(m, along_taut(m, lmt)),
         TendonModel::Compliant => {
             let r = balance(m, effective_activation(m, a), lm_norm, lmt);
             if lm_norm <= m.d.lm_min_norm {
@@ -78,10 +75,7 @@ pub fn equilibrium(m: &Muscle, a: f64, lmt: f64) -> Result<f64, MuscleError> {
         });
     }
     if m.settings.tendon_model == TendonModel::Rigid {
-        return Ok(fiber_length_for_along(
-            m,
-            (lmt - m.params.tendon_slack) / m.params.l0,
-        ));
+        return Ok(fiber_length_for_along(m, along_taut(m, lmt)));
     }
     let a_eff = effective_activation(m, a);
     let f = |l: f64| balance(m, a_eff, l, lmt);
@@ -90,7 +84,7 @@ pub fn equilibrium(m: &Muscle, a: f64, lmt: f64) -> Result<f64, MuscleError> {
     if f_lo <= 0.0 {
         return Ok(lo);
     }
-    let taut = fiber_length_for_along(m, (lmt - m.params.tendon_slack) / m.params.l0);
+    let taut = fiber_length_for_along(m, along_taut(m, lmt));
     let mut hi = taut.max(1.0).max(lo) * (1.0 + 1e-12);
     let mut f_hi = f(hi);
     let mut grow = 0;

@@ -83,6 +83,7 @@ mod equilibrium;
 mod model;
 mod params;
 mod state;
+mod table;
 mod velocity;
 
 #[cfg(test)]
@@ -102,6 +103,10 @@ pub use params::{
 pub use state::{
     derivative, evaluate, rigid_fiber_length, tendon_force, MuscleEval,
     MAX_NORMALIZED_FIBER_LENGTH, MAX_TENDON_STRAIN,
+};
+pub use table::{
+    Bound, Param, ParamInfo, ParamSet, Range, Setting, SettingInfo, SettingKind, SettingSet,
+    SettingValue, TendonSlack, EQUILIBRIUM_TOLERANCE, PARAMS, SETTINGS, TENDON_SLACK_LENGTH,
 };
 pub use velocity::{
     fiber_velocity_from_force, force_velocity, ForceVelocityShape, MAX_FORCE_RATIO,

@@ -4,8 +4,8 @@ use super::curves::{exp_limited, tendon_stiffness_with, tendon_toe_constants, EX
 use super::params::{
     MuscleError, MuscleParams, MuscleSettings, PassiveForceBelowOptimal, PennationModel,
 };
+use super::table::{Bound, Param, Range, Setting, SettingKind, TENDON_SLACK_LENGTH};
 use super::velocity::ForceVelocityShape;
-use std::f64::consts::FRAC_PI_2;
 
 /// One muscle ready for evaluation: its name, parameters, settings and derived constants
 /// (toe strain, k_lin, fiber thickness, minimum fiber length, ...). Built by
@@ -55,185 +55,197 @@ pub(crate) struct Derived {
     pub inv_gamma: f64,
 }
 
-fn check(
-    name: &str,
-    parameter: &'static str,
-    value: f64,
-    ok: bool,
-    requirement: &'static str,
-) -> Result<(), MuscleError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(MuscleError::InvalidParameter {
-            muscle: name.to_string(),
-            parameter,
-            value,
-            requirement,
-        })
+/// Radians per degree, as `f64::to_radians` multiplies.
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Each parameter against its declared range ([`crate::muscle::PARAMS`]; the pennation's
+/// degree range in radians, the slack against the `tendon_slack` length range), in declaration
+/// order.
+fn parameter_errors(name: &str, p: &MuscleParams) -> Vec<MuscleError> {
+    let values = [
+        (Param::F0, p.f0),
+        (Param::L0, p.l0),
+        (Param::TendonSlackRatio, p.tendon_slack),
+        (Param::PennationDeg, p.pennation),
+        (Param::Vmax, p.vmax),
+        (Param::TauAct, p.tau_act),
+        (Param::TauDeact, p.tau_deact),
+        (Param::Eps0Muscle, p.eps0_muscle),
+        (Param::Flen, p.flen),
+        (Param::KPe, p.k_pe),
+        (Param::Gamma, p.gamma),
+        (Param::AF, p.a_f),
+        (Param::Eps0Tendon, p.eps0_tendon),
+        (Param::FToe, p.f_toe),
+        (Param::KToe, p.k_toe),
+    ];
+    let mut errors = Vec::new();
+    for (param, value) in values {
+        let (field, range, unit) = match param {
+            Param::PennationDeg => ("pennation", param.info().range.scaled(DEG), " rad"),
+            Param::TendonSlackRatio => ("tendon_slack", TENDON_SLACK_LENGTH.range, " m"),
+            _ => (param.name(), param.info().range, ""),
+        };
+        if !range.contains(value) {
+            errors.push(MuscleError::InvalidParameter {
+                muscle: name.to_string(),
+                parameter: field,
+                value,
+                requirement: format!("{range}{unit}"),
+            });
+        }
     }
+    errors
 }
 
-fn check_setting(
-    name: &str,
-    setting: &'static str,
-    value: f64,
-    ok: bool,
-    requirement: &'static str,
-) -> Result<(), MuscleError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(MuscleError::InvalidSetting {
+/// Each numeric setting against its declared range ([`crate::muscle::SETTINGS`]; the maximum
+/// pennation in radians), the force-velocity threshold also above 1/flen, the equilibrium
+/// tolerance positive.
+fn setting_errors(name: &str, p: &MuscleParams, s: &MuscleSettings) -> Vec<MuscleError> {
+    let declared = |x: Setting| match x.info().kind {
+        SettingKind::Number { range, .. } => range,
+        SettingKind::Choice { .. } => Range::ANY,
+    };
+    let threshold = Range {
+        lower: Bound::Open(1.0 / p.flen),
+        upper: Bound::Open(1.0),
+    };
+    let checks = [
+        (
+            Setting::MinimumActivation,
+            "minimum_activation",
+            s.minimum_activation,
+        ),
+        (
+            Setting::FvExtrapolationThreshold,
+            "fv_extrapolation_threshold",
+            s.fv_extrapolation_threshold,
+        ),
+        (
+            Setting::FvActivationFloor,
+            "fv_activation_floor",
+            s.fv_activation_floor,
+        ),
+        (
+            Setting::MinimumFiberLengthRatio,
+            "minimum_fiber_length_ratio",
+            s.minimum_fiber_length_ratio,
+        ),
+        (
+            Setting::MaximumPennationDeg,
+            "maximum_pennation",
+            s.maximum_pennation,
+        ),
+    ];
+    let mut errors = Vec::new();
+    let mut push = |setting: &'static str, value: f64, requirement: String| {
+        errors.push(MuscleError::InvalidSetting {
             muscle: name.to_string(),
             setting,
             value,
             requirement,
         })
+    };
+    for (setting, field, value) in checks {
+        let range = match setting {
+            Setting::MaximumPennationDeg => declared(setting).scaled(DEG),
+            _ => declared(setting),
+        };
+        if !range.contains(value) {
+            push(field, value, range.to_string());
+        } else if setting == Setting::FvExtrapolationThreshold && !threshold.contains(value) {
+            push(field, value, format!("{threshold} (above 1/flen)"));
+        }
+    }
+    if !Range::POSITIVE.contains(s.equilibrium_tolerance) {
+        push(
+            "equilibrium_tolerance",
+            s.equilibrium_tolerance,
+            "> 0 (F0 units)".to_string(),
+        );
+    }
+    errors
+}
+
+/// The constants that depend only on parameters and settings (computed once, at build).
+fn derive(p: &MuscleParams, s: &MuscleSettings) -> Derived {
+    let (eps_toe, k_lin) = tendon_toe_constants(p.eps0_tendon, p.f_toe, p.k_toe);
+    let sin_max_pennation = s.maximum_pennation.sin();
+    let (thickness_norm, lm_min_norm, lm_min_along_norm) = match s.pennation_model {
+        PennationModel::ConstantThickness => {
+            let h = p.pennation.sin();
+            let lmin = s.minimum_fiber_length_ratio.max(h / sin_max_pennation);
+            let sin_phi = (h / lmin).min(sin_max_pennation);
+            (h, lmin, lmin * (1.0 - sin_phi * sin_phi).sqrt())
+        }
+        PennationModel::FixedAngle => {
+            let lmin = s.minimum_fiber_length_ratio;
+            (0.0, lmin, lmin * p.pennation.cos())
+        }
+    };
+    Derived {
+        eps_toe,
+        k_lin,
+        thickness_norm,
+        sin_max_pennation,
+        cos_fixed: p.pennation.cos(),
+        lm_min_norm,
+        lm_min_along_norm,
+        l0_over_ls: p.l0 / p.tendon_slack,
+        fv: ForceVelocityShape {
+            a_f: p.a_f,
+            f_len: p.flen,
+            extrapolation_threshold: s.fv_extrapolation_threshold,
+            activation_floor: s.fv_activation_floor,
+        },
+        toe_scale: p.f_toe / p.k_toe.exp_m1(),
+        toe_rate: p.k_toe / eps_toe,
+        pe_scale: 1.0 / p.k_pe.exp_m1(),
+        pe_rate: p.k_pe / p.eps0_muscle,
+        inv_gamma: 1.0 / p.gamma,
     }
 }
 
 impl Muscle {
-    /// Validates `params` and `settings` (finite, in range) and derives the constants.
-    /// Errors: [`MuscleError::InvalidParameter`] or [`MuscleError::InvalidSetting`] naming the
-    /// muscle, the field, the value and the requirement.
+    /// Validates `params` and `settings` (finite, in the declared ranges of
+    /// [`crate::muscle::PARAMS`] and [`crate::muscle::SETTINGS`], in SI units) and derives the
+    /// constants. Errors: the first of [`Muscle::check`]'s list.
     pub fn new(
         name: impl Into<String>,
         params: MuscleParams,
         settings: MuscleSettings,
     ) -> Result<Muscle, MuscleError> {
         let name = name.into();
-        let p = &params;
-        let s = &settings;
-        let n = name.as_str();
-        check(n, "f0", p.f0, p.f0 > 0.0, "> 0 N")?;
-        check(n, "l0", p.l0, p.l0 > 0.0, "> 0 m")?;
-        check(
-            n,
-            "tendon_slack",
-            p.tendon_slack,
-            p.tendon_slack > 0.0,
-            "> 0 m",
-        )?;
-        check(
-            n,
-            "pennation",
-            p.pennation,
-            (0.0..FRAC_PI_2).contains(&p.pennation),
-            "in [0, pi/2) rad",
-        )?;
-        check(n, "vmax", p.vmax, p.vmax > 0.0, "> 0 L0/s")?;
-        check(n, "tau_act", p.tau_act, p.tau_act > 0.0, "> 0 s")?;
-        check(n, "tau_deact", p.tau_deact, p.tau_deact > 0.0, "> 0 s")?;
-        check(n, "eps0_muscle", p.eps0_muscle, p.eps0_muscle > 0.0, "> 0")?;
-        check(n, "flen", p.flen, p.flen > 1.0, "> 1")?;
-        check(n, "k_pe", p.k_pe, p.k_pe > 0.0, "> 0")?;
-        check(n, "gamma", p.gamma, p.gamma > 0.0, "> 0")?;
-        check(n, "a_f", p.a_f, p.a_f > 0.0, "> 0")?;
-        check(n, "eps0_tendon", p.eps0_tendon, p.eps0_tendon > 0.0, "> 0")?;
-        check(
-            n,
-            "f_toe",
-            p.f_toe,
-            p.f_toe > 0.0 && p.f_toe < 1.0,
-            "in (0, 1)",
-        )?;
-        check(n, "k_toe", p.k_toe, p.k_toe > 0.0, "> 0")?;
-
-        check_setting(
-            n,
-            "minimum_activation",
-            s.minimum_activation,
-            (0.0..1.0).contains(&s.minimum_activation),
-            "in [0, 1)",
-        )?;
-        check_setting(
-            n,
-            "fv_extrapolation_threshold",
-            s.fv_extrapolation_threshold,
-            s.fv_extrapolation_threshold > 1.0 / p.flen && s.fv_extrapolation_threshold < 1.0,
-            "in (1/flen, 1)",
-        )?;
-        check_setting(
-            n,
-            "fv_activation_floor",
-            s.fv_activation_floor,
-            s.fv_activation_floor > 0.0 && s.fv_activation_floor <= 1.0,
-            "in (0, 1]",
-        )?;
-        check_setting(
-            n,
-            "minimum_fiber_length_ratio",
-            s.minimum_fiber_length_ratio,
-            s.minimum_fiber_length_ratio > 0.0 && s.minimum_fiber_length_ratio < 1.0,
-            "in (0, 1)",
-        )?;
-        check_setting(
-            n,
-            "maximum_pennation",
-            s.maximum_pennation,
-            s.maximum_pennation > 0.0 && s.maximum_pennation < FRAC_PI_2,
-            "in (0, pi/2) rad",
-        )?;
-        check_setting(
-            n,
-            "equilibrium_tolerance",
-            s.equilibrium_tolerance,
-            s.equilibrium_tolerance > 0.0,
-            "> 0 (F0 units)",
-        )?;
-        if s.pennation_model == PennationModel::ConstantThickness
-            && p.pennation >= s.maximum_pennation
-        {
-            return Err(MuscleError::InvalidParameter {
-                muscle: name,
-                parameter: "pennation",
-                value: p.pennation,
-                requirement: "it must be below the maximum pennation for constant thickness",
-            });
+        if let Some(e) = Muscle::check(&name, &params, &settings).into_iter().next() {
+            return Err(e);
         }
-
-        let (eps_toe, k_lin) = tendon_toe_constants(p.eps0_tendon, p.f_toe, p.k_toe);
-        let sin_max_pennation = s.maximum_pennation.sin();
-        let (thickness_norm, lm_min_norm, lm_min_along_norm) = match s.pennation_model {
-            PennationModel::ConstantThickness => {
-                let h = p.pennation.sin();
-                let lmin = s.minimum_fiber_length_ratio.max(h / sin_max_pennation);
-                let sin_phi = (h / lmin).min(sin_max_pennation);
-                (h, lmin, lmin * (1.0 - sin_phi * sin_phi).sqrt())
-            }
-            PennationModel::FixedAngle => {
-                let lmin = s.minimum_fiber_length_ratio;
-                (0.0, lmin, lmin * p.pennation.cos())
-            }
-        };
-        let d = Derived {
-            eps_toe,
-            k_lin,
-            thickness_norm,
-            sin_max_pennation,
-            cos_fixed: p.pennation.cos(),
-            lm_min_norm,
-            lm_min_along_norm,
-            l0_over_ls: p.l0 / p.tendon_slack,
-            fv: ForceVelocityShape {
-                a_f: p.a_f,
-                f_len: p.flen,
-                extrapolation_threshold: s.fv_extrapolation_threshold,
-                activation_floor: s.fv_activation_floor,
-            },
-            toe_scale: p.f_toe / p.k_toe.exp_m1(),
-            toe_rate: p.k_toe / eps_toe,
-            pe_scale: 1.0 / p.k_pe.exp_m1(),
-            pe_rate: p.k_pe / p.eps0_muscle,
-            inv_gamma: 1.0 / p.gamma,
-        };
+        let d = derive(&params, &settings);
         Ok(Muscle {
             name,
             params,
             settings,
             d,
         })
+    }
+
+    /// Every [`MuscleError::InvalidParameter`] and [`MuscleError::InvalidSetting`] of `params`
+    /// and `settings` (empty when [`Muscle::new`] accepts them), each naming the muscle, the
+    /// field, the value and the requirement.
+    pub fn check(name: &str, params: &MuscleParams, settings: &MuscleSettings) -> Vec<MuscleError> {
+        let mut errors = parameter_errors(name, params);
+        errors.extend(setting_errors(name, params, settings));
+        if settings.pennation_model == PennationModel::ConstantThickness
+            && params.pennation >= settings.maximum_pennation
+        {
+            errors.push(MuscleError::InvalidParameter {
+                muscle: name.to_string(),
+                parameter: "pennation",
+                value: params.pennation,
+                requirement: "it must be below the maximum pennation for constant thickness"
+                    .to_string(),
+            });
+        }
+        errors
     }
 
     /// Toe strain eps_toe^T of Eq. 5 derived from continuity (dimensionless).

@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use super::table::{Param, SettingSet};
+
 /// How the pennation angle follows the fiber length.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PennationModel {
@@ -73,24 +75,26 @@ impl MuscleParams {
     /// Young-adult parameters of the paper (Table 1 young, Appendix constants) for a muscle of
     /// Table 2: `f0` (N), `l0` (m), `tendon_slack` (m), `pennation` (rad).
     /// Vmax 10 L0/s, tau_act 15 ms, tau_deact 50 ms, eps0M 0.6, Flen 1.4, k_PE 5, gamma 0.45,
-    /// A_f 0.25, eps0T 0.04, F_toe 0.33, k_toe 3.
+    /// A_f 0.25, eps0T 0.04, F_toe 0.33, k_toe 3: the `young_adult` column of
+    /// [`crate::muscle::PARAMS`].
     pub fn young_adult(f0: f64, l0: f64, tendon_slack: f64, pennation: f64) -> Self {
+        let young = |p: Param| p.info().young_adult.unwrap_or(f64::NAN);
         MuscleParams {
             f0,
             l0,
             tendon_slack,
             pennation,
-            vmax: 10.0,
-            tau_act: 0.015,
-            tau_deact: 0.050,
-            eps0_muscle: 0.6,
-            flen: 1.4,
-            k_pe: 5.0,
-            gamma: 0.45,
-            a_f: 0.25,
-            eps0_tendon: 0.04,
-            f_toe: 0.33,
-            k_toe: 3.0,
+            vmax: young(Param::Vmax),
+            tau_act: young(Param::TauAct),
+            tau_deact: young(Param::TauDeact),
+            eps0_muscle: young(Param::Eps0Muscle),
+            flen: young(Param::Flen),
+            k_pe: young(Param::KPe),
+            gamma: young(Param::Gamma),
+            a_f: young(Param::AF),
+            eps0_tendon: young(Param::Eps0Tendon),
+            f_toe: young(Param::FToe),
+            k_toe: young(Param::KToe),
         }
     }
 
@@ -130,8 +134,7 @@ pub struct MuscleSettings {
     /// Maximum pennation angle (rad), in (0, pi/2); with constant thickness it bounds the fiber
     /// length below at h / sin(max). Default acos(0.1) (84.26 deg).
     pub maximum_pennation: f64,
-    /// Eq. 3 below L0. Default as printed (the literal reading; the reference text does
-    /// not say otherwise).
+    /// Eq. 3 below L0. Default zero (as OpenSim and the independent implementation).
     pub passive_force_below_optimal: PassiveForceBelowOptimal,
     /// Largest accepted |residual| of [`crate::muscle::equilibrium`] (normalised force, F0
     /// units), > 0. Default 1e-10.
@@ -139,18 +142,9 @@ pub struct MuscleSettings {
 }
 
 impl Default for MuscleSettings {
+    /// The declared defaults of [`crate::muscle::SETTINGS`] (maximum pennation acos(0.1)).
     fn default() -> Self {
-        MuscleSettings {
-            minimum_activation: 0.0,
-            pennation_model: PennationModel::ConstantThickness,
-            tendon_model: TendonModel::Compliant,
-            fv_extrapolation_threshold: 0.95,
-            fv_activation_floor: 0.001,
-            minimum_fiber_length_ratio: 0.01,
-            maximum_pennation: 0.1_f64.acos(),
-            passive_force_below_optimal: PassiveForceBelowOptimal::Zero,
-            equilibrium_tolerance: 1e-10,
-        }
+        SettingSet::default().to_settings()
     }
 }
 
@@ -181,7 +175,7 @@ pub enum MuscleError {
         /// Value given.
         value: f64,
         /// What the value must satisfy.
-        requirement: &'static str,
+        requirement: String,
     },
     /// A setting is not finite or outside its range.
     InvalidSetting {
@@ -192,7 +186,7 @@ pub enum MuscleError {
         /// Value given.
         value: f64,
         /// What the value must satisfy.
-        requirement: &'static str,
+        requirement: String,
     },
     /// Activation or musculotendon length given to the equilibrium is not finite.
     NonFiniteState {

@@ -52,6 +52,22 @@ pub struct MuscleEval {
     pub tendon_slack: bool,
 }
 
+/// Tendon strain eps = L^T / L_s^T - 1 with L^T = L^MT - L^M cos(alpha) (Appendix), from the
+/// normalised fiber length `lm` (L0), the pennation cosine `cos` and the musculotendon length
+/// `lmt` (m); dimensionless, bounded above by [`MAX_TENDON_STRAIN`]. The one place of this
+/// formula (the compliant state, [`tendon_force`] and the equilibrium use it).
+#[inline]
+pub(crate) fn tendon_strain(m: &Muscle, lm: f64, cos: f64, lmt: f64) -> f64 {
+    (lmt / m.params.tendon_slack - lm * cos * m.d.l0_over_ls - 1.0).min(MAX_TENDON_STRAIN)
+}
+
+/// (L^MT - L_s^T) / L0: the fiber's projection on the line of action when the tendon is at its
+/// slack length (normalised; the rigid tendon's fiber, the compliant equilibrium's bracket).
+#[inline]
+pub(crate) fn along_taut(m: &Muscle, lmt: f64) -> f64 {
+    (lmt - m.params.tendon_slack) / m.params.l0
+}
+
 /// Intermediate quantities of the compliant-tendon state, shared by [`derivative`] and
 /// [`evaluate`] (all normalised).
 struct CompliantCore {
@@ -74,9 +90,7 @@ fn compliant_core(m: &Muscle, a: f64, lm_norm: f64, lmt: f64) -> CompliantCore {
     let at_bound = lm_norm <= d.lm_min_norm;
     let lm = lm_norm.clamp(d.lm_min_norm, MAX_NORMALIZED_FIBER_LENGTH);
     let cos = m.cos_pennation(lm);
-    // Tendon strain from L^T = L^MT - L^M cos(alpha), in units of L_s^T.
-    let strain =
-        (lmt / m.params.tendon_slack - lm * cos * d.l0_over_ls - 1.0).min(MAX_TENDON_STRAIN);
+    let strain = tendon_strain(m, lm, cos, lmt);
     let fse = m.tendon_force_norm(strain);
     let fal = m.active_force_length(lm);
     let fpe = m.passive_force(lm);
@@ -110,8 +124,7 @@ pub fn tendon_force(m: &Muscle, a: f64, lm_norm: f64, lmt: f64) -> f64 {
             let d = &m.d;
             let lm = lm_norm.clamp(d.lm_min_norm, MAX_NORMALIZED_FIBER_LENGTH);
             let cos = m.cos_pennation(lm);
-            let strain = (lmt / m.params.tendon_slack - lm * cos * d.l0_over_ls - 1.0)
-                .min(MAX_TENDON_STRAIN);
+            let strain = tendon_strain(m, lm, cos, lmt);
             m.tendon_force_norm(strain) * m.params.f0
         }
         TendonModel::Rigid => evaluate(m, a, lm_norm, lmt, 0.0).tendon_force,
@@ -144,7 +157,7 @@ pub fn derivative(m: &Muscle, u: f64, a: f64, lm_norm: f64, lmt: f64) -> (f64, f
 /// thickness) or (L^MT - L_s^T) / cos(alpha0) (fixed angle), bounded below by the minimum fiber
 /// length (then the tendon is slack). Also valid as a geometric guess for a compliant muscle.
 pub fn rigid_fiber_length(m: &Muscle, lmt: f64) -> f64 {
-    m.params.l0 * fiber_length_for_along(m, (lmt - m.params.tendon_slack) / m.params.l0)
+    m.params.l0 * fiber_length_for_along(m, along_taut(m, lmt))
 }
 
 /// Normalised fiber length whose projection on the line of action is `along_norm` (L0),
@@ -226,7 +239,7 @@ fn evaluate_rigid(m: &Muscle, a: f64, lmt: f64, vmt: f64) -> MuscleEval {
     let p = &m.params;
     let d = &m.d;
     let a_c = a.clamp(m.settings.minimum_activation, 1.0);
-    let along = (lmt - p.tendon_slack) / p.l0;
+    let along = along_taut(m, lmt);
     let slack = along <= d.lm_min_along_norm;
     let lm = fiber_length_for_along(m, along).min(MAX_NORMALIZED_FIBER_LENGTH);
     let cos = m.cos_pennation(lm);

@@ -11,6 +11,7 @@ use std::collections::BTreeMap;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
 use super::reader::{check_children, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::muscle::{ParamSet, TendonSlack, TENDON_SLACK_LENGTH};
 use crate::names::{check_model_name, check_path_name};
 use crate::xml::{self, Element};
 
@@ -45,8 +46,8 @@ pub struct MuscleSpec {
     pub span: Span,
     /// Parameters given on the muscle element.
     pub params: BTreeMap<Param, Spanned<f64>>,
-    /// An absolute tendon slack length (m), instead of `tendon_slack_ratio`.
-    pub tendon_slack: Option<Spanned<f64>>,
+    /// The tendon slack as written: `tendon_slack_ratio` (a ratio) or `tendon_slack` (m).
+    pub tendon_slack: Option<Spanned<TendonSlack>>,
     pub points: Vec<PointSpec>,
     /// Warning codes the file acknowledges for this muscle.
     pub acknowledge: Vec<String>,
@@ -124,7 +125,7 @@ pub struct Variant {
     pub sets: Vec<Override>,
 }
 
-/// One `name=value` override, from a variant or from `--set`.
+/// One `name=value` override, from a variant, `--set` or `--set-after`.
 #[derive(Clone, Debug)]
 pub struct Override {
     pub target: OverrideTarget,
@@ -132,6 +133,53 @@ pub struct Override {
     /// Where it came from (a variant's `<set>`); `None` for the command line.
     pub span: Option<Span>,
     pub origin: String,
+    /// When it applies, relative to the subject rules.
+    pub stage: Stage,
+}
+
+/// When an override applies (see [`crate::subject`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Stage {
+    /// Before the subject rules, on the file as written (a variant's `<set>`, `--set`): a rule
+    /// may replace it.
+    #[default]
+    BeforeRules,
+    /// After the subject rules and height scaling (`--set-after`): the subject's final value.
+    AfterRules,
+}
+
+impl MuscleFile {
+    /// Muscle `i`'s parameters as written: its own attributes, else `<defaults>`. `Err` lists
+    /// the parameters neither gives (the reader reports them as `missing-parameter`).
+    pub fn params_as_written(&self, i: usize) -> Result<ParamSet, Vec<Param>> {
+        let m = &self.muscles[i];
+        let get = |p: Param| {
+            m.params
+                .get(&p)
+                .or_else(|| self.defaults.get(&p))
+                .map(|s| s.value)
+        };
+        match &m.tendon_slack {
+            Some(slack) => ParamSet::from_lookup(get, slack.value),
+            None => match ParamSet::from_lookup(get, TendonSlack::Ratio(f64::NAN)) {
+                Ok(_) => Err(vec![Param::TendonSlackRatio]),
+                Err(mut missing) => {
+                    missing.insert(0, Param::TendonSlackRatio);
+                    Err(missing)
+                }
+            },
+        }
+    }
+}
+
+/// `missing-parameter` at the muscle: neither it nor `<defaults>` gives `p`.
+pub fn missing_parameter(m: &MuscleSpec, p: Param) -> Diagnostic {
+    Diagnostic::error(
+        "missing-parameter",
+        Some(m.span.clone()),
+        format!("muscle `{}` has no value for `{p}`", m.name.value),
+    )
+    .with_expected(format!("`{p}` on the muscle or in `<defaults>`"))
 }
 
 /// Read and check a muscle file's text. `file` is the name used in diagnostics.
@@ -371,7 +419,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         }
     }
 
-    Some(MuscleFile {
+    let file = MuscleFile {
         index: index.clone(),
         root: root.span.clone(),
         name,
@@ -385,7 +433,27 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         subject,
         variants,
         default_variant,
-    })
+    };
+    // Only on an otherwise clean file: a parameter written with a bad value, or a missing
+    // required attribute, is reported already.
+    if !d.has_errors() {
+        check_complete(&file, d);
+    }
+    Some(file)
+}
+
+/// Every muscle has every parameter, on itself or in `<defaults>` (a muscle without any slack
+/// is `missing-attribute` already).
+fn check_complete(file: &MuscleFile, d: &mut Diagnostics) {
+    for (i, m) in file.muscles.iter().enumerate() {
+        if let Err(missing) = file.params_as_written(i) {
+            for p in missing {
+                if p != Param::TendonSlackRatio {
+                    d.push(missing_parameter(m, p));
+                }
+            }
+        }
+    }
 }
 
 fn missing(el: &Element, attr: &str, d: &mut Diagnostics) {
@@ -482,19 +550,30 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             params.insert(p, v);
         }
     }
-    let tendon_slack = r.number("tendon_slack", d);
-    if let Some(ts) = &tendon_slack {
-        if !(ts.value > 0.0) {
+    let slack_length = r.number(TENDON_SLACK_LENGTH.name, d);
+    if let Some(ts) = &slack_length {
+        if !TENDON_SLACK_LENGTH.range.contains(ts.value) {
             d.push(
                 Diagnostic::error(
                     "out-of-range",
                     Some(ts.span.clone()),
                     format!("`tendon_slack` = {} is out of range", ts.value),
                 )
-                .with_expected("a positive length in m"),
+                .with_expected(format!("a length {} m", TENDON_SLACK_LENGTH.range)),
             );
         }
     }
+    let tendon_slack = match (params.get(&Param::TendonSlackRatio), slack_length) {
+        (Some(r), None) => Some(Spanned {
+            value: TendonSlack::Ratio(r.value),
+            span: r.span.clone(),
+        }),
+        (None, Some(l)) => Some(Spanned {
+            value: TendonSlack::Length(l.value),
+            span: l.span,
+        }),
+        _ => None,
+    };
     let mut acknowledge = Vec::new();
     if let Some(a) = r.string("acknowledge") {
         for (span, code) in super::reader::token_spans(&a) {
@@ -847,6 +926,7 @@ fn read_variant(c: &Element, d: &mut Diagnostics) -> Option<Variant> {
                         value: v.value,
                         span: Some(n.span),
                         origin: String::new(),
+                        stage: Stage::BeforeRules,
                     });
                 }
                 Err(msg) => {
@@ -882,7 +962,7 @@ pub fn check_override_value(target: &OverrideTarget, value: &str) -> Result<(), 
         OverrideTarget::Setting(s) => s.parse(value).map(|_| ()),
         OverrideTarget::Param { param, .. } => {
             let v: f64 = value.trim().parse().map_err(|_| "a number".to_string())?;
-            param.check(v).map_err(str::to_string)
+            param.check(v)
         }
     }
 }
