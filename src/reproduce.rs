@@ -408,6 +408,9 @@ pub struct Config {
     pub name: String,
     pub variant: Option<String>,
     pub sets: Vec<String>,
+    /// `--set-after` overrides (after the subject rules); not in the JSON when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sets_after: Vec<String>,
     #[serde(skip)]
     pub run: RunOptions,
 }
@@ -480,6 +483,8 @@ pub struct ReproduceOptions {
     pub parallel: bool,
     /// Extra overrides for every configuration.
     pub sets: Vec<String>,
+    /// Extra overrides for every configuration, after the subject rules (`--set-after`).
+    pub sets_after: Vec<String>,
     /// Compute the cells only, not the series behind the figures (`--json`).
     pub skip_series: bool,
     /// Multiply every protocol's tolerances by this (convergence checks).
@@ -515,7 +520,8 @@ fn load_model(
         balance_inertia,
         ..Default::default()
     }
-    .with_sets(&cfg.sets)?;
+    .with_sets(&cfg.sets)?
+    .with_sets_after(&cfg.sets_after)?;
     compile::compile_spec(files.model_spec()?, &opts).map(|(m, _)| m)
 }
 
@@ -546,6 +552,7 @@ pub fn reproduce(
         name: first.clone().unwrap_or_else(|| "none".into()),
         variant: first.clone(),
         sets: opts.sets.clone(),
+        sets_after: opts.sets_after.clone(),
         run: run_base.clone(),
     });
     if opts.only_variant.is_none() {
@@ -555,6 +562,7 @@ pub fn reproduce(
                     name: v.clone(),
                     variant: Some(v.clone()),
                     sets: opts.sets.clone(),
+                    sets_after: opts.sets_after.clone(),
                     run: run_base.clone(),
                 });
             }
@@ -582,6 +590,7 @@ pub fn reproduce(
                 name: c.name.clone(),
                 variant: first.clone(),
                 sets,
+                sets_after: opts.sets_after.clone(),
                 run,
             });
         }

@@ -119,16 +119,15 @@ impl SubjectArgs {
 /// Load options from the subject and model flags.
 pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOptions, CliError> {
     // One value per name: a second `--set` of the same name is refused, not last-one-wins.
-    for (i, s) in model.sets.iter().enumerate() {
-        let name = |s: &str| s.split_once('=').map(|(n, _)| n.trim().to_string());
-        if let Some(n) = name(s) {
-            if let Some(first) = model.sets[..i]
-                .iter()
-                .find(|t| name(t).as_ref() == Some(&n))
-            {
-                return Err(CliError::Usage(format!(
-                    "--set {n} is given twice (`--set {first}` and `--set {s}`)"
-                )));
+    for (flag, sets) in [("--set", &model.sets), ("--set-after", &model.sets_after)] {
+        for (i, s) in sets.iter().enumerate() {
+            let name = |s: &str| s.split_once('=').map(|(n, _)| n.trim().to_string());
+            if let Some(n) = name(s) {
+                if let Some(first) = sets[..i].iter().find(|t| name(t).as_ref() == Some(&n)) {
+                    return Err(CliError::Usage(format!(
+                        "{flag} {n} is given twice (`{flag} {first}` and `{flag} {s}`)"
+                    )));
+                }
             }
         }
     }
@@ -139,6 +138,7 @@ pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOpti
         ..Default::default()
     }
     .with_sets(&model.sets)
+    .and_then(|o| o.with_sets_after(&model.sets_after))
     .map_err(CliError::Invalid)
 }
 

@@ -52,6 +52,10 @@ pub struct ModelArgs {
     /// `soleus.f0=3000` (repeatable; applied to the file's values before the subject rules).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub sets: Vec<String>,
+    /// Override a setting or parameter after the subject rules and height scaling (repeatable):
+    /// `--age old --set-after tau_deact=0.05` is old with the young deactivation.
+    #[arg(long = "set-after", value_name = "NAME=VALUE")]
+    pub sets_after: Vec<String>,
     #[command(flatten)]
     pub urdf: UrdfArgs,
 }
@@ -116,6 +120,9 @@ pub enum Command {
         /// Override a setting or parameter for every configuration (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
+        /// Override a setting or parameter after the subject rules (repeatable).
+        #[arg(long = "set-after", value_name = "NAME=VALUE")]
+        sets_after: Vec<String>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -207,6 +214,9 @@ pub enum Command {
         /// `soleus.f0=3000` (repeatable; applied before the subject rules).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
+        /// Override a setting or parameter after the subject rules (repeatable).
+        #[arg(long = "set-after", value_name = "NAME=VALUE")]
+        sets_after: Vec<String>,
         /// Output folder (created if needed; other files in it are left alone).
         #[arg(long)]
         out: PathBuf,
@@ -253,6 +263,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
             atol,
             jobs,
             sets,
+            sets_after,
             quiet,
             tolerance_factor,
             urdf,
@@ -268,6 +279,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
                 atol,
                 jobs,
                 sets,
+                sets_after,
                 quiet,
                 tolerance_factor,
                 balance_inertia: urdf.balance_inertia,
@@ -327,6 +339,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
             subject,
             variant,
             sets,
+            sets_after,
             out,
             urdf_args,
         } => scale::run(
@@ -337,6 +350,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
                 subject,
                 variant,
                 sets,
+                sets_after,
                 out,
                 balance_inertia: urdf_args.balance_inertia,
             },

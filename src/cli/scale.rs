@@ -19,6 +19,7 @@ pub struct Options {
     pub subject: SubjectArgs,
     pub variant: Option<String>,
     pub sets: Vec<String>,
+    pub sets_after: Vec<String>,
     pub out: PathBuf,
     pub balance_inertia: bool,
 }
@@ -35,6 +36,7 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
         &ModelArgs {
             variant: o.variant.clone(),
             sets: o.sets.clone(),
+            sets_after: o.sets_after.clone(),
             urdf: UrdfArgs {
                 balance_inertia: o.balance_inertia,
             },

@@ -11,6 +11,7 @@ mod muscle_opensim;
 mod opensim_fixtures;
 mod opensim_protocol;
 mod output_rules;
+mod overrides;
 mod param_table;
 mod paths;
 mod pinocchio;
