@@ -78,7 +78,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .into_iter()
     .enumerate()
     {
-        let vmax = m.params.vmax;
+        let vmax = m.params().vmax;
         let shape = m.force_velocity_shape();
         fv.series.push(Series::line(
             label,

@@ -283,7 +283,7 @@ pub fn sample_muscles(model: &Model, data: &mut Data, q: &[f64]) -> Option<Vec<M
                 MuscleSample {
                     lmt: e.length,
                     arms: arms.clone(),
-                    rest: static_state(u, u.muscle.settings.minimum_activation, e.length),
+                    rest: static_state(u, u.muscle.settings().minimum_activation, e.length),
                     active: static_state(u, 1.0, e.length),
                 }
             })
@@ -395,8 +395,8 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
                 );
             }
         }
-        let ls = unit.muscle.params.tendon_slack;
-        let a_rest = unit.muscle.settings.minimum_activation;
+        let ls = unit.muscle.params().tendon_slack;
+        let a_rest = unit.muscle.settings().minimum_activation;
         for &c in &unit.path.coordinates {
             let co = &model.coordinates[c];
             let rev = co.revolute;

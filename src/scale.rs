@@ -883,7 +883,7 @@ mod tests {
                 &LoadOptions::default(),
             )
             .unwrap();
-            let slack = |x: &Model| x.muscles[0].muscle.params.tendon_slack;
+            let slack = |x: &Model| x.muscles[0].muscle.params().tendon_slack;
             assert_eq!(slack(&written).to_bits(), slack(&mem).to_bits());
             assert!((slack(&written) - 0.13 * 1.1 * k).abs() < 1e-15);
             assert!(f.muscles_text.contains("acknowledge=\"moment-arm-sign\""));

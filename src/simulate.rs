@@ -196,7 +196,7 @@ impl StateLayout {
         let mut compliant = Vec::new();
         for m in &model.muscles {
             muscle_offset.push(off);
-            let c = m.muscle.settings.tendon_model == TendonModel::Compliant;
+            let c = m.muscle.settings().tendon_model == TendonModel::Compliant;
             compliant.push(c);
             off += if c { 2 } else { 1 };
         }
@@ -394,7 +394,7 @@ impl<'m> Simulator<'m> {
         for (m, unit) in self.model.muscles.iter().enumerate() {
             let a0 = match &self.config.initial_activation {
                 Some(a) => a[m],
-                None => unit.muscle.settings.minimum_activation,
+                None => unit.muscle.settings().minimum_activation,
             };
             let off = self.layout.muscle_offset[m];
             y[off] = a0;

@@ -123,7 +123,7 @@ fn muscles(model: &Model, out: &mut String) {
     );
     let bodies = model.tree.bodies();
     for u in &model.muscles {
-        let p = &u.muscle.params;
+        let p = &u.muscle.params();
         let _ = writeln!(
             out,
             "  {}: F0 {:.1} N, L0 {:.4} m, Ls {:.4} m ({:.3} L0), pennation {:.2} deg, vmax {} L0/s",

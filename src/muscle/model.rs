@@ -15,11 +15,12 @@ use super::velocity::ForceVelocityShape;
 pub struct Muscle {
     /// Name used in every error message.
     pub name: String,
-    /// Parameters (SI).
-    pub params: MuscleParams,
-    /// Settings.
-    pub settings: MuscleSettings,
-    pub(crate) d: Derived,
+    /// Parameters (SI). Private beside the derived cache `d`, which depends on them: read
+    /// them with [`Muscle::params`]; to change one, build a new muscle.
+    pub(super) params: MuscleParams,
+    /// Settings; read with [`Muscle::settings`].
+    pub(super) settings: MuscleSettings,
+    pub(super) d: Derived,
 }
 
 /// Constants that depend only on parameters and settings.
@@ -249,6 +250,16 @@ impl Muscle {
     }
 
     /// Toe strain eps_toe^T of Eq. 5 derived from continuity (dimensionless).
+    /// The parameters (SI) the muscle was built from.
+    pub fn params(&self) -> &MuscleParams {
+        &self.params
+    }
+
+    /// The settings the muscle was built with.
+    pub fn settings(&self) -> &MuscleSettings {
+        &self.settings
+    }
+
     pub fn toe_strain(&self) -> f64 {
         self.d.eps_toe
     }

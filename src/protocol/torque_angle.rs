@@ -88,8 +88,8 @@ fn steady_torque(
             -1 => p.antagonists.final_value(),
             _ => 0.0,
         };
-        let a = u.max(unit.muscle.settings.minimum_activation);
-        let lm = match unit.muscle.settings.tendon_model {
+        let a = u.max(unit.muscle.settings().minimum_activation);
+        let lm = match unit.muscle.settings().tendon_model {
             muscle::TendonModel::Compliant => muscle::equilibrium(&unit.muscle, a, e.length)
                 .map_err(|err| SimError::Equilibrium {
                     muscle: unit.muscle.name.clone(),

@@ -146,7 +146,7 @@ fn subject_rules_give_the_papers_groups() {
     let df = |m: &Model| {
         m.muscles[m.muscle("dorsiflexors").unwrap().0]
             .muscle
-            .params
+            .params()
             .clone()
     };
     let ym = df(&shipped("young", "male", None));
@@ -175,7 +175,7 @@ fn subject_rules_give_the_papers_groups() {
         let m = shipped("young", "male", v);
         let p = &m.muscles[m.muscle("gastrocnemius").unwrap().0]
             .muscle
-            .params;
+            .params();
         p.tendon_slack / p.l0
     };
     assert!((g(None) - 8.051).abs() < 1e-12);

@@ -71,7 +71,7 @@ fn fiber_velocity_and_tendon_force_match_opensim() {
         let v_os = num(r, "fiber_velocity");
         let f_os = num(r, "tendon_force");
         // absolute floors: 1e-9 L0 Vmax and 1e-9 F0
-        let v_abs = 1e-9 * m.params.l0 * m.params.vmax;
+        let v_abs = 1e-9 * m.params().l0 * m.params().vmax;
         assert!(
             close(e.fiber_velocity, v_os, v_abs),
             "{} a {a} lm {lm} lmt {lmt}: fiber velocity {} vs OpenSim {v_os}",
@@ -79,7 +79,7 @@ fn fiber_velocity_and_tendon_force_match_opensim() {
             e.fiber_velocity
         );
         assert!(
-            close(e.tendon_force, f_os, 1e-9 * m.params.f0),
+            close(e.tendon_force, f_os, 1e-9 * m.params().f0),
             "{} a {a} lm {lm} lmt {lmt}: tendon force {} vs OpenSim {f_os}",
             m.name,
             e.tendon_force
@@ -87,7 +87,7 @@ fn fiber_velocity_and_tendon_force_match_opensim() {
         if v_os.abs() > v_abs {
             worst_v = worst_v.max(((e.fiber_velocity - v_os) / v_os).abs());
         }
-        if f_os.abs() > 1e-9 * m.params.f0 {
+        if f_os.abs() > 1e-9 * m.params().f0 {
             worst_f = worst_f.max(((e.tendon_force - f_os) / f_os).abs());
         }
     }
@@ -121,13 +121,13 @@ fn equilibrium_matches_opensim() {
         );
         // OpenSim's equilibrium tolerance is 1e-8 F0 on the force balance
         assert!(
-            close(e.tendon_force, f_os, 2e-8 * m.params.f0),
+            close(e.tendon_force, f_os, 2e-8 * m.params().f0),
             "{} a {a} lmt {lmt}: tendon force {} vs OpenSim {f_os}",
             m.name,
             e.tendon_force
         );
         worst_l = worst_l.max(((e.fiber_length - l_os) / l_os).abs());
-        if f_os > 1e-6 * m.params.f0 {
+        if f_os > 1e-6 * m.params().f0 {
             worst_f = worst_f.max(((e.tendon_force - f_os) / f_os).abs());
         }
     }

@@ -204,13 +204,13 @@ fn paths_match_opensim() {
             );
             assert!((evals[k].activation - a_os).abs() < 1e-12);
             assert!(
-                (evals[k].fiber_length - lm_os).abs() < 1e-6 * unit.muscle.params.l0,
+                (evals[k].fiber_length - lm_os).abs() < 1e-6 * unit.muscle.params().l0,
                 "{n}: initial fiber length {} vs OpenSim {lm_os}",
                 evals[k].fiber_length
             );
             assert!(
                 (evals[k].tendon_force - f_os).abs()
-                    <= 1e-4 * f_os.abs() + 1e-6 * unit.muscle.params.f0,
+                    <= 1e-4 * f_os.abs() + 1e-6 * unit.muscle.params().f0,
                 "{n}: initial tendon force {} vs OpenSim {f_os}",
                 evals[k].tendon_force
             );

@@ -96,12 +96,16 @@ fn young_female_hand_values() {
     let m = load(&dir, &LoadOptions::default());
     let df = muscle(&m, "dorsiflexors");
     // Table 2: L0 = 0.09 m for the 1.75 m male, scaled by 1.62 / 1.75; F0 = 1400 N x 0.75.
-    assert!((df.params.l0 - 0.083314).abs() < 5e-7, "{}", df.params.l0);
-    assert!((df.params.l0 - 0.09 * 1.62 / 1.75).abs() < 1e-15);
-    assert!((df.params.f0 - 1050.0).abs() < 1e-9, "{}", df.params.f0);
+    assert!(
+        (df.params().l0 - 0.083314).abs() < 5e-7,
+        "{}",
+        df.params().l0
+    );
+    assert!((df.params().l0 - 0.09 * 1.62 / 1.75).abs() < 1e-15);
+    assert!((df.params().f0 - 1050.0).abs() < 1e-9, "{}", df.params().f0);
     // The tendon slack / fiber length ratio is invariant: 2.4 L0.
-    assert!((df.params.tendon_slack - 2.4 * 0.09 * 1.62 / 1.75).abs() < 1e-15);
-    assert_eq!(df.params.tau_deact, 0.050);
+    assert!((df.params().tendon_slack - 2.4 * 0.09 * 1.62 / 1.75).abs() < 1e-15);
+    assert_eq!(df.params().tau_deact, 0.050);
     assert_eq!(m.subject.sex.as_deref(), Some("female"));
     assert_eq!(m.subject.height, 1.62);
 }
@@ -113,14 +117,14 @@ fn old_female_hand_values() {
     let df = muscle(&m, "dorsiflexors");
     // F0 = 1400 x 0.70 (old) x 0.75 (female) = 735 N; Table 1: tau_deact = 60 ms, vmax 8.
     assert!(
-        (df.params.f0 - 735.0).abs() < 1e-9 * 735.0,
+        (df.params().f0 - 735.0).abs() < 1e-9 * 735.0,
         "{}",
-        df.params.f0
+        df.params().f0
     );
-    assert!((df.params.tau_deact - 0.060).abs() < 1e-15);
-    assert_eq!(df.params.vmax, 8.0);
-    assert_eq!(df.params.eps0_muscle, 0.5);
-    assert_eq!(df.params.flen, 1.8);
+    assert!((df.params().tau_deact - 0.060).abs() < 1e-15);
+    assert_eq!(df.params().vmax, 8.0);
+    assert_eq!(df.params().eps0_muscle, 0.5);
+    assert_eq!(df.params().flen, 1.8);
     // The written file carries its subject record and every parameter on every muscle.
     assert!(files
         .muscles_text
