@@ -2,9 +2,13 @@
 //! parameter resolved for one subject, their paths, gravity, and where it all came from.
 //!
 //! Nothing edits a `Model`: change the files (or the overrides) and compile again. Everything
-//! that changes during a simulation lives in the simulator's state and workspace.
+//! that changes with the state lives in a [`Data`] sized once from the model, filled by the
+//! stage functions [`fwd_position`], [`fwd_velocity`] and [`fwd_actuation`] (see `data.rs`).
 
 use std::collections::BTreeMap;
+
+mod data;
+pub use data::{fwd_actuation, fwd_position, fwd_velocity, Data, MuscleState, StageError};
 
 use nalgebra::Vector3;
 

@@ -192,10 +192,21 @@ impl Path {
     }
 
     /// Length, speed and the moment arms `arms[j] = -dL/dq_j` for every coordinate
-    /// (`arms.len()` = nq; entries of coordinates the path does not cross are set to 0).
-    /// `data` must hold the world poses of `q` (forward kinematics done); the joints between
-    /// neighbouring points come from the segment table built by [`Path::new`].
+    /// (`arms.len()` = nq; entries of coordinates the path does not cross are set to 0):
+    /// [`Path::length_and_arms`], then [`Path::speed`].
     pub fn evaluate(&self, data: &Data, q: &[f64], v: &[f64], arms: &mut [f64]) -> PathEval {
+        let length = self.length_and_arms(data, q, arms);
+        PathEval {
+            length,
+            speed: self.speed(arms, v),
+        }
+    }
+
+    /// The length L^MT (m), with the moment arms `arms[j] = -dL/dq_j` written for every
+    /// coordinate (`arms.len()` = nq; entries of coordinates the path does not cross are set to
+    /// 0). `data` must hold the world poses of `q` (forward kinematics done); the joints between
+    /// neighbouring points come from the segment table built by [`Path::new`].
+    pub fn length_and_arms(&self, data: &Data, q: &[f64], arms: &mut [f64]) -> f64 {
         arms.iter_mut().for_each(|a| *a = 0.0);
         let n = self.points.len();
         let mut length = 0.0;
@@ -235,12 +246,21 @@ impl Path {
             }
             prev = Some((i, w));
         }
-        let mut speed = 0.0;
         for c in &self.coordinates {
-            speed += arms[*c] * v[*c];
             arms[*c] = -arms[*c];
         }
-        PathEval { length, speed }
+        length
+    }
+
+    /// The lengthening speed dL^MT/dt = sum_j (dL/dq_j) v_j = -sum_j r_j v_j (m/s) at the
+    /// speeds `v`, from the moment arms `arms` of [`Path::length_and_arms`] (summed over the
+    /// path's coordinates in order, from 0; negating r_j back is exact).
+    pub fn speed(&self, arms: &[f64], v: &[f64]) -> f64 {
+        let mut speed = 0.0;
+        for c in &self.coordinates {
+            speed += -arms[*c] * v[*c];
+        }
+        speed
     }
 
     /// The forces a tendon tension `force` (N) applies to the bodies, as (body, world point,

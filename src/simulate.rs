@@ -18,12 +18,14 @@
 
 use nalgebra::Vector3;
 
-use crate::dynamics::{self, Data, DynamicsError, HybridInput};
+use crate::dynamics::{self, DynamicsError, HybridInput};
 use crate::integrate::{
     AbsoluteTolerance, ErrorNorm, IntegrateError, Integrator, Method, NonFiniteQuantity,
     ObserverAction, OdeSystem, Settings, Span, Stats, StepView,
 };
-use crate::model::Model;
+use crate::model::{
+    fwd_actuation, fwd_position, fwd_velocity, Data, Model, MuscleState, StageError,
+};
 use crate::muscle::{self, MuscleEval, TendonModel};
 use crate::spec::protocols::{Excitation, IntegratorMethod, IntegratorSpec};
 
@@ -239,67 +241,112 @@ impl StateLayout {
     }
 }
 
-/// The mutable workspace of one simulation, sized once from the model.
-pub struct Simulator<'m> {
-    pub model: &'m Model,
-    pub config: RunConfig,
-    pub layout: StateLayout,
-    data: Data,
-    pub q: Vec<f64>,
-    pub v: Vec<f64>,
+/// The configuration fits the model: one motion per coordinate, one excitation per muscle, a
+/// positive end time and positive prescribed speeds.
+fn check_config(model: &Model, config: &RunConfig) -> Result<(), SimError> {
+    let nq = model.nq();
+    let nm = model.muscles.len();
+    if config.motions.len() != nq {
+        return Err(SimError::Setup(format!(
+            "{} coordinate motions given, the model has {nq} coordinates",
+            config.motions.len()
+        )));
+    }
+    if config.excitations.len() != nm {
+        return Err(SimError::Setup(format!(
+            "{} excitations given, the model has {nm} muscles",
+            config.excitations.len()
+        )));
+    }
+    if !(config.t_end > 0.0 && config.t_end.is_finite()) {
+        return Err(SimError::Setup(format!(
+            "the end time must be positive, found {}",
+            config.t_end
+        )));
+    }
+    for (i, m) in config.motions.iter().enumerate() {
+        if let Motion::Ramp { speed, .. } = m {
+            if !(*speed > 0.0 && speed.is_finite()) {
+                return Err(SimError::Setup(format!(
+                    "the prescribed speed of `{}` must be positive, found {speed}",
+                    model.coordinates[i].name
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The positions, speeds and known accelerations of every coordinate at the current time.
+struct Coordinates {
+    /// rad or m.
+    q: Vec<f64>,
+    /// rad/s or m/s.
+    v: Vec<f64>,
+    /// Known accelerations of locked (0) and prescribed coordinates, rad/s^2 or m/s^2.
     qdd_known: Vec<f64>,
-    free_mask: Vec<bool>,
-    /// Moment arms, muscle-major: `arms[m * nq + j]`.
-    pub arms: Vec<f64>,
-    arm_scratch: Vec<f64>,
-    /// Musculotendon length and speed per muscle.
-    pub lmt: Vec<f64>,
-    pub vmt: Vec<f64>,
-    /// Tendon force per muscle (N), from the last evaluation.
-    pub force: Vec<f64>,
-    tau: Vec<f64>,
+    /// `true` for a free (integrated) coordinate.
+    free: Vec<bool>,
+}
+
+/// The mutable workspace of one simulation, sized once from the model: nothing in
+/// [`OdeSystem::rhs`] allocates (tested with a counting allocator).
+pub struct Simulator<'m> {
+    model: &'m Model,
+    config: RunConfig,
+    layout: StateLayout,
+    /// Kinematics, paths and forces: filled by the stages of [`crate::model`].
+    data: Data,
+    coords: Coordinates,
+    /// The muscle states [`fwd_actuation`] reads, copied from the state vector.
+    states: Vec<MuscleState>,
     breakpoints: Vec<f64>,
     /// Right-hand-side evaluations (for reports).
-    pub evaluations: usize,
-    /// Whether `arms`, `lmt`, `vmt` and the poses hold the kinematics of the current `q`, `v`.
+    evaluations: usize,
+    /// Whether `data` holds the positions and speeds of the current `coords`.
     cached: bool,
     /// Scratch of the grouped finite-difference Jacobian.
     jac_y: Vec<f64>,
     jac_f: Vec<f64>,
 }
 
+/// A stage failure at time `t`, as the simulator reports it.
+fn stage_error(t: f64) -> impl Fn(StageError) -> SimError {
+    move |e| SimError::Dynamics {
+        t,
+        detail: e.to_string(),
+    }
+}
+
+/// Hybrid dynamics on the poses in `data` with the generalised muscle forces of the last
+/// [`fwd_actuation`]: (free accelerations, generalised forces every coordinate needs).
+fn hybrid<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    coords: &Coordinates,
+    t: f64,
+) -> Result<(&'d [f64], &'d [f64]), SimError> {
+    let gravity: Vector3<f64> = model.gravity;
+    let (tree_data, tau) = data.kinematics_and_forces();
+    let input = HybridInput {
+        q: &coords.q,
+        v: &coords.v,
+        tau,
+        known_accel: &coords.qdd_known,
+        free: &coords.free,
+    };
+    dynamics::hybrid_dynamics(&model.tree, tree_data, &input, &gravity).map_err(
+        |e: DynamicsError| SimError::Dynamics {
+            t,
+            detail: e.to_string(),
+        },
+    )
+}
+
 impl<'m> Simulator<'m> {
     pub fn new(model: &'m Model, config: RunConfig) -> Result<Self, SimError> {
+        check_config(model, &config)?;
         let nq = model.nq();
-        let nm = model.muscles.len();
-        if config.motions.len() != nq {
-            return Err(SimError::Setup(format!(
-                "{} coordinate motions given, the model has {nq} coordinates",
-                config.motions.len()
-            )));
-        }
-        if config.excitations.len() != nm {
-            return Err(SimError::Setup(format!(
-                "{} excitations given, the model has {nm} muscles",
-                config.excitations.len()
-            )));
-        }
-        if !(config.t_end > 0.0 && config.t_end.is_finite()) {
-            return Err(SimError::Setup(format!(
-                "the end time must be positive, found {}",
-                config.t_end
-            )));
-        }
-        for (i, m) in config.motions.iter().enumerate() {
-            if let Motion::Ramp { speed, .. } = m {
-                if !(*speed > 0.0 && speed.is_finite()) {
-                    return Err(SimError::Setup(format!(
-                        "the prescribed speed of `{}` must be positive, found {speed}",
-                        model.coordinates[i].name
-                    )));
-                }
-            }
-        }
         let layout = StateLayout::new(model, &config.motions);
         let mut breakpoints: Vec<f64> = config
             .excitations
@@ -310,22 +357,19 @@ impl<'m> Simulator<'m> {
             .collect();
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
-        let free_mask = config.motions.iter().map(Motion::is_free).collect();
+        let free = config.motions.iter().map(Motion::is_free).collect();
         let layout_dim = layout.dim;
         Ok(Simulator {
             model,
             layout,
-            data: Data::new(&model.tree),
-            q: vec![0.0; nq],
-            v: vec![0.0; nq],
-            qdd_known: vec![0.0; nq],
-            free_mask,
-            arms: vec![0.0; nm * nq],
-            arm_scratch: vec![0.0; nq],
-            lmt: vec![0.0; nm],
-            vmt: vec![0.0; nm],
-            force: vec![0.0; nm],
-            tau: vec![0.0; nq],
+            data: Data::new(model),
+            coords: Coordinates {
+                q: vec![0.0; nq],
+                v: vec![0.0; nq],
+                qdd_known: vec![0.0; nq],
+                free,
+            },
+            states: vec![MuscleState::default(); model.muscles.len()],
             breakpoints,
             config,
             evaluations: 0,
@@ -335,46 +379,74 @@ impl<'m> Simulator<'m> {
         })
     }
 
-    /// Coordinates and speeds at (t, y), then kinematics and every path. When the coordinates
-    /// and speeds are those of the previous call (every coordinate locked, or the same time),
-    /// the previous kinematics are reused.
+    /// The model simulated.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// The run's configuration.
+    pub fn config(&self) -> &RunConfig {
+        &self.config
+    }
+
+    /// Where each state component lives.
+    pub fn layout(&self) -> &StateLayout {
+        &self.layout
+    }
+
+    /// Coordinates (rad or m) at the last evaluation.
+    pub fn q(&self) -> &[f64] {
+        &self.coords.q
+    }
+
+    /// Coordinate speeds (rad/s or m/s) at the last evaluation.
+    pub fn v(&self) -> &[f64] {
+        &self.coords.v
+    }
+
+    /// Lengths, speeds, moment arms and forces at the last evaluation.
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// The excitation of muscle `m` at time `t`.
+    pub fn excitation(&self, m: usize, t: f64) -> f64 {
+        self.config.excitations[m].value(t)
+    }
+
+    /// Coordinates and speeds at (t, y), then the position and velocity stages. When the
+    /// coordinates and speeds are those of the previous call (every coordinate locked, or the
+    /// same time), the previous stages are reused.
     fn kinematics(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
         let nf = self.layout.free.len();
+        let c = &mut self.coords;
         let mut same = self.cached;
         for (j, m) in self.config.motions.iter().enumerate() {
             let (q, v, a) = match m {
-                Motion::Free { .. } => (self.q[j], self.v[j], 0.0),
+                Motion::Free { .. } => (c.q[j], c.v[j], 0.0),
                 _ => m.at(t),
             };
-            same &= q == self.q[j] && v == self.v[j];
-            self.q[j] = q;
-            self.v[j] = v;
-            self.qdd_known[j] = a;
+            same &= q == c.q[j] && v == c.v[j];
+            c.q[j] = q;
+            c.v[j] = v;
+            c.qdd_known[j] = a;
         }
         for (k, &j) in self.layout.free.iter().enumerate() {
-            same &= y[k] == self.q[j] && y[nf + k] == self.v[j];
-            self.q[j] = y[k];
-            self.v[j] = y[nf + k];
+            same &= y[k] == c.q[j] && y[nf + k] == c.v[j];
+            c.q[j] = y[k];
+            c.v[j] = y[nf + k];
         }
         if same {
             return Ok(());
         }
         self.cached = false;
-        dynamics::forward_kinematics(&self.model.tree, &mut self.data, &self.q).map_err(|e| {
-            SimError::Dynamics {
-                t,
-                detail: e.to_string(),
-            }
-        })?;
-        let nq = self.model.nq();
-        for (m, unit) in self.model.muscles.iter().enumerate() {
-            let e = unit
-                .path
-                .evaluate(&self.data, &self.q, &self.v, &mut self.arm_scratch);
-            self.lmt[m] = e.length;
-            self.vmt[m] = e.speed;
-            self.arms[m * nq..(m + 1) * nq].copy_from_slice(&self.arm_scratch);
-        }
+        fwd_position(self.model, &self.coords.q, &mut self.data).map_err(stage_error(t))?;
+        fwd_velocity(self.model, &self.coords.v, &mut self.data);
         self.cached = true;
         Ok(())
     }
@@ -403,67 +475,62 @@ impl<'m> Simulator<'m> {
                 // its static equilibrium with the activation floored at `fv_activation_floor`,
                 // the only state with zero fiber velocity (also for a slack tendon, where the
                 // unregularised equilibrium is not unique).
-                let lm = muscle::equilibrium(&unit.muscle, a0, self.lmt[m]).map_err(|e| {
-                    SimError::Equilibrium {
-                        muscle: unit.muscle.name.clone(),
-                        t: 0.0,
-                        detail: e.to_string(),
-                    }
-                })?;
+                let lm =
+                    muscle::equilibrium(&unit.muscle, a0, self.data.length(m)).map_err(|e| {
+                        SimError::Equilibrium {
+                            muscle: unit.muscle.name.clone(),
+                            t: 0.0,
+                            detail: e.to_string(),
+                        }
+                    })?;
                 y[off + 1] = lm;
             }
         }
         Ok(y)
     }
 
-    /// Evaluate muscle `m` at state `y` (after `kinematics`).
-    fn eval_muscle(&self, m: usize, y: &[f64]) -> MuscleEval {
-        let off = self.layout.muscle_offset[m];
-        let lm = if self.layout.compliant[m] {
-            y[off + 1]
-        } else {
-            0.0
-        };
-        muscle::evaluate(
-            &self.model.muscles[m].muscle,
-            y[off],
-            lm,
-            self.lmt[m],
-            self.vmt[m],
-        )
+    /// Copy every muscle's state out of `y` (0 fiber length for a rigid tendon).
+    fn read_states(&mut self, y: &[f64]) {
+        for (m, s) in self.states.iter_mut().enumerate() {
+            let off = self.layout.muscle_offset[m];
+            s.activation = y[off];
+            s.fiber_length = if self.layout.compliant[m] {
+                y[off + 1]
+            } else {
+                0.0
+            };
+        }
     }
 
-    /// Everything at (t, y): kinematics, every muscle's evaluation and tendon force.
+    /// The actuation stage at state `y` (after `kinematics`).
+    fn actuation(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.read_states(y);
+        fwd_actuation(self.model, &self.states, &mut self.data).map_err(stage_error(t))
+    }
+
+    /// Everything at (t, y): the position, velocity and actuation stages; every muscle's
+    /// evaluation (tendon forces and generalised forces are then in [`Simulator::data`]).
     pub fn evaluate(&mut self, t: f64, y: &[f64]) -> Result<Vec<MuscleEval>, SimError> {
         self.kinematics(t, y)?;
-        let evals: Vec<MuscleEval> = (0..self.model.muscles.len())
-            .map(|m| self.eval_muscle(m, y))
-            .collect();
-        for (m, e) in evals.iter().enumerate() {
-            self.force[m] = e.tendon_force;
-        }
-        Ok(evals)
+        self.actuation(t, y)?;
+        Ok(self.data.muscles().to_vec())
     }
 
     /// Net muscle moment about coordinate `j` (sum of r F over all muscles, active and
     /// passive) at (t, y): the paper's "joint torque".
     pub fn muscle_moment(&mut self, t: f64, y: &[f64], j: usize) -> Result<f64, SimError> {
         self.kinematics(t, y)?;
-        let nq = self.model.nq();
         let mut tau = 0.0;
-        for m in 0..self.model.muscles.len() {
-            let r = self.arms[m * nq + j];
+        for (m, unit) in self.model.muscles.iter().enumerate() {
+            let r = self.data.arm(m, j);
             if r != 0.0 {
+                let off = self.layout.muscle_offset[m];
+                let lmt = self.data.length(m);
                 let f = if self.layout.compliant[m] {
-                    let off = self.layout.muscle_offset[m];
-                    muscle::tendon_force(
-                        &self.model.muscles[m].muscle,
-                        y[off],
-                        y[off + 1],
-                        self.lmt[m],
-                    )
+                    muscle::tendon_force(&unit.muscle, y[off], y[off + 1], lmt)
                 } else {
-                    self.eval_muscle(m, y).tendon_force
+                    muscle::evaluate(&unit.muscle, y[off], 0.0, lmt, self.data.speed(m))
+                        .tendon_force
                 };
                 tau += r * f;
             }
@@ -472,52 +539,28 @@ impl<'m> Simulator<'m> {
     }
 
     /// Generalised muscle forces (N m or N) per coordinate, from the last `evaluate`.
-    pub fn muscle_generalized_forces(&mut self) -> &[f64] {
-        let nq = self.model.nq();
-        self.tau.iter_mut().for_each(|x| *x = 0.0);
-        for m in 0..self.model.muscles.len() {
-            for j in 0..nq {
-                self.tau[j] += self.arms[m * nq + j] * self.force[m];
-            }
-        }
-        &self.tau
+    pub fn muscle_generalized_forces(&self) -> &[f64] {
+        self.data.generalized_forces()
     }
 
     /// The generalised force that holds each locked or prescribed coordinate, with the
     /// segments' inertia and gravity: M qdd + h(q, v) - tau_muscle (0 for free coordinates).
     /// Also returns the free accelerations. Call after `evaluate`.
     pub fn reactions(&mut self, t: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
-        let tau = self.muscle_generalized_forces().to_vec();
-        let (qdd, req) = self.hybrid(t, &tau)?;
+        let tau = self.data.generalized_forces().to_vec();
+        let (qdd, req) = hybrid(self.model, &mut self.data, &self.coords, t)?;
         // The hybrid solve returns the total generalised force each non-free coordinate needs
         // (M qdd + h); the dynamometer supplies what the muscles do not.
         let react: Vec<f64> = (0..self.model.nq())
             .map(|j| {
-                if self.free_mask[j] {
+                if self.coords.free[j] {
                     0.0
                 } else {
                     req[j] - tau[j]
                 }
             })
             .collect();
-        Ok((qdd, react))
-    }
-
-    fn hybrid(&mut self, t: f64, tau: &[f64]) -> Result<(Vec<f64>, Vec<f64>), SimError> {
-        let gravity: Vector3<f64> = self.model.gravity;
-        let input = HybridInput {
-            q: &self.q,
-            v: &self.v,
-            tau,
-            known_accel: &self.qdd_known,
-            free: &self.free_mask,
-        };
-        let out = dynamics::hybrid_dynamics(&self.model.tree, &mut self.data, &input, &gravity)
-            .map_err(|e: DynamicsError| SimError::Dynamics {
-                t,
-                detail: e.to_string(),
-            })?;
-        Ok((out.0.to_vec(), out.1.to_vec()))
+        Ok((qdd.to_vec(), react))
     }
 
     /// Integrator settings from the configuration: error control on the normalised states.
@@ -641,15 +684,14 @@ impl OdeSystem for Simulator<'_> {
         jac.iter_mut().for_each(|x| *x = 0.0);
         let mut ys = std::mem::take(&mut self.jac_y);
         let mut fs = std::mem::take(&mut self.jac_f);
-        let offsets = self.layout.muscle_offset.clone();
-        let compliant = self.layout.compliant.clone();
+        let nm = self.layout.muscle_offset.len();
         let mut result = Ok(());
         for group in 0..2 {
             ys.copy_from_slice(y);
             let mut any = false;
-            for (m, &off) in offsets.iter().enumerate() {
-                let j = off + group;
-                if group == 1 && !compliant[m] {
+            for m in 0..nm {
+                let j = self.layout.muscle_offset[m] + group;
+                if group == 1 && !self.layout.compliant[m] {
                     continue;
                 }
                 ys[j] = y[j] + (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
@@ -663,13 +705,14 @@ impl OdeSystem for Simulator<'_> {
                 break;
             }
             scratch.rhs_evaluations += 1;
-            for (m, &off) in offsets.iter().enumerate() {
+            for m in 0..nm {
+                let (off, compliant) = (self.layout.muscle_offset[m], self.layout.compliant[m]);
                 let j = off + group;
-                if group == 1 && !compliant[m] {
+                if group == 1 && !compliant {
                     continue;
                 }
                 let delta = ys[j] - y[j];
-                let rows = if compliant[m] { 2 } else { 1 };
+                let rows = if compliant { 2 } else { 1 };
                 for i in off..off + rows {
                     jac[i * n + j] = (fs[i] - dydt[i]) / delta;
                 }
@@ -680,16 +723,19 @@ impl OdeSystem for Simulator<'_> {
         result
     }
 
+    /// The derivative: kinematics and paths (when q or v changed), every muscle's activation
+    /// and fiber rates, and with free coordinates the actuation stage and hybrid dynamics.
+    /// Allocates nothing.
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), SimError> {
         self.evaluations += 1;
         self.kinematics(t, y)?;
         let nf = self.layout.free.len();
-        let nq = self.model.nq();
         for (m, unit) in self.model.muscles.iter().enumerate() {
             let off = self.layout.muscle_offset[m];
             let u = self.config.excitations[m].value(t);
             if self.layout.compliant[m] {
-                let (da, dl) = muscle::derivative(&unit.muscle, u, y[off], y[off + 1], self.lmt[m]);
+                let lmt = self.data.length(m);
+                let (da, dl) = muscle::derivative(&unit.muscle, u, y[off], y[off + 1], lmt);
                 dydt[off] = da;
                 dydt[off + 1] = dl;
             } else {
@@ -697,19 +743,8 @@ impl OdeSystem for Simulator<'_> {
             }
         }
         if nf > 0 {
-            for m in 0..self.model.muscles.len() {
-                self.force[m] = self.eval_muscle(m, y).tendon_force;
-            }
-            self.tau.iter_mut().for_each(|x| *x = 0.0);
-            for m in 0..self.model.muscles.len() {
-                for j in 0..nq {
-                    self.tau[j] += self.arms[m * nq + j] * self.force[m];
-                }
-            }
-            let tau = std::mem::take(&mut self.tau);
-            let r = self.hybrid(t, &tau);
-            self.tau = tau;
-            let (qdd, _) = r?;
+            self.actuation(t, y)?;
+            let (qdd, _) = hybrid(self.model, &mut self.data, &self.coords, t)?;
             for (k, &j) in self.layout.free.iter().enumerate() {
                 dydt[k] = y[nf + k];
                 dydt[nf + k] = qdd[j];

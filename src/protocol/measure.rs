@@ -126,7 +126,7 @@ pub fn exert<'a>(cx: &Context<'a>, ex: Exertion) -> Result<Exerted<'a>, SimError
         steps: stats.accepted_steps,
         rejected_steps: stats.rejected_steps,
         evaluations: stats.rhs_evaluations,
-        simulated_seconds: sim.config.t_end,
+        simulated_seconds: sim.config().t_end,
         ..Default::default()
     };
     let (coordinate, sign) = (cx.direction.coordinate, cx.direction.sign);

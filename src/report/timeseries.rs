@@ -154,7 +154,7 @@ pub fn record_outputs(
     traj: &crate::integrate::Trajectory,
     dt: f64,
 ) -> Result<Table, crate::simulate::SimError> {
-    let model = sim.model;
+    let model = sim.model();
     let nq = model.nq();
     let mut columns = vec!["time".to_string()];
     for c in &model.coordinates {
@@ -202,11 +202,11 @@ pub fn record_outputs(
         let tau = sim.muscle_generalized_forces().to_vec();
         let mut row = Vec::with_capacity(columns.len());
         row.push(t);
-        row.extend_from_slice(&sim.q);
-        row.extend_from_slice(&sim.v);
+        row.extend_from_slice(sim.q());
+        row.extend_from_slice(sim.v());
         for (m, u) in model.muscles.iter().enumerate() {
             let e = &evals[m];
-            row.push(sim.config.excitations[m].value(t));
+            row.push(sim.excitation(m, t));
             row.extend([
                 e.activation,
                 e.fiber_length,
@@ -217,7 +217,7 @@ pub fn record_outputs(
                 e.passive_fiber_force,
             ]);
             for c in &u.path.coordinates {
-                row.push(sim.arms[m * nq + c]);
+                row.push(sim.data().arm(m, *c));
             }
         }
         for j in 0..nq {

@@ -186,7 +186,6 @@ fn paths_match_opensim() {
         let mut sim = Simulator::new(&m, cfg).expect("simulator");
         let y = sim.initial_state().expect("initial state");
         let evals = sim.evaluate(0.0, &y).expect("evaluates");
-        let nq = m.nq();
         for (k, unit) in m.muscles.iter().enumerate() {
             let n = &unit.muscle.name;
             // Initial equilibrium: same fiber length and tendon force as equilibrateMuscles.
@@ -196,8 +195,8 @@ fn paths_match_opensim() {
             println!(
                 "{name} {n}: lmt {:.9} r {:.9}; a0 {} vs {a_os}; lm0 {:.9} vs {lm_os:.9}; \
                  F0 {:.6} vs {f_os:.6}",
-                sim.lmt[k],
-                sim.arms[k * nq + ankle],
+                sim.data().length(k),
+                sim.data().arm(k, ankle),
                 evals[k].activation,
                 evals[k].fiber_length,
                 evals[k].tendon_force

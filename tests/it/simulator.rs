@@ -95,8 +95,8 @@ fn free_motion_satisfies_inverse_dynamics() {
         // The same state with every coordinate prescribed at these accelerations.
         let mut data = Data::new(&m.tree);
         let input = dynamics::HybridInput {
-            q: &sim.q,
-            v: &sim.v,
+            q: sim.q(),
+            v: sim.v(),
             tau: &tau_muscle,
             known_accel: &qdd,
             free: &[false, false],
@@ -165,7 +165,7 @@ fn convergence(method: IntegratorMethod, factor: f64) {
                 }
             }
         }
-        let name = sim.layout.component_name(&m, worst.2);
+        let name = sim.layout().component_name(&m, worst.2);
         assert!(
             worst.0 < factor * rtol,
             "{method:?} rtol {rtol:e}: largest error {:e} in {name} at t = {} s ({} steps)",
@@ -207,7 +207,7 @@ fn a_five_ms_pulse_is_never_stepped_over() {
     assert!(landed, "no step ends exactly at the end of the pulse");
     let mut y = vec![0.0; traj.dim()];
     traj.state_at(0.005, &mut y);
-    let a = y[sim.layout.muscle_offset[df]];
+    let a = y[sim.layout().muscle_offset[df]];
     // Eq. 1-2 from a = 0 with u = 1 for 5 ms: about 0.26.
     assert!(
         a > 0.2 && a < 0.35,
