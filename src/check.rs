@@ -47,11 +47,10 @@
 use std::collections::BTreeMap;
 
 use crate::diagnostics::{Diagnostic, Diagnostics, Span};
-use crate::dynamics::{forward_kinematics, Data};
-use crate::model::{Model, MuscleUnit};
+use crate::model::{fwd_position, Data, Model, MuscleUnit, StageError};
 use crate::muscle::{equilibrium, evaluate, MuscleError};
 use crate::protocol::Study;
-use crate::spec::muscles::MuscleFile;
+use crate::spec::muscles::{MuscleFile, MuscleSpec};
 use crate::spec::protocols::ProtocolKind;
 
 /// Sampling step of a revolute coordinate, rad (1 deg).
@@ -265,30 +264,29 @@ impl MuscleSample {
     }
 }
 
-/// Every muscle of `model` at the coordinates `q` (rad or m, model order); `None` if the
-/// kinematics fail (a `q` of the wrong length or not finite).
-pub fn sample_muscles(model: &Model, data: &mut Data, q: &[f64]) -> Option<Vec<MuscleSample>> {
-    if q.len() != model.nq() || q.iter().any(|x| !x.is_finite()) {
-        return None;
-    }
-    forward_kinematics(&model.tree, data, q).ok()?;
-    let zeros = vec![0.0; model.nq()];
-    let mut arms = vec![0.0; model.nq()];
-    Some(
-        model
-            .muscles
-            .iter()
-            .map(|u| {
-                let e = u.path.evaluate(data, q, &zeros, &mut arms);
-                MuscleSample {
-                    lmt: e.length,
-                    arms: arms.clone(),
-                    rest: static_state(u, u.muscle.settings().minimum_activation, e.length),
-                    active: static_state(u, 1.0, e.length),
-                }
-            })
-            .collect(),
-    )
+/// Every muscle of `model` at the coordinates `q` (rad or m, model order), after the
+/// position stage. Errors: the position stage's (a `q` of the wrong length or not finite, a
+/// non-finite path length).
+pub fn sample_muscles(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<Vec<MuscleSample>, StageError> {
+    fwd_position(model, q, data)?;
+    Ok(model
+        .muscles
+        .iter()
+        .enumerate()
+        .map(|(m, u)| {
+            let lmt = data.length(m);
+            MuscleSample {
+                lmt,
+                arms: data.arms(m).to_vec(),
+                rest: static_state(u, u.muscle.settings().minimum_activation, lmt),
+                active: static_state(u, 1.0, lmt),
+            }
+        })
+        .collect())
 }
 
 /// A coordinate value for messages: degrees for revolute coordinates, m otherwise.
@@ -355,213 +353,307 @@ impl Emitter<'_> {
     }
 }
 
+/// The samples of one muscle over one coordinate: the coordinate values, the moment arm about
+/// it, and the static equilibria at rest and at full activation.
+struct Sweep {
+    xs: Vec<f64>,
+    arm: Vec<f64>,
+    rest: Vec<Result<StaticState, MuscleError>>,
+    active: Vec<Result<StaticState, MuscleError>>,
+}
+
+/// What every warning of one sweep names: the muscle, the coordinate and its kind.
+struct Sweeping<'a> {
+    name: &'a str,
+    joint: &'a str,
+    revolute: bool,
+    sweep: Sweep,
+}
+
+impl Sweeping<'_> {
+    fn at(&self, i: usize) -> String {
+        format_coordinate(self.revolute, self.sweep.xs[i])
+    }
+
+    fn over(&self, flag: &[bool]) -> String {
+        intervals(self.revolute, &self.sweep.xs, flag)
+    }
+}
+
+/// Muscle `m` sampled over coordinate `c` (the others at the posture). Errors: the position
+/// stage's at the sample (coordinate value) where it failed.
+fn sweep(
+    model: &Model,
+    data: &mut Data,
+    m: usize,
+    c: usize,
+    ranges: &Ranges,
+) -> Result<Sweep, (f64, StageError)> {
+    let unit = &model.muscles[m];
+    let a_rest = unit.muscle.settings().minimum_activation;
+    let xs = ranges.samples(model, c);
+    let mut q = ranges.posture.clone();
+    let mut sw = Sweep {
+        arm: Vec::with_capacity(xs.len()),
+        rest: Vec::with_capacity(xs.len()),
+        active: Vec::with_capacity(xs.len()),
+        xs: Vec::new(),
+    };
+    for &x in &xs {
+        q[c] = x;
+        fwd_position(model, &q, data).map_err(|e| (x, e))?;
+        let lmt = data.length(m);
+        sw.arm.push(data.arm(m, c));
+        sw.rest.push(static_state(unit, a_rest, lmt));
+        sw.active.push(static_state(unit, 1.0, lmt));
+    }
+    sw.xs = xs;
+    Ok(sw)
+}
+
+/// `far-path-point`: every point of `unit` farther than [`FAR_POINT`] from its link's origin.
+fn warn_far_points(model: &Model, unit: &MuscleUnit, spec: Option<&MuscleSpec>, em: &mut Emitter) {
+    let name = &unit.muscle.name;
+    let bodies = model.tree.bodies();
+    for (k, p) in unit.path.points.iter().enumerate() {
+        let dist = p.local.norm();
+        if dist > FAR_POINT {
+            let link = bodies.get(p.body).map(|b| b.name.as_str()).unwrap_or("?");
+            let span = spec.and_then(|s| s.points.get(k)).map(|p| p.span.clone());
+            em.warn(
+                "far-path-point",
+                format!(
+                    "point {} of muscle `{name}` is {dist:.3} m from the origin of link `{link}` (more than {FAR_POINT} m)",
+                    k + 1
+                ),
+                "path points are in the link's frame, in metres: a point in millimetres or in another link's frame?",
+                span,
+            );
+        }
+    }
+}
+
+/// `tendon-slack`: the samples where the tendon is slack at rest (tendon slack length `ls`, m).
+fn warn_tendon_slack(s: &Sweeping, ls: f64, em: &mut Emitter) {
+    let (name, joint, rest) = (s.name, s.joint, &s.sweep.rest);
+    let slack: Vec<bool> = rest
+        .iter()
+        .map(|r| matches!(r, Ok(s) if s.tendon_slack))
+        .collect();
+    let Some(i) = extreme(&slack, |i| match &rest[i] {
+        Ok(s) => -s.tendon_strain,
+        Err(_) => f64::NEG_INFINITY,
+    }) else {
+        return;
+    };
+    let by = match &rest[i] {
+        Ok(s) => -s.tendon_strain * ls,
+        Err(_) => f64::NAN,
+    };
+    em.warn(
+        "tendon-slack",
+        format!(
+            "the tendon of muscle `{name}` is slack at rest over {joint} {} (the musculotendon unit is shorter than the tendon slack length {ls:.4} m plus the shortest fiber; most slack by {:.1} mm at {})",
+            s.over(&slack),
+            by * 1e3,
+            s.at(i)
+        ),
+        "a slack tendon carries no force, so the muscle gives no moment there; check the tendon slack length and the path (it may be right for the model)",
+        None,
+    );
+}
+
+/// `fiber-length-range`: the fiber at rest and at full activation outside
+/// [`FIBER_LENGTH_BOUNDS`] where the tendon is taut.
+fn warn_fiber_length(s: &Sweeping, em: &mut Emitter) {
+    let (name, joint, n) = (s.name, s.joint, s.sweep.xs.len());
+    let (fmin, fmax) = FIBER_LENGTH_BOUNDS;
+    for (label, states) in [
+        ("at rest", &s.sweep.rest),
+        ("at full activation", &s.sweep.active),
+    ] {
+        let len = |i: usize| match &states[i] {
+            Ok(s) if !s.tendon_slack => Some(s.fiber_length),
+            _ => None,
+        };
+        let out_of: Vec<bool> = (0..n)
+            .map(|i| len(i).is_some_and(|l| !(fmin..=fmax).contains(&l)))
+            .collect();
+        if let Some(i) = extreme(&out_of, |i| {
+            len(i).map(|l| (l - 1.0).abs()).unwrap_or(f64::NEG_INFINITY)
+        }) {
+            let l = len(i).unwrap_or(f64::NAN);
+            em.warn(
+                "fiber-length-range",
+                format!(
+                    "the fiber of muscle `{name}` {label} is outside [{fmin}, {fmax}] L0 over {joint} {} (extreme {l:.3} L0 at {})",
+                    s.over(&out_of),
+                    s.at(i)
+                ),
+                "the fiber works far from its optimal length: check L0, the tendon slack length and the path",
+                None,
+            );
+        }
+    }
+}
+
+/// `moment-arm-sign` and (revolute coordinates) `large-moment-arm`.
+fn warn_moment_arms(s: &Sweeping, em: &mut Emitter) {
+    let (name, joint, arm) = (s.name, s.joint, &s.sweep.arm);
+    let pos: Vec<bool> = arm.iter().map(|r| *r > SIGN_THRESHOLD).collect();
+    let neg: Vec<bool> = arm.iter().map(|r| *r < -SIGN_THRESHOLD).collect();
+    if pos.iter().any(|b| *b) && neg.iter().any(|b| *b) {
+        let imax = extreme(&pos, |i| arm[i]).unwrap_or(0);
+        let imin = extreme(&neg, |i| -arm[i]).unwrap_or(0);
+        em.warn(
+            "moment-arm-sign",
+            format!(
+                "the moment arm of muscle `{name}` about {joint} changes sign: positive {}, negative {} (from {:.4} m at {} to {:.4} m at {})",
+                s.over(&pos),
+                s.over(&neg),
+                arm[imin],
+                s.at(imin),
+                arm[imax],
+                s.at(imax)
+            ),
+            "sometimes right (a path crossing the joint axis), often a misplaced path point",
+            None,
+        );
+    }
+    if !s.revolute {
+        return;
+    }
+    let big: Vec<bool> = arm.iter().map(|r| r.abs() > LARGE_MOMENT_ARM).collect();
+    if let Some(i) = extreme(&big, |i| arm[i].abs()) {
+        em.warn(
+            "large-moment-arm",
+            format!(
+                "the moment arm of muscle `{name}` about {joint} is larger than {LARGE_MOMENT_ARM} m {} (extreme {:.4} m at {})",
+                s.over(&big),
+                arm[i],
+                s.at(i)
+            ),
+            "no muscle of the human body has a moment arm this large: a misplaced path point, or a point in millimetres?",
+            None,
+        );
+    }
+}
+
+/// `no-equilibrium`: the samples without a static equilibrium at rest or at full activation.
+fn warn_equilibrium(s: &Sweeping, em: &mut Emitter) {
+    let (name, joint) = (s.name, s.joint);
+    for (label, states) in [
+        ("at rest", &s.sweep.rest),
+        ("at full activation", &s.sweep.active),
+    ] {
+        let failed: Vec<bool> = states.iter().map(|s| s.is_err()).collect();
+        if let Some(i) = failed.iter().position(|b| *b) {
+            let why = match &states[i] {
+                Err(e) => e.to_string(),
+                Ok(_) => String::new(),
+            };
+            em.warn(
+                "no-equilibrium",
+                format!(
+                    "muscle `{name}` has no static fiber-tendon equilibrium {label} over {joint} {} (first at {}: {why})",
+                    s.over(&failed),
+                    s.at(i)
+                ),
+                "the muscle cannot start at rest there: check its parameters",
+                None,
+            );
+        }
+    }
+}
+
+/// `checks-incomplete` for a sweep the position stage stopped (at coordinate value `x`).
+fn stopped_sweep(name: &str, co: &crate::model::Coordinate, x: f64, e: &StageError) -> Diagnostic {
+    Diagnostic::warning(
+        "checks-incomplete",
+        None,
+        format!(
+            "the semantic checks of muscle `{name}` over {} stopped at {}: {e}",
+            co.name,
+            format_coordinate(co.revolute, x)
+        ),
+    )
+    .with_hint(
+        "the model's kinematics or this path fail there: check the joint and the path points",
+    )
+}
+
 /// The semantic warnings of `model` (compiled from `file`) over `ranges`: see the module doc
 /// for the codes and what each means. Muscles are matched to the file's `<muscle>` elements by
-/// name for positions. Never fails: a sample whose kinematics fail is skipped.
+/// name for positions. Never fails: a sweep whose position stage fails stops there with a
+/// `checks-incomplete` warning naming the muscle, the coordinate, the value and the reason.
 pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> Diagnostics {
     let mut out = Diagnostics::new();
     let nq = model.nq();
     if ranges.ranges.len() != nq || ranges.posture.len() != nq {
         return out;
     }
-    let mut data = Data::new(&model.tree);
-    let zeros = vec![0.0; nq];
-    let mut arms = vec![0.0; nq];
-    let (fmin, fmax) = FIBER_LENGTH_BOUNDS;
+    let mut data = Data::new(model);
+    let bodies = model.tree.bodies().len();
     let (mut spent, mut swept, mut skipped) = (0usize, 0usize, 0usize);
-    for unit in &model.muscles {
+    for (m, unit) in model.muscles.iter().enumerate() {
         let name = &unit.muscle.name;
-        let spec = file.muscles.iter().find(|m| &m.name.value == name);
+        let spec = file.muscles.iter().find(|s| &s.name.value == name);
         let mut em = Emitter {
             out: &mut out,
             acknowledged: &unit.acknowledged,
             span: spec.map(|s| s.span.clone()),
         };
-        // Far path points.
-        let bodies = model.tree.bodies();
-        for (k, p) in unit.path.points.iter().enumerate() {
-            let dist = p.local.norm();
-            if dist > FAR_POINT {
-                let link = bodies.get(p.body).map(|b| b.name.as_str()).unwrap_or("?");
-                let span = spec.and_then(|s| s.points.get(k)).map(|p| p.span.clone());
-                em.warn(
-                    "far-path-point",
-                    format!(
-                        "point {} of muscle `{name}` is {dist:.3} m from the origin of link `{link}` (more than {FAR_POINT} m)",
-                        k + 1
-                    ),
-                    "path points are in the link's frame, in metres: a point in millimetres or in another link's frame?",
-                    span,
-                );
-            }
-        }
+        warn_far_points(model, unit, spec, &mut em);
         let ls = unit.muscle.params().tendon_slack;
-        let a_rest = unit.muscle.settings().minimum_activation;
         for &c in &unit.path.coordinates {
             let co = &model.coordinates[c];
-            let rev = co.revolute;
-            let joint = &co.name;
-            let xs = ranges.samples(model, c);
-            let cost = xs
+            let cost = ranges
+                .samples(model, c)
                 .len()
-                .saturating_mul(bodies.len() + unit.path.coordinates.len() + EQUILIBRIUM_COST);
+                .saturating_mul(bodies + unit.path.coordinates.len() + EQUILIBRIUM_COST);
             if spent.saturating_add(cost) > CHECK_BUDGET {
                 skipped += 1;
                 continue;
             }
             spent += cost;
             swept += 1;
-            let mut q = ranges.posture.clone();
-            let mut kept = Vec::with_capacity(xs.len());
-            let mut arm = Vec::with_capacity(xs.len());
-            let mut rest = Vec::with_capacity(xs.len());
-            let mut active = Vec::with_capacity(xs.len());
-            for &x in &xs {
-                q[c] = x;
-                if forward_kinematics(&model.tree, &mut data, &q).is_err() {
+            let sweep = match sweep(model, &mut data, m, c, ranges) {
+                Ok(s) if !s.xs.is_empty() => s,
+                Ok(_) => continue,
+                Err((x, e)) => {
+                    em.out.push(stopped_sweep(name, co, x, &e));
                     continue;
                 }
-                let e = unit.path.evaluate(&data, &q, &zeros, &mut arms);
-                kept.push(x);
-                arm.push(arms[c]);
-                rest.push(static_state(unit, a_rest, e.length));
-                active.push(static_state(unit, 1.0, e.length));
-            }
-            let xs = kept;
-            let n = xs.len();
-            if n == 0 {
-                continue;
-            }
-            let at = |i: usize| format_coordinate(rev, xs[i]);
-
-            // Tendon slack at rest.
-            let slack: Vec<bool> = rest
-                .iter()
-                .map(|r| matches!(r, Ok(s) if s.tendon_slack))
-                .collect();
-            if let Some(i) = extreme(&slack, |i| match &rest[i] {
-                Ok(s) => -s.tendon_strain,
-                Err(_) => f64::NEG_INFINITY,
-            }) {
-                let by = match &rest[i] {
-                    Ok(s) => -s.tendon_strain * ls,
-                    Err(_) => f64::NAN,
-                };
-                em.warn(
-                    "tendon-slack",
-                    format!(
-                        "the tendon of muscle `{name}` is slack at rest over {joint} {} (the musculotendon unit is shorter than the tendon slack length {ls:.4} m plus the shortest fiber; most slack by {:.1} mm at {})",
-                        intervals(rev, &xs, &slack),
-                        by * 1e3,
-                        at(i)
-                    ),
-                    "a slack tendon carries no force, so the muscle gives no moment there; check the tendon slack length and the path (it may be right for the model)",
-                    None,
-                );
-            }
-
-            // Fiber length at rest and at full activation.
-            for (label, states) in [("at rest", &rest), ("at full activation", &active)] {
-                let len = |i: usize| match &states[i] {
-                    Ok(s) if !s.tendon_slack => Some(s.fiber_length),
-                    _ => None,
-                };
-                let out_of: Vec<bool> = (0..n)
-                    .map(|i| len(i).is_some_and(|l| !(fmin..=fmax).contains(&l)))
-                    .collect();
-                if let Some(i) = extreme(&out_of, |i| {
-                    len(i).map(|l| (l - 1.0).abs()).unwrap_or(f64::NEG_INFINITY)
-                }) {
-                    let l = len(i).unwrap_or(f64::NAN);
-                    em.warn(
-                        "fiber-length-range",
-                        format!(
-                            "the fiber of muscle `{name}` {label} is outside [{fmin}, {fmax}] L0 over {joint} {} (extreme {l:.3} L0 at {})",
-                            intervals(rev, &xs, &out_of),
-                            at(i)
-                        ),
-                        "the fiber works far from its optimal length: check L0, the tendon slack length and the path",
-                        None,
-                    );
-                }
-            }
-
-            // Moment-arm sign.
-            let pos: Vec<bool> = arm.iter().map(|r| *r > SIGN_THRESHOLD).collect();
-            let neg: Vec<bool> = arm.iter().map(|r| *r < -SIGN_THRESHOLD).collect();
-            if pos.iter().any(|b| *b) && neg.iter().any(|b| *b) {
-                let imax = extreme(&pos, |i| arm[i]).unwrap_or(0);
-                let imin = extreme(&neg, |i| -arm[i]).unwrap_or(0);
-                em.warn(
-                    "moment-arm-sign",
-                    format!(
-                        "the moment arm of muscle `{name}` about {joint} changes sign: positive {}, negative {} (from {:.4} m at {} to {:.4} m at {})",
-                        intervals(rev, &xs, &pos),
-                        intervals(rev, &xs, &neg),
-                        arm[imin],
-                        at(imin),
-                        arm[imax],
-                        at(imax)
-                    ),
-                    "sometimes right (a path crossing the joint axis), often a misplaced path point",
-                    None,
-                );
-            }
-
-            // Large moment arm.
-            if rev {
-                let big: Vec<bool> = arm.iter().map(|r| r.abs() > LARGE_MOMENT_ARM).collect();
-                if let Some(i) = extreme(&big, |i| arm[i].abs()) {
-                    em.warn(
-                        "large-moment-arm",
-                        format!(
-                            "the moment arm of muscle `{name}` about {joint} is larger than {LARGE_MOMENT_ARM} m {} (extreme {:.4} m at {})",
-                            intervals(rev, &xs, &big),
-                            arm[i],
-                            at(i)
-                        ),
-                        "no muscle of the human body has a moment arm this large: a misplaced path point, or a point in millimetres?",
-                        None,
-                    );
-                }
-            }
-
-            // Static equilibrium.
-            for (label, states) in [("at rest", &rest), ("at full activation", &active)] {
-                let failed: Vec<bool> = states.iter().map(|s| s.is_err()).collect();
-                if let Some(i) = failed.iter().position(|b| *b) {
-                    let why = match &states[i] {
-                        Err(e) => e.to_string(),
-                        Ok(_) => String::new(),
-                    };
-                    em.warn(
-                        "no-equilibrium",
-                        format!(
-                            "muscle `{name}` has no static fiber-tendon equilibrium {label} over {joint} {} (first at {}: {why})",
-                            intervals(rev, &xs, &failed),
-                            at(i)
-                        ),
-                        "the muscle cannot start at rest there: check its parameters",
-                        None,
-                    );
-                }
-            }
+            };
+            let s = Sweeping {
+                name,
+                joint: &co.name,
+                revolute: co.revolute,
+                sweep,
+            };
+            warn_tendon_slack(&s, ls, &mut em);
+            warn_fiber_length(&s, &mut em);
+            warn_moment_arms(&s, &mut em);
+            warn_equilibrium(&s, &mut em);
         }
     }
     if skipped > 0 {
-        out.push(
-            Diagnostic::warning(
-                "checks-incomplete",
-                None,
-                format!(
-                    "the semantic checks swept {swept} of the {} (muscle, joint) pairs: the model is too large for their budget of {CHECK_BUDGET} evaluations; the other {skipped} were not checked",
-                    swept + skipped
-                ),
-            )
-            .with_hint("check a large model's muscles in parts, or over the protocols' angles (give a protocol file)"),
-        );
+        out.push(over_budget(swept, skipped));
     }
     out
+}
+
+/// `checks-incomplete` for the (muscle, joint) sweeps beyond [`CHECK_BUDGET`].
+fn over_budget(swept: usize, skipped: usize) -> Diagnostic {
+    Diagnostic::warning(
+        "checks-incomplete",
+        None,
+        format!(
+            "the semantic checks swept {swept} of the {} (muscle, joint) pairs: the model is too large for their budget of {CHECK_BUDGET} evaluations; the other {skipped} were not checked",
+            swept + skipped
+        ),
+    )
+    .with_hint("check a large model's muscles in parts, or over the protocols' angles (give a protocol file)")
 }
 
 /// One row of a reference moment-arm table.
@@ -640,24 +732,23 @@ pub struct MomentArmComparison {
 
 /// Compare the moment arms of every muscle of `model` about coordinate `joint`, at the posture
 /// `q` for the other coordinates, with `rows`. `map` gives the reference name of a muscle
-/// (default: its own name). Muscles without reference rows are left out.
+/// (default: its own name). Muscles without reference rows are left out. Errors: the position
+/// stage's at a reference angle.
 pub fn compare_moment_arms(
     model: &Model,
     joint: usize,
     q: &[f64],
     rows: &[ReferenceRow],
     map: &BTreeMap<String, String>,
-) -> Vec<MomentArmComparison> {
+) -> Result<Vec<MomentArmComparison>, StageError> {
     let nq = model.nq();
     if joint >= nq || q.len() != nq {
-        return Vec::new();
+        return Ok(Vec::new());
     }
-    let mut data = Data::new(&model.tree);
-    let zeros = vec![0.0; nq];
-    let mut arms = vec![0.0; nq];
+    let mut data = Data::new(model);
     let mut q = q.to_vec();
     let mut out = Vec::new();
-    for unit in &model.muscles {
+    for (m, unit) in model.muscles.iter().enumerate() {
         let name = &unit.muscle.name;
         let reference = map.get(name).cloned().unwrap_or_else(|| name.clone());
         let mut cmp = MomentArmComparison {
@@ -670,11 +761,8 @@ pub fn compare_moment_arms(
         };
         for r in rows.iter().filter(|r| r.muscle == reference) {
             q[joint] = r.angle;
-            if forward_kinematics(&model.tree, &mut data, &q).is_err() {
-                continue;
-            }
-            unit.path.evaluate(&data, &q, &zeros, &mut arms);
-            let d = (arms[joint] - r.moment_arm).abs();
+            fwd_position(model, &q, &mut data)?;
+            let d = (data.arm(m, joint) - r.moment_arm).abs();
             cmp.points += 1;
             cmp.max_reference = cmp.max_reference.max(r.moment_arm.abs());
             if !(d <= cmp.max_difference) || cmp.at.is_nan() {
@@ -686,7 +774,7 @@ pub fn compare_moment_arms(
             out.push(cmp);
         }
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use serde_json::{json, Map, Value};
 
 use musclesim::compile::LoadOptions;
-use musclesim::dynamics::{self, Data};
-use musclesim::model::Model;
+use musclesim::dynamics::{self, DynamicsError};
+use musclesim::model::{fwd_position, fwd_velocity, Data, Model};
 use musclesim::spec::Sources;
 
 use super::args::{load_urdf_or_model, parse_joint_list, parse_vector3, CliError};
@@ -34,6 +34,141 @@ fn by_name(names: &[&str], values: &[f64]) -> Value {
     Value::Object(m)
 }
 
+/// The state the command evaluates the model at, in coordinate order.
+struct State {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+/// What the dynamics algorithms give at that state.
+struct Results {
+    inverse: Vec<f64>,
+    gravity: Vec<f64>,
+    mass_matrix: Vec<Vec<f64>>,
+    forward: Result<Vec<f64>, DynamicsError>,
+}
+
+fn fail(e: impl std::fmt::Display) -> CliError {
+    CliError::Failed(e.to_string())
+}
+
+/// Inverse dynamics, gravity forces, the mass matrix and forward dynamics on the poses of the
+/// position stage in `data`.
+fn algorithms(model: &Model, data: &mut Data, s: &State) -> Result<Results, CliError> {
+    let (tree, g) = (&model.tree, model.gravity);
+    let d = data.kinematics_mut();
+    let inverse = dynamics::rnea(tree, d, &s.q, &s.v, &s.a, &g)
+        .map_err(fail)?
+        .to_vec();
+    let gravity = dynamics::gravity_forces(tree, d, &s.q, &g)
+        .map_err(fail)?
+        .to_vec();
+    let mm = dynamics::crba(tree, d, &s.q).map_err(fail)?.clone();
+    let forward = dynamics::aba(tree, d, &s.q, &s.v, &s.tau, &g).map(|x| x.to_vec());
+    let mass_matrix = (0..mm.nrows())
+        .map(|i| (0..mm.ncols()).map(|j| mm[(i, j)]).collect())
+        .collect();
+    Ok(Results {
+        inverse,
+        gravity,
+        mass_matrix,
+        forward,
+    })
+}
+
+/// Every link's world position and rotation, by name.
+fn links_json(model: &Model, data: &Data) -> Value {
+    let mut links = Map::new();
+    for (i, b) in model.tree.bodies().iter().enumerate() {
+        let p = &data.kinematics().world_pose[i];
+        let r = p.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        links.insert(
+            b.name.clone(),
+            json!({
+                "position": [p.translation.x, p.translation.y, p.translation.z],
+                "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
+            }),
+        );
+    }
+    Value::Object(links)
+}
+
+/// Every muscle's length, lengthening speed and moment arms (position and velocity stages).
+fn muscles_json(model: &Model, data: &Data, names: &[&str]) -> Value {
+    let mut ms = Map::new();
+    for (m, u) in model.muscles.iter().enumerate() {
+        ms.insert(
+            u.muscle.name.clone(),
+            json!({"length": data.length(m), "lengthening_speed": data.speed(m), "moment_arms": by_name(names, data.arms(m))}),
+        );
+    }
+    Value::Object(ms)
+}
+
+fn to_json(model: &Model, data: &Data, s: &State, r: &Results) -> Value {
+    let names = model.coordinate_names();
+    let g = model.gravity;
+    let mut out = json!({
+        "joints": names,
+        "gravity": [g.x, g.y, g.z],
+        "q": by_name(&names, &s.q),
+        "v": by_name(&names, &s.v),
+        "a": by_name(&names, &s.a),
+        "tau": by_name(&names, &s.tau),
+        "links": links_json(model, data),
+        "inverse_dynamics": by_name(&names, &r.inverse),
+        "gravity_forces": by_name(&names, &r.gravity),
+        "mass_matrix": { "rows": names, "columns": names, "matrix": r.mass_matrix },
+    });
+    match &r.forward {
+        Ok(x) => out["forward_dynamics"] = by_name(&names, x),
+        Err(e) => {
+            out["forward_dynamics"] = Value::Null;
+            out["forward_dynamics_error"] = json!(e.to_string());
+        }
+    }
+    if !model.muscles.is_empty() {
+        out["muscles"] = muscles_json(model, data, &names);
+    }
+    out
+}
+
+fn print_text(model: &Model, data: &Data, r: &Results) {
+    let names = model.coordinate_names();
+    println!("joints: {}", names.join(", "));
+    println!("links (world position, m):");
+    for (i, b) in model.tree.bodies().iter().enumerate() {
+        let p = &data.kinematics().world_pose[i].translation;
+        println!("  {:<24} {:>12.6} {:>12.6} {:>12.6}", b.name, p.x, p.y, p.z);
+    }
+    println!(
+        "{:<24} {:>14} {:>14} {:>14}",
+        "joint", "inverse dyn", "gravity", "forward dyn"
+    );
+    for (k, n) in names.iter().enumerate() {
+        let f = r
+            .forward
+            .as_ref()
+            .map(|x| format!("{:>14.6}", x[k]))
+            .unwrap_or_else(|_| "singular".into());
+        println!(
+            "  {:<22} {:>14.6} {:>14.6} {f}",
+            n, r.inverse[k], r.gravity[k]
+        );
+    }
+    if let Err(e) = &r.forward {
+        println!("forward dynamics: {e}");
+    }
+    println!("mass matrix:");
+    for row in &r.mass_matrix {
+        let r: Vec<String> = row.iter().map(|x| format!("{x:>12.6}")).collect();
+        println!("  {}", r.join(" "));
+    }
+}
+
 pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let gravity_arg = o
         .gravity
@@ -48,98 +183,21 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let model: Model =
         load_urdf_or_model(sources, &o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;
     let names = model.coordinate_names();
-    let q = parse_joint_list(o.q.as_deref(), &names, "--q")?;
-    let v = parse_joint_list(o.v.as_deref(), &names, "--v")?;
-    let a = parse_joint_list(o.a.as_deref(), &names, "--a")?;
-    let tau = parse_joint_list(o.tau.as_deref(), &names, "--tau")?;
-    let g = model.gravity;
-    let tree = &model.tree;
-    let mut data = Data::new(tree);
-    let fail = |e: dynamics::DynamicsError| CliError::Failed(e.to_string());
-    dynamics::forward_kinematics(tree, &mut data, &q).map_err(fail)?;
-    let mut links = Map::new();
-    for (i, b) in tree.bodies().iter().enumerate() {
-        let p = &data.world_pose[i];
-        let r = p.rotation.to_rotation_matrix();
-        let m = r.matrix();
-        links.insert(
-            b.name.clone(),
-            json!({
-                "position": [p.translation.x, p.translation.y, p.translation.z],
-                "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
-            }),
-        );
-    }
-    let id = dynamics::rnea(tree, &mut data, &q, &v, &a, &g)
-        .map_err(fail)?
-        .to_vec();
-    let grav = dynamics::gravity_forces(tree, &mut data, &q, &g)
-        .map_err(fail)?
-        .to_vec();
-    let mm = dynamics::crba(tree, &mut data, &q).map_err(fail)?.clone();
-    let fd = dynamics::aba(tree, &mut data, &q, &v, &tau, &g).map(|x| x.to_vec());
-    let matrix: Vec<Vec<f64>> = (0..mm.nrows())
-        .map(|i| (0..mm.ncols()).map(|j| mm[(i, j)]).collect())
-        .collect();
-    let mut out = json!({
-        "joints": names,
-        "gravity": [g.x, g.y, g.z],
-        "q": by_name(&names, &q),
-        "v": by_name(&names, &v),
-        "a": by_name(&names, &a),
-        "tau": by_name(&names, &tau),
-        "links": Value::Object(links),
-        "inverse_dynamics": by_name(&names, &id),
-        "gravity_forces": by_name(&names, &grav),
-        "mass_matrix": { "rows": names, "columns": names, "matrix": matrix },
-    });
-    match &fd {
-        Ok(x) => out["forward_dynamics"] = by_name(&names, x),
-        Err(e) => {
-            out["forward_dynamics"] = Value::Null;
-            out["forward_dynamics_error"] = json!(e.to_string());
-        }
-    }
-    if !model.muscles.is_empty() {
-        let mut ms = Map::new();
-        let mut arms = vec![0.0; names.len()];
-        for u in &model.muscles {
-            let e = u.path.evaluate(&data, &q, &v, &mut arms);
-            ms.insert(
-                u.muscle.name.clone(),
-                json!({"length": e.length, "lengthening_speed": e.speed, "moment_arms": by_name(&names, &arms)}),
-            );
-        }
-        out["muscles"] = Value::Object(ms);
-    }
+    let s = State {
+        q: parse_joint_list(o.q.as_deref(), &names, "--q")?,
+        v: parse_joint_list(o.v.as_deref(), &names, "--v")?,
+        a: parse_joint_list(o.a.as_deref(), &names, "--a")?,
+        tau: parse_joint_list(o.tau.as_deref(), &names, "--tau")?,
+    };
+    let mut data = Data::new(&model);
+    fwd_position(&model, &s.q, &mut data).map_err(fail)?;
+    fwd_velocity(&model, &s.v, &mut data);
+    let r = algorithms(&model, &mut data, &s)?;
     if o.json {
+        let out = to_json(&model, &data, &s, &r);
         println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
     } else {
-        println!("joints: {}", names.join(", "));
-        println!("links (world position, m):");
-        for (i, b) in tree.bodies().iter().enumerate() {
-            let p = &data.world_pose[i].translation;
-            println!("  {:<24} {:>12.6} {:>12.6} {:>12.6}", b.name, p.x, p.y, p.z);
-        }
-        println!(
-            "{:<24} {:>14} {:>14} {:>14}",
-            "joint", "inverse dyn", "gravity", "forward dyn"
-        );
-        for (k, n) in names.iter().enumerate() {
-            let f = fd
-                .as_ref()
-                .map(|x| format!("{:>14.6}", x[k]))
-                .unwrap_or_else(|_| "singular".into());
-            println!("  {:<22} {:>14.6} {:>14.6} {f}", n, id[k], grav[k]);
-        }
-        if let Err(e) = &fd {
-            println!("forward dynamics: {e}");
-        }
-        println!("mass matrix:");
-        for row in &matrix {
-            let r: Vec<String> = row.iter().map(|x| format!("{x:>12.6}")).collect();
-            println!("  {}", r.join(" "));
-        }
+        print_text(&model, &data, &r);
     }
     Ok(0)
 }

@@ -10,9 +10,9 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use musclesim::check::{self, MuscleSample};
-use musclesim::dynamics::{Data, JointKind};
+use musclesim::dynamics::JointKind;
 use musclesim::limits::{grid_points, MAX_SWEEP_POINTS};
-use musclesim::model::Model;
+use musclesim::model::{Data, Model};
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
 use musclesim::report::csv as rcsv;
 use musclesim::report::output::write_file;
@@ -194,13 +194,15 @@ fn angles(from: f64, to: f64, step: f64) -> Vec<f64> {
 
 type Sweep = Vec<(f64, Vec<MuscleSample>)>;
 
-fn sweep(model: &Model, joint: usize, posture: &[f64], degs: &[f64]) -> Sweep {
-    let mut data = Data::new(&model.tree);
+fn sweep(model: &Model, joint: usize, posture: &[f64], degs: &[f64]) -> Result<Sweep, CliError> {
+    let mut data = Data::new(model);
     let mut q = posture.to_vec();
     degs.iter()
-        .filter_map(|d| {
+        .map(|d| {
             q[joint] = d.to_radians();
-            check::sample_muscles(model, &mut data, &q).map(|s| (*d, s))
+            check::sample_muscles(model, &mut data, &q)
+                .map(|s| (*d, s))
+                .map_err(|e| CliError::Failed(e.to_string()))
         })
         .collect()
 }
@@ -323,7 +325,7 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
             }
         })
         .collect();
-    let table = sweep(&model, joint, &posture, &angles(from, to, a.step_deg));
+    let table = sweep(&model, joint, &posture, &angles(from, to, a.step_deg))?;
     let _ = writeln!(
         out,
         "\nOver {jname} from {from} to {to} deg (other joints: {}):",
@@ -369,7 +371,8 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
         let text = sources.read(path).map_err(CliError::from_read)?.text;
         let rows = check::parse_moment_arm_reference(&text)
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
-        let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map);
+        let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map)
+            .map_err(|e| CliError::Failed(e.to_string()))?;
         let _ = writeln!(
             out,
             "\nMoment arms about {jname} against {} (largest |ours - reference|):",
@@ -437,7 +440,7 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        let fine = sweep(&model, joint, &posture, &angles(from, to, 1.0));
+        let fine = sweep(&model, joint, &posture, &angles(from, to, 1.0))?;
         let x_label = format!("{jname} (deg)");
         let mut arms = Chart::new(
             format!("Moment arms about {jname}"),

@@ -108,7 +108,7 @@ pub struct Exerted<'a> {
 /// Simulate one exertion: roles at the reference posture, the protocol's excitations, the
 /// driven motions; the run recorded whole.
 pub fn exert<'a>(cx: &Context<'a>, ex: Exertion) -> Result<Exerted<'a>, SimError> {
-    let roles = super::roles(cx.model, cx.direction, &ex.reference_q);
+    let roles = super::roles(cx.model, cx.direction, &ex.reference_q)?;
     let mut cfg = RunConfig::new(cx.model, ex.duration);
     cfg.motions = ex.motions;
     cfg.excitations = cx.excitations(&roles);
@@ -206,7 +206,7 @@ impl Exerted<'_> {
     /// The excitation of the first agonist (zero when there is none).
     pub fn agonist_excitation(&self) -> ExcitationFn {
         self.sim
-            .config
+            .config()
             .excitations
             .iter()
             .zip(&self.roles)

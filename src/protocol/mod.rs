@@ -21,7 +21,7 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use crate::model::Model;
+use crate::model::{fwd_position, Data, Model, StageError};
 use crate::simulate::SimError;
 use crate::spec::protocols::{Mode, ProtocolKind, TorqueReference};
 
@@ -196,25 +196,19 @@ pub fn run_study(
 }
 
 /// Which muscles are agonists (+1), antagonists (-1) or neither (0) in a direction at the
-/// coordinates `q`.
-pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Vec<i8> {
+/// coordinates `q`: the sign of each muscle's moment arm (position stage) times the
+/// direction's. Errors: the position stage's, at t = 0.
+pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Result<Vec<i8>, SimError> {
     if let Some(a) = &dir.agonists {
-        return (0..model.muscles.len())
+        return Ok((0..model.muscles.len())
             .map(|m| if a.contains(&m) { 1 } else { -1 })
-            .collect();
+            .collect());
     }
-    let mut data = crate::dynamics::Data::new(&model.tree);
-    let nq = model.nq();
-    let mut arms = vec![0.0; nq];
-    if crate::dynamics::forward_kinematics(&model.tree, &mut data, q).is_err() {
-        return vec![0; model.muscles.len()];
-    }
-    model
-        .muscles
-        .iter()
-        .map(|u| {
-            u.path.evaluate(&data, q, &vec![0.0; nq], &mut arms);
-            let r = arms[dir.coordinate] * dir.sign;
+    let mut data = Data::new(model);
+    fwd_position(model, q, &mut data).map_err(|e| stage_error(0.0, e))?;
+    Ok((0..model.muscles.len())
+        .map(|m| {
+            let r = data.arm(m, dir.coordinate) * dir.sign;
             if r > 0.0 {
                 1
             } else if r < 0.0 {
@@ -223,7 +217,15 @@ pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Vec<i8> {
                 0
             }
         })
-        .collect()
+        .collect())
+}
+
+/// A stage failure at time `t` (s), as the protocols report it.
+fn stage_error(t: f64, e: StageError) -> SimError {
+    SimError::Dynamics {
+        t,
+        detail: e.to_string(),
+    }
 }
 
 fn run_job(

@@ -2,6 +2,7 @@
 //! steady state of every muscle (activation at the excitation's final value, fibers in static
 //! equilibrium, [`muscle::equilibrium`]) and the net torque, without a simulation.
 
+use crate::model::{fwd_actuation, fwd_position, fwd_velocity, Data, MuscleState};
 use crate::muscle;
 use crate::simulate::SimError;
 
@@ -19,14 +20,14 @@ pub fn torque_angle(cx: &Context<'_>) -> Result<Outcome, SimError> {
     };
     let mut q = cx.base_q();
     q[dir.coordinate] = 0.5 * (from + to);
-    let roles = super::roles(model, dir, &q);
+    let roles = super::roles(model, dir, &q)?;
     let n = ((to - from).abs() / step).round() as usize;
     let dirn = (to - from).signum();
     let mut angles = Vec::with_capacity(n + 1);
     let mut torques = Vec::with_capacity(n + 1);
     let mut scratch = Scratch {
-        data: crate::dynamics::Data::new(&model.tree),
-        arms: vec![0.0; model.nq()],
+        data: Data::new(model),
+        states: vec![MuscleState::default(); model.muscles.len()],
         zeros: vec![0.0; model.nq()],
     };
     for i in 0..=n {
@@ -59,15 +60,16 @@ pub fn torque_angle(cx: &Context<'_>) -> Result<Outcome, SimError> {
 
 /// Buffers of the sweep, sized once.
 struct Scratch {
-    data: crate::dynamics::Data,
-    /// Moment arms of one muscle per coordinate (m or 1).
-    arms: Vec<f64>,
+    data: Data,
+    /// Every muscle's steady state at the current posture.
+    states: Vec<MuscleState>,
     /// Coordinate speeds: all zero.
     zeros: Vec<f64>,
 }
 
 /// `sum_m r_m F_m` about the tested coordinate at the posture `q`, every muscle in its steady
-/// state at its role's final excitation (N m, unsigned).
+/// state at its role's final excitation (N m, unsigned): the position stage, each muscle's
+/// static equilibrium, then the actuation stage.
 fn steady_torque(
     cx: &Context<'_>,
     roles: &[i8],
@@ -75,14 +77,14 @@ fn steady_torque(
     s: &mut Scratch,
 ) -> Result<f64, SimError> {
     let (model, p, j) = (cx.model, cx.protocol, cx.direction.coordinate);
-    let Scratch { data, arms, zeros } = s;
-    crate::dynamics::forward_kinematics(&model.tree, data, q).map_err(|e| SimError::Dynamics {
-        t: 0.0,
-        detail: e.to_string(),
-    })?;
-    let mut tau = 0.0;
+    let Scratch {
+        data,
+        states,
+        zeros,
+    } = s;
+    fwd_position(model, q, data).map_err(|e| super::stage_error(0.0, e))?;
+    fwd_velocity(model, zeros, data);
     for (m, unit) in model.muscles.iter().enumerate() {
-        let e = unit.path.evaluate(data, q, zeros, arms);
         let u = match roles[m] {
             1 => p.agonists.final_value(),
             -1 => p.antagonists.final_value(),
@@ -90,7 +92,7 @@ fn steady_torque(
         };
         let a = u.max(unit.muscle.settings().minimum_activation);
         let lm = match unit.muscle.settings().tendon_model {
-            muscle::TendonModel::Compliant => muscle::equilibrium(&unit.muscle, a, e.length)
+            muscle::TendonModel::Compliant => muscle::equilibrium(&unit.muscle, a, data.length(m))
                 .map_err(|err| SimError::Equilibrium {
                     muscle: unit.muscle.name.clone(),
                     t: 0.0,
@@ -98,8 +100,11 @@ fn steady_torque(
                 })?,
             muscle::TendonModel::Rigid => 0.0,
         };
-        let ev = muscle::evaluate(&unit.muscle, a, lm, e.length, 0.0);
-        tau += arms[j] * ev.tendon_force;
+        states[m] = MuscleState {
+            activation: a,
+            fiber_length: lm,
+        };
     }
-    Ok(tau)
+    fwd_actuation(model, states, data).map_err(|e| super::stage_error(0.0, e))?;
+    Ok(data.generalized_forces()[j])
 }

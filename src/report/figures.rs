@@ -277,7 +277,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
                     q[c.0] = *v;
                 }
             }
-            let curves = crate::report::moment_arm_curves(model, &q, joint, from, to, 1.0);
+            let curves = crate::report::moment_arm_curves(model, &q, joint, from, to, 1.0).ok()?;
             for (k, (name, pts)) in curves.into_iter().enumerate() {
                 c.series.push(Series::line(
                     name,

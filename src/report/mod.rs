@@ -7,7 +7,7 @@ pub mod output;
 pub mod tables;
 pub mod timeseries;
 
-use crate::model::Model;
+use crate::model::{fwd_position, Data, Model, StageError};
 use crate::reproduce::Reproduction;
 use output::{FolderWriter, OutputError};
 
@@ -16,6 +16,7 @@ pub type MomentArmCurves = Vec<(String, Vec<(f64, f64, f64)>)>;
 
 /// Moment arm (m) and musculotendon length (m) of every muscle about coordinate `joint` over
 /// [from, to] degrees in `step_deg` steps, at the posture `q` for the other coordinates.
+/// Errors: the position stage's at an angle.
 pub fn moment_arm_curves(
     model: &Model,
     q: &[f64],
@@ -23,12 +24,9 @@ pub fn moment_arm_curves(
     from_deg: f64,
     to_deg: f64,
     step_deg: f64,
-) -> MomentArmCurves {
+) -> Result<MomentArmCurves, StageError> {
     let mut q = q.to_vec();
-    let nq = model.nq();
-    let mut data = crate::dynamics::Data::new(&model.tree);
-    let mut arms = vec![0.0; nq];
-    let zeros = vec![0.0; nq];
+    let mut data = Data::new(model);
     let n = ((to_deg - from_deg).abs() / step_deg).round() as usize;
     let dir = (to_deg - from_deg).signum();
     let mut out: MomentArmCurves = model
@@ -39,15 +37,12 @@ pub fn moment_arm_curves(
     for i in 0..=n {
         let deg = from_deg + dir * step_deg * i as f64;
         q[joint] = deg.to_radians();
-        if crate::dynamics::forward_kinematics(&model.tree, &mut data, &q).is_err() {
-            continue;
-        }
-        for (m, unit) in model.muscles.iter().enumerate() {
-            let e = unit.path.evaluate(&data, &q, &zeros, &mut arms);
-            out[m].1.push((deg, arms[joint], e.length));
+        fwd_position(model, &q, &mut data)?;
+        for (m, curve) in out.iter_mut().enumerate() {
+            curve.1.push((deg, data.arm(m, joint), data.length(m)));
         }
     }
-    out
+    Ok(out)
 }
 
 /// Write the whole results folder (report, CSVs, JSON, figures) by the results-folder rule of

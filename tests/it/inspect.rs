@@ -76,6 +76,7 @@ fn max_difference(muscles_path: &str, map: &[(&str, &str)]) -> Vec<(String, usiz
         .map(|(a, b)| (a.to_string(), b.to_string()))
         .collect();
     check::compare_moment_arms(&model, ankle, &q, &rows, &map)
+        .unwrap()
         .into_iter()
         .map(|c| (c.muscle, c.points, c.max_difference))
         .collect()
@@ -110,7 +111,7 @@ fn a_shorter_subject_differs_by_the_height_ratio() {
         .collect();
     let ankle = model.coordinate("ankle_r").unwrap().0;
     let k = 1.62 / 1.75;
-    for c in check::compare_moment_arms(&model, ankle, &q, &rows, &map) {
+    for c in check::compare_moment_arms(&model, ankle, &q, &rows, &map).unwrap() {
         // Every moment arm scales by k, so the largest difference is (1 - k) |r| at most.
         assert!(
             c.max_difference <= (1.0 - k) * c.max_reference + 1e-12,
