@@ -12,15 +12,17 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let f = match parse_excitation_csv(text, "excitation.csv") {
-        Ok(f) => f,
+    let table = match parse_excitation_csv(text, "excitation.csv") {
+        Ok(table) => table,
         Err(e) => {
             black_box(e);
             return;
         }
     };
-    let ExcitationFn::Table { t, u } = &f else {
-        panic!("a CSV table parsed into {f:?}");
+    let (t, u) = (&table.t, &table.u);
+    let f = ExcitationFn::Table {
+        t: t.clone(),
+        u: u.clone(),
     };
     assert_eq!(t.len(), u.len());
     assert!(!t.is_empty());

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use musclesim::compile::LoadOptions;
-use musclesim::integrate::{ObserverAction, StepView};
+use musclesim::integrate::{ObserverAction, Stats, StepView};
 use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
 use musclesim::report::output::write_file;
@@ -86,11 +86,16 @@ fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError>
 /// Its content errors are input errors (exit 1) with their code, line and column.
 pub fn read_excitation_csv(sources: &Sources, path: &Path) -> Result<ExcitationFn, CliError> {
     let text = sources.read(path).map_err(CliError::from_read)?.text;
-    musclesim::values::parse_excitation_csv(&text, &path.display().to_string())
-        .map_err(CliError::Invalid)
+    let table = musclesim::values::parse_excitation_csv(&text, &path.display().to_string())
+        .map_err(CliError::Invalid)?;
+    Ok(ExcitationFn::Table {
+        t: table.t,
+        u: table.u,
+    })
 }
 
-pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
+/// The checks of the arguments that need no model; returns the output's extension.
+fn check_args(a: &SimulateArgs) -> Result<&str, CliError> {
     if !(a.t_end > 0.0 && a.t_end.is_finite()) {
         return Err(usage(format!(
             "--t-end must be positive, found {}",
@@ -120,17 +125,34 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
             a.out.display()
         )));
     }
-    let gravity = a
-        .gravity
-        .as_deref()
-        .map(|g| parse_vector3(g, "--gravity"))
-        .transpose()?;
-    let opts: LoadOptions = load_options(&a.subject, &a.model)?;
-    let model: Model = load_urdf_or_model(sources, &a.urdf, a.muscles.as_deref(), &opts, gravity)?;
-    let mut cfg = RunConfig::new(&model, a.t_end);
-    cfg.motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
-    // Which flag set each joint's motion and each muscle's excitation: a second setting of
-    // one joint or muscle is a usage error naming both, never a silent last-one-wins.
+    Ok(ext)
+}
+
+/// `joint=start:end:speed` of `--prescribe`: (joint, the ramp).
+fn parse_ramp(s: &str) -> Result<(&str, Motion), CliError> {
+    let bad = || usage(format!("--prescribe: `{s}` is not `joint=start:end:speed`"));
+    let (j, rest) = s.split_once('=').ok_or_else(bad)?;
+    let parts: Vec<&str> = rest.split(':').collect();
+    let [from, to, speed] = parts.as_slice() else {
+        return Err(bad());
+    };
+    let (from, to, speed) = (
+        parse_value(from, "--prescribe")?,
+        parse_value(to, "--prescribe")?,
+        parse_value(speed, "--prescribe")?,
+    );
+    if !(speed > 0.0) {
+        return Err(usage(format!(
+            "--prescribe: the speed must be positive in `{s}`"
+        )));
+    }
+    Ok((j.trim(), Motion::Ramp { from, to, speed }))
+}
+
+/// Every joint's motion: free from 0 unless `--lock`ed or `--prescribe`d. A second setting of
+/// one joint is a usage error naming both, never a silent last-one-wins.
+fn locks_and_ramps(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
+    let mut motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
     let mut motion_by: Vec<Option<String>> = vec![None; model.nq()];
     let mut claim = |i: usize, given: String| -> Result<(), CliError> {
         if let Some(first) = &motion_by[i] {
@@ -144,46 +166,34 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
     };
     for s in &a.lock {
         let (j, v) = parse_assignment(s, "--lock")?;
-        let i = joint_index(&model, j, "--lock")?;
+        let i = joint_index(model, j, "--lock")?;
         claim(i, format!("--lock {s}"))?;
-        cfg.motions[i] = Motion::Locked(v);
+        motions[i] = Motion::Locked(v);
     }
     for s in &a.prescribe {
-        let (j, rest) = s
-            .split_once('=')
-            .ok_or_else(|| usage(format!("--prescribe: `{s}` is not `joint=start:end:speed`")))?;
-        let parts: Vec<&str> = rest.split(':').collect();
-        let [from, to, speed] = parts.as_slice() else {
-            return Err(usage(format!(
-                "--prescribe: `{s}` is not `joint=start:end:speed`"
-            )));
-        };
-        let (from, to, speed) = (
-            parse_value(from, "--prescribe")?,
-            parse_value(to, "--prescribe")?,
-            parse_value(speed, "--prescribe")?,
-        );
-        if !(speed > 0.0) {
-            return Err(usage(format!(
-                "--prescribe: the speed must be positive in `{s}`"
-            )));
-        }
-        let i = joint_index(&model, j.trim(), "--prescribe")?;
+        let (j, ramp) = parse_ramp(s)?;
+        let i = joint_index(model, j, "--prescribe")?;
         claim(i, format!("--prescribe {s}"))?;
-        cfg.motions[i] = Motion::Ramp { from, to, speed };
+        motions[i] = ramp;
     }
+    Ok(motions)
+}
+
+/// The motions with the `--q0` / `--v0` of the free joints.
+fn motions(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
+    let mut motions = locks_and_ramps(a, model)?;
     for (flag, list, is_q) in [("--q0", &a.q0, true), ("--v0", &a.v0, false)] {
         let mut seen: Vec<Option<&str>> = vec![None; model.nq()];
         for s in list {
             let (j, v) = parse_assignment(s, flag)?;
-            let i = joint_index(&model, j, flag)?;
+            let i = joint_index(model, j, flag)?;
             if let Some(first) = seen[i] {
                 return Err(usage(format!(
                     "{flag}: joint `{j}` is given twice (`{flag} {first}` and `{flag} {s}`)"
                 )));
             }
             seen[i] = Some(s);
-            match &mut cfg.motions[i] {
+            match &mut motions[i] {
                 Motion::Free { q0, v0 } => {
                     if is_q {
                         *q0 = v;
@@ -199,6 +209,35 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
             }
         }
     }
+    Ok(motions)
+}
+
+/// The index of muscle `m` (as given on the command line), or a usage error naming the muscles.
+fn muscle_index(model: &Model, m: &str) -> Result<usize, CliError> {
+    model.muscle(m).map(|x| x.0).ok_or_else(|| {
+        let names = model.muscle_names();
+        let hint = musclesim::diagnostics::did_you_mean(m, names.iter().copied())
+            .map(|h| format!(" ({h})"))
+            .unwrap_or_default();
+        usage(format!(
+            "--excitation: no muscle `{m}`{hint}; the muscles are {}",
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        ))
+    })
+}
+
+/// Every muscle's excitation: 0 unless `--excitation` gives a constant or a CSV table; a
+/// muscle given twice is a usage error naming both.
+fn excitations(
+    sources: &Sources,
+    a: &SimulateArgs,
+    model: &Model,
+) -> Result<Vec<ExcitationFn>, CliError> {
+    let mut out = vec![ExcitationFn::constant(0.0); model.muscles.len()];
     let mut excited: Vec<Option<&str>> = vec![None; model.muscles.len()];
     for s in &a.excitation {
         let (m, v) = s.split_once('=').ok_or_else(|| {
@@ -206,21 +245,7 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
                 "--excitation: `{s}` is not `muscle=value` or `muscle=file.csv`"
             ))
         })?;
-        let i = model.muscle(m.trim()).map(|x| x.0).ok_or_else(|| {
-            let names = model.muscle_names();
-            let hint = musclesim::diagnostics::did_you_mean(m.trim(), names.iter().copied())
-                .map(|h| format!(" ({h})"))
-                .unwrap_or_default();
-            usage(format!(
-                "--excitation: no muscle `{}`{hint}; the muscles are {}",
-                m.trim(),
-                if names.is_empty() {
-                    "none".to_string()
-                } else {
-                    names.join(", ")
-                }
-            ))
-        })?;
+        let i = muscle_index(model, m.trim())?;
         if let Some(first) = excited[i] {
             return Err(usage(format!(
                 "--excitation: muscle `{}` is given twice (`--excitation {first}` and `--excitation {s}`)",
@@ -229,26 +254,17 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
         }
         excited[i] = Some(s);
         let v = v.trim();
-        cfg.excitations[i] = match v.parse::<f64>() {
+        out[i] = match v.parse::<f64>() {
             Ok(x) if (0.0..=1.0).contains(&x) => ExcitationFn::constant(x),
             Ok(x) => return Err(usage(format!("--excitation: {x} is outside [0, 1]"))),
             Err(_) => read_excitation_csv(sources, Path::new(v))?,
         };
     }
-    cfg.integrator.rtol = a.rtol;
-    cfg.integrator.atol = a.atol;
-    cfg.integrator.output_interval = a.output_interval;
-    let fail = |e: musclesim::simulate::SimError| CliError::Failed(e.to_string());
-    let mut sim = Simulator::new(&model, cfg).map_err(fail)?;
-    let mut y = sim.initial_state().map_err(fail)?;
-    let mut traj = Trajectory::new(y.len());
-    let stats = sim
-        .run(&mut y, |v: &StepView<'_>| {
-            traj.push(v);
-            ObserverAction::Continue
-        })
-        .map_err(fail)?;
-    let table = record_outputs(&mut sim, &traj, a.output_interval).map_err(fail)?;
+    Ok(out)
+}
+
+/// The output file's header lines: command, inputs, subject, integrator, units.
+fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
     let mut header = vec![format!("musclesim {VERSION} simulate")];
     for s in &model.sources {
         header.push(format!("input {} {} sha256 {}", s.role, s.path, s.sha256));
@@ -265,12 +281,12 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
         a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations
     ));
     header.push("units: s, rad, m, N, N m; <joint>.muscle_moment = net muscle moment (sum of r F, the paper's joint torque); <joint>.reaction = generalised force holding a locked or prescribed joint (with inertia and gravity)".into());
-    let text = if ext == "sto" {
-        table.to_sto("musclesim", &header, false)
-    } else {
-        table.to_csv(&header)
-    };
-    // The single-file rule, never over an input (the URDF, muscle file or an excitation CSV).
+    header
+}
+
+/// The files the output must never replace: the URDF, the muscle file, every source and every
+/// excitation CSV.
+fn inputs(model: &Model, a: &SimulateArgs) -> Vec<PathBuf> {
     let mut inputs = vec![a.urdf.clone()];
     inputs.extend(a.muscles.clone());
     inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
@@ -281,7 +297,44 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
             .filter(|v| v.parse::<f64>().is_err())
             .map(PathBuf::from),
     );
-    write_file(&a.out, text.as_bytes(), &inputs).map_err(|e| CliError::Io(e.to_string()))?;
+    inputs
+}
+
+pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
+    let ext = check_args(&a)?;
+    let gravity = a
+        .gravity
+        .as_deref()
+        .map(|g| parse_vector3(g, "--gravity"))
+        .transpose()?;
+    let opts: LoadOptions = load_options(&a.subject, &a.model)?;
+    let model: Model = load_urdf_or_model(sources, &a.urdf, a.muscles.as_deref(), &opts, gravity)?;
+    let mut cfg = RunConfig::new(&model, a.t_end);
+    cfg.motions = motions(&a, &model)?;
+    cfg.excitations = excitations(sources, &a, &model)?;
+    cfg.integrator.rtol = a.rtol;
+    cfg.integrator.atol = a.atol;
+    cfg.integrator.output_interval = a.output_interval;
+    let fail = |e: musclesim::simulate::SimError| CliError::Failed(e.to_string());
+    let mut sim = Simulator::new(&model, cfg).map_err(fail)?;
+    let mut y = sim.initial_state().map_err(fail)?;
+    let mut traj = Trajectory::new(y.len());
+    let stats = sim
+        .run(&mut y, |v: &StepView<'_>| {
+            traj.push(v);
+            ObserverAction::Continue
+        })
+        .map_err(fail)?;
+    let table = record_outputs(&mut sim, &traj, a.output_interval).map_err(fail)?;
+    let header = header(&model, &a, &stats);
+    let text = if ext == "sto" {
+        table.to_sto("musclesim", &header, false)
+    } else {
+        table.to_csv(&header)
+    };
+    // The single-file rule, never over an input (the URDF, muscle file or an excitation CSV).
+    write_file(&a.out, text.as_bytes(), &inputs(&model, &a))
+        .map_err(|e| CliError::Io(e.to_string()))?;
     eprintln!(
         "wrote {} rows x {} columns to {} ({} steps)",
         table.rows.len(),

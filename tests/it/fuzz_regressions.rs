@@ -155,11 +155,13 @@ fn values_case(text: &str) {
 }
 
 fn excitation_csv_case(text: &str) {
-    let Ok(f) = parse_excitation_csv(text, "excitation.csv") else {
+    let Ok(table) = parse_excitation_csv(text, "excitation.csv") else {
         return;
     };
-    let ExcitationFn::Table { t, u } = &f else {
-        panic!("a CSV table parsed into {f:?}");
+    let (t, u) = (&table.t, &table.u);
+    let f = ExcitationFn::Table {
+        t: t.clone(),
+        u: u.clone(),
     };
     assert!(!t.is_empty() && t.len() == u.len());
     assert!(
@@ -251,7 +253,11 @@ fn excitation_table_with_overflowing_interval_stays_in_range() {
     match parse_excitation_csv(&text, "excitation.csv") {
         // Rejecting the table is a fix too.
         Err(e) => assert!(e.to_string().contains("excitation.csv"), "{e}"),
-        Ok(f) => {
+        Ok(table) => {
+            let f = ExcitationFn::Table {
+                t: table.t,
+                u: table.u,
+            };
             let t = -1e308 * 0.1 + 1.7e308 * 0.9;
             let v = f.value(t);
             assert!((0.0..=1.0).contains(&v), "value({t}) = {v}");
