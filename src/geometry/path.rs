@@ -154,76 +154,7 @@ pub fn wrap_path(
     let mut last_length = f64::INFINITY;
     for sweep in 0..sweeps {
         for i in 0..m {
-            let w = ws.order[i];
-            ws.outcome[i] = Outcome::NoWrap;
-            ws.nodes
-                .retain(|nd| !matches!(nd, Node::Tangent { wrap, .. } if *wrap == w));
-            ws.results[w] = None;
-            let (first, last) = match wraps[w].range {
-                Some((a, b)) => (
-                    if a < 1 { 0 } else { (a - 1) as usize },
-                    if b < 1 { n - 1 } else { (b - 1) as usize },
-                ),
-                None => (0, n - 1),
-            };
-            if first >= n || last >= n || first > last {
-                return Err(WrapError::Invalid(
-                    "a path wrap's range is outside the path",
-                ));
-            }
-            let start = ws.nodes.iter().position(|nd| *nd == Node::Point(first));
-            let end = ws.nodes.iter().position(|nd| *nd == Node::Point(last));
-            let (Some(start), Some(end)) = (start, end) else {
-                continue;
-            };
-            let inverse = wraps[w].pose.inverse();
-            let mut best: Option<(usize, WrapResult)> = None;
-            let mut least_change = f64::INFINITY;
-            for j in start..end {
-                let (a, b) = (ws.nodes[j], ws.nodes[j + 1]);
-                if let (Node::Tangent { wrap: x, .. }, Node::Tangent { wrap: y, .. }) = (a, b) {
-                    if x == y {
-                        continue;
-                    }
-                }
-                let pa = (inverse * Point3::from(position(points, wraps, &ws.results, a))).coords;
-                let pb = (inverse * Point3::from(position(points, wraps, &ws.results, b))).coords;
-                match wraps[w].surface.wrap(&pa, &pb) {
-                    Ok(Some(r)) if r.engagement == Engagement::Mandatory => {
-                        ws.outcome[i] = Outcome::Wrapped;
-                        best = Some((j, r));
-                        break;
-                    }
-                    Ok(Some(r)) => {
-                        ws.outcome[i] = Outcome::Wrapped;
-                        let change = r.length - (pa - pb).norm();
-                        if change < least_change {
-                            least_change = change;
-                            best = Some((j, r));
-                        }
-                    }
-                    Ok(None) => ws.outcome[i] = Outcome::NoWrap,
-                    Err(WrapError::Inside { .. }) => ws.outcome[i] = Outcome::Inside,
-                    Err(e) => return Err(e),
-                }
-            }
-            if let Some((j, r)) = best {
-                ws.results[w] = Some(r);
-                ws.nodes.insert(
-                    j + 1,
-                    Node::Tangent {
-                        wrap: w,
-                        second: false,
-                    },
-                );
-                ws.nodes.insert(
-                    j + 2,
-                    Node::Tangent {
-                        wrap: w,
-                        second: true,
-                    },
-                );
-            }
+            apply_wrap(points, wraps, ws, i)?;
         }
         let length = path_length(points, wraps, ws);
         if (length - last_length).abs() < 5e-4 {
@@ -236,14 +167,116 @@ pub fn wrap_path(
             && ws.outcome[1] == Outcome::Inside
         {
             ws.order.swap(0, 1);
-            let first = 0;
-            ws.nodes
-                .retain(|nd| !matches!(nd, Node::Tangent { wrap, .. } if *wrap == first));
-            ws.results[first] = None;
+            remove_wrap(ws, 0);
         }
     }
     fill_output(points, wraps, ws, out);
     Ok(())
+}
+
+/// Take wrap `w`'s tangent points out of the current path.
+fn remove_wrap(ws: &mut PathWorkspace, w: usize) {
+    ws.nodes
+        .retain(|nd| !matches!(nd, Node::Tangent { wrap, .. } if *wrap == w));
+    ws.results[w] = None;
+}
+
+/// The 0-based first and last path point of `wrap`'s range on a path of `n` points.
+fn point_range(wrap: &PathWrap, n: usize) -> Result<(usize, usize), WrapError> {
+    let (first, last) = match wrap.range {
+        Some((a, b)) => (
+            if a < 1 { 0 } else { (a - 1) as usize },
+            if b < 1 { n - 1 } else { (b - 1) as usize },
+        ),
+        None => (0, n - 1),
+    };
+    if first >= n || last >= n || first > last {
+        return Err(WrapError::Invalid(
+            "a path wrap's range is outside the path",
+        ));
+    }
+    Ok((first, last))
+}
+
+/// The `i`-th wrap of the current order: its old tangent points removed, every segment of its
+/// range offered to it, the chosen segment's tangent points inserted.
+fn apply_wrap(
+    points: &[Vector3<f64>],
+    wraps: &[PathWrap],
+    ws: &mut PathWorkspace,
+    i: usize,
+) -> Result<(), WrapError> {
+    let w = ws.order[i];
+    ws.outcome[i] = Outcome::NoWrap;
+    remove_wrap(ws, w);
+    let (first, last) = point_range(&wraps[w], points.len())?;
+    let start = ws.nodes.iter().position(|nd| *nd == Node::Point(first));
+    let end = ws.nodes.iter().position(|nd| *nd == Node::Point(last));
+    let (Some(start), Some(end)) = (start, end) else {
+        return Ok(());
+    };
+    if let Some((j, r)) = best_segment(points, wraps, ws, i, start..end)? {
+        ws.results[w] = Some(r);
+        ws.nodes.insert(
+            j + 1,
+            Node::Tangent {
+                wrap: w,
+                second: false,
+            },
+        );
+        ws.nodes.insert(
+            j + 2,
+            Node::Tangent {
+                wrap: w,
+                second: true,
+            },
+        );
+    }
+    Ok(())
+}
+
+/// Among the segments (node j to j + 1, j in `segments`) the `i`-th wrap of the order is
+/// offered, the first it must wrap, else the wrapped one that lengthens the path least; sets
+/// the wrap's outcome.
+fn best_segment(
+    points: &[Vector3<f64>],
+    wraps: &[PathWrap],
+    ws: &mut PathWorkspace,
+    i: usize,
+    segments: std::ops::Range<usize>,
+) -> Result<Option<(usize, WrapResult)>, WrapError> {
+    let w = ws.order[i];
+    let inverse = wraps[w].pose.inverse();
+    let mut best: Option<(usize, WrapResult)> = None;
+    let mut least_change = f64::INFINITY;
+    for j in segments {
+        let (a, b) = (ws.nodes[j], ws.nodes[j + 1]);
+        if let (Node::Tangent { wrap: x, .. }, Node::Tangent { wrap: y, .. }) = (a, b) {
+            if x == y {
+                continue;
+            }
+        }
+        let pa = (inverse * Point3::from(position(points, wraps, &ws.results, a))).coords;
+        let pb = (inverse * Point3::from(position(points, wraps, &ws.results, b))).coords;
+        match wraps[w].surface.wrap(&pa, &pb) {
+            Ok(Some(r)) if r.engagement == Engagement::Mandatory => {
+                ws.outcome[i] = Outcome::Wrapped;
+                return Ok(Some((j, r)));
+            }
+            Ok(Some(r)) => {
+                ws.outcome[i] = Outcome::Wrapped;
+                let change = r.length - (pa - pb).norm();
+                if change < least_change {
+                    least_change = change;
+                    best = Some((j, r));
+                }
+            }
+            Ok(None) => ws.outcome[i] = Outcome::NoWrap,
+            Err(WrapError::Inside { .. }) => ws.outcome[i] = Outcome::Inside,
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(best)
 }
 
 fn fill_output(
