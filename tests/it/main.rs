@@ -21,4 +21,5 @@ mod report_labels;
 mod robots;
 mod scale;
 mod simulator;
+mod stages;
 mod urdf_corpus;
