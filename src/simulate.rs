@@ -27,7 +27,6 @@ use crate::model::{
     fwd_actuation, fwd_position, fwd_velocity, Data, Model, MuscleState, StageError,
 };
 use crate::muscle::{self, MuscleEval, TendonModel};
-use crate::spec::protocols::{Excitation, IntegratorMethod, IntegratorSpec};
 
 /// How one coordinate moves during a simulation.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,10 +72,93 @@ impl Motion {
     }
 }
 
+/// The shape of an excitation u(t) in [0, 1]: the simulator's own type (a protocol file's
+/// `<excitation>` is read into the reader's type, with its spans, and converted by the caller).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    Constant {
+        value: f64,
+    },
+    /// `amplitude` for start <= t < start + width; optionally through a first-order lag `lag`
+    /// (s; 0 for none).
+    Pulse {
+        start: f64,
+        width: f64,
+        amplitude: f64,
+        lag: f64,
+    },
+    /// amplitude (1 - exp(-(t - start) / tau)) for t >= start: a step through a first-order
+    /// low-pass filter.
+    FilteredStep {
+        start: f64,
+        tau: f64,
+        amplitude: f64,
+    },
+}
+
+impl Shape {
+    /// u(t).
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Shape::Constant { value } => value,
+            Shape::Pulse {
+                start,
+                width,
+                amplitude,
+                lag,
+            } => {
+                let s = t - start;
+                if s < 0.0 {
+                    0.0
+                } else if lag <= 0.0 {
+                    if s < width {
+                        amplitude
+                    } else {
+                        0.0
+                    }
+                } else if s < width {
+                    amplitude * (1.0 - (-s / lag).exp())
+                } else {
+                    amplitude * (1.0 - (-width / lag).exp()) * (-(s - width) / lag).exp()
+                }
+            }
+            Shape::FilteredStep {
+                start,
+                tau,
+                amplitude,
+            } => {
+                let s = t - start;
+                if s <= 0.0 {
+                    0.0
+                } else {
+                    amplitude * (1.0 - (-s / tau).exp())
+                }
+            }
+        }
+    }
+
+    /// Times where u(t) or its derivative jumps (the integrator restarts there).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match *self {
+            Shape::Constant { .. } => vec![],
+            Shape::Pulse { start, width, .. } => vec![start, start + width],
+            Shape::FilteredStep { start, .. } => vec![start],
+        }
+    }
+
+    /// When the excitation starts (0 for a constant), s.
+    pub fn onset(&self) -> f64 {
+        match *self {
+            Shape::Constant { .. } => 0.0,
+            Shape::Pulse { start, .. } | Shape::FilteredStep { start, .. } => start,
+        }
+    }
+}
+
 /// An excitation u(t) of one muscle.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExcitationFn {
-    Shape(Excitation),
+    Shape(Shape),
     /// Piecewise linear through (t, u) samples, constant outside them.
     Table {
         t: Vec<f64>,
@@ -86,7 +168,7 @@ pub enum ExcitationFn {
 
 impl ExcitationFn {
     pub fn constant(u: f64) -> Self {
-        ExcitationFn::Shape(Excitation::Constant { value: u })
+        ExcitationFn::Shape(Shape::Constant { value: u })
     }
 
     pub fn value(&self, t: f64) -> f64 {
@@ -125,6 +207,37 @@ impl ExcitationFn {
     }
 }
 
+/// Which integrator runs the simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntegratorMethod {
+    /// Dormand-Prince 5(4), explicit.
+    Dopri5,
+    /// RODAS4, linearly implicit (Rosenbrock).
+    Rosenbrock,
+}
+
+/// The integrator and its tolerances (on the normalised states).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegratorSettings {
+    pub method: IntegratorMethod,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Largest step, s (infinite for none).
+    pub max_step: f64,
+}
+
+impl Default for IntegratorSettings {
+    /// DOPRI5 at rtol 1e-7, atol 1e-9, no step limit (the protocol file's defaults).
+    fn default() -> Self {
+        IntegratorSettings {
+            method: IntegratorMethod::Dopri5,
+            rtol: 1e-7,
+            atol: 1e-9,
+            max_step: f64::INFINITY,
+        }
+    }
+}
+
 /// Everything one simulation needs besides the model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunConfig {
@@ -133,7 +246,7 @@ pub struct RunConfig {
     /// One per muscle, in model order.
     pub excitations: Vec<ExcitationFn>,
     pub t_end: f64,
-    pub integrator: IntegratorSpec,
+    pub integrator: IntegratorSettings,
     /// Initial activation per muscle; `None` = each muscle's minimum activation.
     pub initial_activation: Option<Vec<f64>>,
     /// Largest number of integrator step attempts.
@@ -147,7 +260,7 @@ impl RunConfig {
             motions: vec![Motion::Locked(0.0); model.nq()],
             excitations: vec![ExcitationFn::constant(0.0); model.muscles.len()],
             t_end,
-            integrator: IntegratorSpec::default(),
+            integrator: IntegratorSettings::default(),
             initial_activation: None,
             max_steps: 200_000,
         }
@@ -751,5 +864,42 @@ impl OdeSystem for Simulator<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Moved from the protocol reader with the formula (one owner: the simulator's `Shape`).
+    #[test]
+    fn excitation_shapes_value() {
+        let p = Shape::Pulse {
+            start: 0.0,
+            width: 0.005,
+            amplitude: 1.0,
+            lag: 0.0,
+        };
+        assert_eq!(p.value(0.0), 1.0);
+        assert_eq!(p.value(0.004999), 1.0);
+        assert_eq!(p.value(0.005), 0.0);
+        let lagged = Shape::Pulse {
+            start: 0.0,
+            width: 0.005,
+            amplitude: 1.0,
+            lag: 0.01,
+        };
+        // Continuous at the end of the pulse.
+        let a = lagged.value(0.005 - 1e-12);
+        let b = lagged.value(0.005);
+        assert!((a - b).abs() < 1e-9);
+        assert!((b - (1.0 - (-0.5f64).exp())).abs() < 1e-12);
+        let f = Shape::FilteredStep {
+            start: 0.0,
+            tau: 0.04,
+            amplitude: 0.05,
+        };
+        assert!((f.value(0.04) - 0.05 * (1.0 - (-1.0f64).exp())).abs() < 1e-15);
+        assert_eq!(f.value(-1.0), 0.0);
     }
 }

@@ -314,7 +314,6 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
     cfg.excitations = excitations(sources, &a, &model)?;
     cfg.integrator.rtol = a.rtol;
     cfg.integrator.atol = a.atol;
-    cfg.integrator.output_interval = a.output_interval;
     let fail = |e: musclesim::simulate::SimError| CliError::Failed(e.to_string());
     let mut sim = Simulator::new(&model, cfg).map_err(fail)?;
     let mut y = sim.initial_state().map_err(fail)?;

@@ -5,7 +5,6 @@
 //! Fig. 2); the twitch measures are in [`super::twitch`].
 
 use crate::simulate::{ExcitationFn, Motion, SimError};
-use crate::spec::protocols::Excitation;
 
 use super::key::{Quantity, SeriesKey};
 use super::measure::{exert, unmeasurable, Context, Exerted, Exertion};
@@ -28,9 +27,8 @@ pub struct Held<'a> {
 /// Onset of an excitation (s).
 fn onset(e: &ExcitationFn) -> f64 {
     match e {
-        ExcitationFn::Shape(Excitation::Pulse { start, .. })
-        | ExcitationFn::Shape(Excitation::FilteredStep { start, .. }) => *start,
-        _ => 0.0,
+        ExcitationFn::Shape(s) => s.onset(),
+        ExcitationFn::Table { .. } => 0.0,
     }
 }
 

@@ -8,7 +8,10 @@
 
 use crate::integrate::{ObserverAction, StepView, Trajectory};
 use crate::model::Model;
-use crate::simulate::{ExcitationFn, Motion, RunConfig, SimError, Simulator};
+use crate::simulate::{
+    ExcitationFn, IntegratorMethod, IntegratorSettings, Motion, RunConfig, Shape, SimError,
+    Simulator,
+};
 use crate::spec::protocols::TorqueReference;
 use crate::spec::protocols::{Excitation, IntegratorSpec, ProtocolKind, ProtocolSpec};
 
@@ -73,11 +76,51 @@ impl Context<'_> {
         roles
             .iter()
             .map(|r| match r {
-                1 => ExcitationFn::Shape(ag.clone()),
-                -1 => ExcitationFn::Shape(p.antagonists.clone()),
+                1 => ExcitationFn::Shape(shape(&ag)),
+                -1 => ExcitationFn::Shape(shape(&p.antagonists)),
                 _ => ExcitationFn::constant(0.0),
             })
             .collect()
+    }
+}
+
+/// The simulator's excitation shape of a protocol file's excitation.
+fn shape(e: &Excitation) -> Shape {
+    match *e {
+        Excitation::Constant { value } => Shape::Constant { value },
+        Excitation::Pulse {
+            start,
+            width,
+            amplitude,
+            lag,
+        } => Shape::Pulse {
+            start,
+            width,
+            amplitude,
+            lag,
+        },
+        Excitation::FilteredStep {
+            start,
+            tau,
+            amplitude,
+        } => Shape::FilteredStep {
+            start,
+            tau,
+            amplitude,
+        },
+    }
+}
+
+/// The simulator's integrator settings of a protocol file's `<integrator>`.
+fn integrator_settings(i: &IntegratorSpec) -> IntegratorSettings {
+    IntegratorSettings {
+        method: match i.method {
+            crate::spec::protocols::IntegratorMethod::Dopri5 => IntegratorMethod::Dopri5,
+            crate::spec::protocols::IntegratorMethod::Rosenbrock => IntegratorMethod::Rosenbrock,
+        },
+        rtol: i.rtol,
+        atol: i.atol,
+        max_step: i.max_step,
     }
 }
 
@@ -112,7 +155,7 @@ pub fn exert<'a>(cx: &Context<'a>, ex: Exertion) -> Result<Exerted<'a>, SimError
     let mut cfg = RunConfig::new(cx.model, ex.duration);
     cfg.motions = ex.motions;
     cfg.excitations = cx.excitations(&roles);
-    cfg.integrator = cx.integrator();
+    cfg.integrator = integrator_settings(&cx.integrator());
     let mut sim = Simulator::new(cx.model, cfg)?;
     let mut y = sim.initial_state()?;
     let y0 = y.clone();

@@ -209,55 +209,6 @@ pub enum Excitation {
 }
 
 impl Excitation {
-    /// u(t).
-    pub fn value(&self, t: f64) -> f64 {
-        match *self {
-            Excitation::Constant { value } => value,
-            Excitation::Pulse {
-                start,
-                width,
-                amplitude,
-                lag,
-            } => {
-                let s = t - start;
-                if s < 0.0 {
-                    0.0
-                } else if lag <= 0.0 {
-                    if s < width {
-                        amplitude
-                    } else {
-                        0.0
-                    }
-                } else if s < width {
-                    amplitude * (1.0 - (-s / lag).exp())
-                } else {
-                    amplitude * (1.0 - (-width / lag).exp()) * (-(s - width) / lag).exp()
-                }
-            }
-            Excitation::FilteredStep {
-                start,
-                tau,
-                amplitude,
-            } => {
-                let s = t - start;
-                if s <= 0.0 {
-                    0.0
-                } else {
-                    amplitude * (1.0 - (-s / tau).exp())
-                }
-            }
-        }
-    }
-
-    /// Times where u(t) or its derivative jumps (the integrator restarts there).
-    pub fn breakpoints(&self) -> Vec<f64> {
-        match *self {
-            Excitation::Constant { .. } => vec![],
-            Excitation::Pulse { start, width, .. } => vec![start, start + width],
-            Excitation::FilteredStep { start, .. } => vec![start],
-        }
-    }
-
     /// The value u settles to.
     pub fn final_value(&self) -> f64 {
         match *self {
@@ -1336,40 +1287,4 @@ fn read_excitation(
     };
     check_children(s, &[], d);
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn excitation_shapes() {
-        let p = Excitation::Pulse {
-            start: 0.0,
-            width: 0.005,
-            amplitude: 1.0,
-            lag: 0.0,
-        };
-        assert_eq!(p.value(0.0), 1.0);
-        assert_eq!(p.value(0.004999), 1.0);
-        assert_eq!(p.value(0.005), 0.0);
-        let lagged = Excitation::Pulse {
-            start: 0.0,
-            width: 0.005,
-            amplitude: 1.0,
-            lag: 0.01,
-        };
-        // Continuous at the end of the pulse.
-        let a = lagged.value(0.005 - 1e-12);
-        let b = lagged.value(0.005);
-        assert!((a - b).abs() < 1e-9);
-        assert!((b - (1.0 - (-0.5f64).exp())).abs() < 1e-12);
-        let f = Excitation::FilteredStep {
-            start: 0.0,
-            tau: 0.04,
-            amplitude: 0.05,
-        };
-        assert!((f.value(0.04) - 0.05 * (1.0 - (-1.0f64).exp())).abs() < 1e-15);
-        assert_eq!(f.value(-1.0), 0.0);
-    }
 }

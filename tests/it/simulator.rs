@@ -6,8 +6,7 @@ use std::path::Path;
 use musclesim::compile::{compile_urdf, TextSource};
 use musclesim::dynamics::{self, Data};
 use musclesim::integrate::{ObserverAction, StepView};
-use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
-use musclesim::spec::protocols::{Excitation, IntegratorMethod};
+use musclesim::simulate::{ExcitationFn, IntegratorMethod, Motion, RunConfig, Shape, Simulator};
 use musclesim::trajectory::Trajectory;
 
 use super::model_files::shipped;
@@ -135,7 +134,7 @@ fn convergence(method: IntegratorMethod, factor: f64) {
                 } else {
                     1.0
                 };
-                ExcitationFn::Shape(Excitation::FilteredStep {
+                ExcitationFn::Shape(Shape::FilteredStep {
                     start: 0.0,
                     tau: 0.04,
                     amplitude: amp,
@@ -195,7 +194,7 @@ fn a_five_ms_pulse_is_never_stepped_over() {
         Motion::Locked((-10f64).to_radians()),
     ];
     let df = m.muscle("dorsiflexors").unwrap().0;
-    cfg.excitations[df] = ExcitationFn::Shape(Excitation::Pulse {
+    cfg.excitations[df] = ExcitationFn::Shape(Shape::Pulse {
         start: 0.0,
         width: 0.005,
         amplitude: 1.0,
