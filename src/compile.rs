@@ -200,16 +200,7 @@ pub fn compile_spec(
         &mut d,
     );
     match model {
-        Some(m) if !d.has_errors() => {
-            let warnings = d.clone();
-            Ok((
-                Model {
-                    warnings: warnings.clone(),
-                    ..m
-                },
-                warnings,
-            ))
-        }
+        Some(m) if !d.has_errors() => Ok((m, d)),
         _ => Err(d),
     }
 }
@@ -347,26 +338,38 @@ pub fn compile_urdf_spec(
         coordinates,
         gravity,
         muscles: Vec::new(),
-        subject: crate::subject::Subject {
+        subject: model_subject(&crate::subject::Subject {
             age: None,
             sex: None,
             height: f64::NAN,
             mass: None,
             length_scale: 1.0,
             mass_scale: 1.0,
-        },
+        }),
         variant: None,
-        settings: Default::default(),
         sources: vec![SourceFile {
             role: "urdf",
             path: urdf.source.name.clone(),
             sha256: sha256_hex(&urdf.source.text),
         }],
-        warnings: d.clone(),
         notes: Vec::new(),
         tree,
     };
     Ok((model, d))
+}
+
+/// The model-level description of the resolved subject (the model layer imports nothing of
+/// the subject rules).
+fn model_subject(s: &crate::subject::Subject) -> crate::model::Subject {
+    crate::model::Subject {
+        age: s.age.clone(),
+        sex: s.sex.clone(),
+        height: s.height,
+        mass: s.mass,
+        length_scale: s.length_scale,
+        mass_scale: s.mass_scale,
+        label: s.label(),
+    }
 }
 
 /// The coordinates (moving joints) of a tree, in URDF order.
@@ -656,12 +659,8 @@ fn build(
         coordinates,
         gravity,
         muscles: units,
-        subject: resolved.subject,
+        subject: model_subject(&resolved.subject),
         variant: resolved.variant,
-        settings: Setting::ALL
-            .iter()
-            .map(|s| (*s, resolved.settings.get(*s)))
-            .collect(),
         sources: vec![
             SourceFile {
                 role: "urdf",
@@ -674,7 +673,6 @@ fn build(
                 sha256: sha256_hex(&muscles.text),
             },
         ],
-        warnings: Diagnostics::new(),
         notes: resolved.notes,
     })
 }

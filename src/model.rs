@@ -5,19 +5,14 @@
 //! that changes with the state lives in a [`Data`] sized once from the model, filled by the
 //! stage functions [`fwd_position`], [`fwd_velocity`] and [`fwd_actuation`] (see `data.rs`).
 
-use std::collections::BTreeMap;
-
 mod data;
 pub use data::{fwd_actuation, fwd_position, fwd_velocity, Data, MuscleState, StageError};
 
 use nalgebra::Vector3;
 
-use crate::diagnostics::Diagnostics;
 use crate::dynamics::Tree;
 use crate::muscle::Muscle;
 use crate::path::Path;
-use crate::spec::params::{Setting, SettingValue};
-use crate::subject::Subject;
 
 /// Index of a muscle in [`Model::muscles`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -56,6 +51,33 @@ pub struct Coordinate {
     pub limits: Option<(f64, f64)>,
 }
 
+/// The subject the model was compiled for, as the subject rules resolved it (a model-level
+/// description: the model layer knows nothing of the rules or the files). Serialises as the
+/// subject rules' `Subject` does (the label is not a field of the outputs).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Subject {
+    pub age: Option<String>,
+    pub sex: Option<String>,
+    /// Body height, m.
+    pub height: f64,
+    /// Body mass, kg, when known.
+    pub mass: Option<f64>,
+    /// k = height / reference height: every length was multiplied by it.
+    pub length_scale: f64,
+    /// Every segment mass was multiplied by it.
+    pub mass_scale: f64,
+    /// The subject rules' label of the subject ("young male, 1.75 m").
+    #[serde(skip)]
+    pub label: String,
+}
+
+impl Subject {
+    /// The subject rules' label, e.g. "young male 1.75 m".
+    pub fn label(&self) -> String {
+        self.label.clone()
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Model {
     pub name: String,
@@ -66,10 +88,7 @@ pub struct Model {
     pub muscles: Vec<MuscleUnit>,
     pub subject: Subject,
     pub variant: Option<String>,
-    pub settings: BTreeMap<Setting, SettingValue>,
     pub sources: Vec<SourceFile>,
-    /// Warnings from loading (none are errors).
-    pub warnings: Diagnostics,
     /// Notes from resolving overrides against subject rules.
     pub notes: Vec<String>,
 }

@@ -174,8 +174,8 @@ fn same_model(a: &Model, b: &Model, what: &str) -> Result<(), Diagnostics> {
             ("the body tree", format!("{:?}", m.tree)),
             ("the coordinates", format!("{:?}", m.coordinates)),
             ("gravity", format!("{:?}", m.gravity)),
+            // Each muscle holds its settings: comparing the muscles compares them.
             ("the muscles", format!("{:?}", m.muscles)),
-            ("the settings", format!("{:?}", m.settings)),
         ]
     };
     let (pa, pb) = (parts(a), parts(b));

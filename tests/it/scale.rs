@@ -86,7 +86,6 @@ fn study(model: &Model, only: Option<&str>) -> Outcome {
 fn assert_same_model(a: &Model, b: &Model) {
     assert_eq!(format!("{:?}", a.tree), format!("{:?}", b.tree));
     assert_eq!(format!("{:?}", a.muscles), format!("{:?}", b.muscles));
-    assert_eq!(format!("{:?}", a.settings), format!("{:?}", b.settings));
     assert_eq!(a.gravity, b.gravity);
 }
 
