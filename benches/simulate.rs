@@ -1,6 +1,6 @@
 //! Whole-model benchmarks: loading the shipped model, one second of simulated time of the ankle
 //! model, the whole reproduction (`reproduce --json` work without process start), the ankle
-//! model's dynamics, and how the cost grows with muscles and links.
+//! model's dynamics and model stages, and how the cost grows with muscles and links.
 //! Run with `cargo bench --bench simulate`.
 
 use std::hint::black_box;
@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use musclesim::compile::{compile, compile_urdf, LoadOptions, TextSource};
 use musclesim::dynamics::{aba, crba, forward_kinematics, rnea, Data};
 use musclesim::integrate::ObserverAction;
-use musclesim::model::Model;
+use musclesim::model::{self, Model, MuscleState};
 use musclesim::reproduce::{self, ModelFiles, ReproduceOptions};
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
 use nalgebra::Vector3;
@@ -81,6 +81,30 @@ fn ankle_dynamics(c: &mut Criterion) {
     });
     c.bench_function("ankle crba", |b| {
         b.iter(|| crba(tree, &mut data, black_box(&q)).is_ok())
+    });
+}
+
+/// The model stages of the shipped ankle (two coordinates, four muscles): one position stage
+/// (kinematics, every path's length and moment arms) and one actuation stage (every muscle's
+/// evaluation, tendon forces, generalised muscle forces).
+fn ankle_stages(c: &mut Criterion) {
+    let model = ankle();
+    let mut data = model::Data::new(&model);
+    let q = [(-20f64).to_radians(), 0.1];
+    let v = [0.3, -1.0];
+    let states: Vec<MuscleState> = (0..model.muscles.len())
+        .map(|_| MuscleState {
+            activation: 0.5,
+            fiber_length: 1.0,
+        })
+        .collect();
+    model::fwd_position(&model, &q, &mut data).unwrap();
+    model::fwd_velocity(&model, &v, &mut data);
+    c.bench_function("ankle fwd_position + fwd_actuation", |b| {
+        b.iter(|| {
+            model::fwd_position(&model, black_box(&q), &mut data).is_ok()
+                && model::fwd_actuation(&model, black_box(&states), &mut data).is_ok()
+        })
     });
 }
 
@@ -185,6 +209,6 @@ fn scaling(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = load, simulate, ankle_dynamics, reproduction, scaling
+    targets = load, simulate, ankle_dynamics, ankle_stages, reproduction, scaling
 }
 criterion_main!(benches);
