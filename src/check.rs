@@ -7,7 +7,7 @@
 //! [`crate::path`]; they implement no new equation.
 //!
 //! # Ranges
-//! [`Ranges::from_study`] takes, for each coordinate, the union of every value the protocols
+//! [`Ranges::from_protocols`] takes, for each coordinate, the union of every value the protocols
 //! use: test angles (0 when a test gives none, as the protocol runner does), the `from`/`to`
 //! of torque-angle, isokinetic and power windows, and the holds. A coordinate the protocols do
 //! not use stays at 0 clamped into its URDF limits. [`Ranges::from_limits`] sweeps every
@@ -49,9 +49,8 @@ use std::collections::BTreeMap;
 use crate::diagnostics::{Diagnostic, Diagnostics, Span};
 use crate::model::{fwd_position, Data, Model, MuscleUnit, StageError};
 use crate::muscle::{equilibrium, evaluate, MuscleError};
-use crate::protocol::Study;
 use crate::spec::muscles::{MuscleFile, MuscleSpec};
-use crate::spec::protocols::ProtocolKind;
+use crate::spec::protocols::{ProtocolFile, ProtocolKind};
 
 /// Sampling step of a revolute coordinate, rad (1 deg).
 pub const REVOLUTE_STEP: f64 = std::f64::consts::PI / 180.0;
@@ -84,6 +83,16 @@ pub enum RangeSource {
     Limits,
     /// The angles a protocol file uses.
     Protocols,
+}
+
+/// What [`Ranges::from_protocols`] reads of a protocol file resolved against the model (the
+/// protocol layer's `Study` gives it; the checks do not depend on the protocols).
+pub struct ProtocolAngles<'a> {
+    pub file: &'a ProtocolFile,
+    /// (coordinate, value) of every hold, rad or m.
+    pub holds: &'a [(usize, f64)],
+    /// (name, coordinate) of every tested direction.
+    pub directions: Vec<(&'a str, usize)>,
 }
 
 /// The range (rad or m) of every coordinate that the checks sample, and the posture of the
@@ -128,7 +137,7 @@ impl Ranges {
 
     /// The union of the values every protocol of `study` gives each coordinate (see the module
     /// doc); coordinates the protocols leave alone stay at 0 clamped into their limits.
-    pub fn from_study(model: &Model, study: &Study) -> Ranges {
+    pub fn from_protocols(model: &Model, study: &ProtocolAngles) -> Ranges {
         let nq = model.nq();
         let mut span: Vec<Option<(f64, f64)>> = vec![None; nq];
         let mut add = |c: usize, a: f64, b: f64| {
@@ -141,19 +150,18 @@ impl Ranges {
                 None => (lo, hi),
             });
         };
-        for (c, v) in &study.holds {
+        for (c, v) in study.holds {
             add(*c, *v, *v);
         }
         for p in &study.file.protocols {
             for t in &p.tests {
-                let Some(dir) = study
+                let Some(&(_, c)) = study
                     .directions
                     .iter()
-                    .find(|d| d.name == t.direction.value)
+                    .find(|(name, _)| *name == t.direction.value)
                 else {
                     continue;
                 };
-                let c = dir.coordinate;
                 match p.kind {
                     ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
                         let a = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);

@@ -108,7 +108,18 @@ pub fn run(sources: &Sources, o: &Options<'_>) -> Result<i32, CliError> {
     // Semantic checks over the protocols' angles (else the URDF limits), on a model that loads.
     if let (Some(model), Some(spec), false) = (&f.model, &f.spec, f.all.has_errors()) {
         let ranges = match &study {
-            Some(s) => check::Ranges::from_study(model, s),
+            Some(s) => check::Ranges::from_protocols(
+                model,
+                &check::ProtocolAngles {
+                    file: &s.file,
+                    holds: &s.holds,
+                    directions: s
+                        .directions
+                        .iter()
+                        .map(|d| (d.name.as_str(), d.coordinate))
+                        .collect(),
+                },
+            ),
             None => check::Ranges::from_limits(model),
         };
         f.all

@@ -47,7 +47,17 @@ fn warnings(muscles_text: &TextSource, protocols_path: Option<&str>) -> Diagnost
             let p = source(p);
             let (pf, _) = protocols::parse(&p.name, &p.text).unwrap();
             let (study, _) = musclesim::protocol::prepare(&model, &pf).unwrap();
-            Ranges::from_study(&model, &study)
+            let directions = study
+                .directions
+                .iter()
+                .map(|d| (d.name.as_str(), d.coordinate))
+                .collect();
+            let angles = check::ProtocolAngles {
+                file: &study.file,
+                holds: &study.holds,
+                directions,
+            };
+            Ranges::from_protocols(&model, &angles)
         }
         None => Ranges::from_limits(&model),
     };
