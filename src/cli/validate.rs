@@ -225,10 +225,13 @@ fn report(f: &Findings, o: &Options<'_>, files: &str) -> i32 {
     let all = &f.all;
     let errors = all.errors().count();
     let warnings = all.warnings().count();
+    // Which format version of the muscle file was read (when it parsed).
+    let format = f.spec.as_ref().map(|s| s.muscles.file.format);
     if o.json {
         let v = serde_json::json!({
             "errors": errors,
             "warnings": warnings,
+            "muscle_file_format": format,
             "diagnostics": all,
         });
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
@@ -245,6 +248,13 @@ fn report(f: &Findings, o: &Options<'_>, files: &str) -> i32 {
             println!("ok: {files} load ({warnings} warning(s))");
         } else {
             println!("{errors} error(s), {warnings} warning(s)");
+        }
+        if let Some(n) = format {
+            let formats = musclesim::spec::muscles::FORMATS;
+            println!(
+                "read muscle file format {n} (this musclesim reads format {})",
+                formats.supported()
+            );
         }
     }
     if errors > 0 {

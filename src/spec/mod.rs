@@ -2,6 +2,7 @@
 //!
 //! - [`source`]: the one door every input file is read through ([`Sources`], bounded and
 //!   counted).
+//! - [`format`]: the format versions of each file kind.
 //! - [`muscles`]: the muscle file (Table 2 parameters, paths, subject rules, variants).
 //! - [`params`]: the names of parameters and settings shared by files, rules and `--set`.
 //! - [`protocols`]: the protocol file.
@@ -14,6 +15,7 @@
 //! texts in memory) yields the URDF and the muscle file parsed, and everything downstream
 //! (`compile`, `check`, `validate`) takes the parsed spec.
 
+pub mod format;
 pub mod muscles;
 pub mod params;
 pub mod protocols;

@@ -8,6 +8,7 @@
 
 use std::collections::BTreeMap;
 
+use super::format::FormatVersions;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
 use super::reader::{check_children, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
@@ -15,13 +16,23 @@ use crate::muscle::{ParamSet, TendonSlack, TENDON_SLACK_LENGTH};
 use crate::names::{check_model_name, check_path_name};
 use crate::xml::{self, Element};
 
-/// The format version this musclesim reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The muscle file's format versions (see [`crate::spec::format`]). Version 1 is the only one
+/// so far; a change to the format bumps `current` and keeps the older ones read.
+pub const FORMATS: FormatVersions = FormatVersions {
+    what: "muscle file",
+    oldest: 1,
+    current: 1,
+};
+
+/// The format version this musclesim writes.
+pub const FORMAT_VERSION: u32 = FORMATS.current;
 
 /// A whole muscle file.
 #[derive(Clone, Debug)]
 pub struct MuscleFile {
     pub index: LineIndex,
+    /// The format version the file declares (one of [`FORMATS`]).
+    pub format: u32,
     pub root: Span,
     pub name: Option<String>,
     /// The URDF, relative to the muscle file.
@@ -212,19 +223,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         return None;
     }
     let mut r = AttrReader::new(root);
-    let format = r.required_number("format", d);
-    if let Some(f) = &format {
-        if f.value != FORMAT_VERSION as f64 {
-            d.push(
-                Diagnostic::error(
-                    "unsupported-format",
-                    Some(f.span.clone()),
-                    format!("format version {} is not supported", f.value),
-                )
-                .with_expected(format!("format=\"{FORMAT_VERSION}\"")),
-            );
-        }
-    }
+    let format = FORMATS.read(&mut r, d);
     let name = r.string("name").map(|s| s.value);
     let urdf = r.required_string("urdf", d);
     let balance_inertia = r.boolean("balance_inertia", d);
@@ -421,6 +420,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
 
     let file = MuscleFile {
         index: index.clone(),
+        format: format.unwrap_or(FORMAT_VERSION),
         root: root.span.clone(),
         name,
         urdf: urdf?,

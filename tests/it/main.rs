@@ -1,6 +1,7 @@
 mod bad_inputs;
 mod cli;
 mod faults;
+mod formats;
 mod fuzz_regressions;
 mod geometry;
 mod golden_cells;
