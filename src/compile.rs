@@ -13,13 +13,15 @@ use crate::dynamics::{
     UrdfOptions,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
-use crate::muscle::{Muscle, PennationModel};
+use crate::muscle::{Muscle, MuscleSettings, PennationModel};
 use crate::path::{Condition, Path, PathPoint, TreeTopology};
-use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override, Stage};
+use crate::spec::muscles::{
+    self as muscle_spec, MuscleFile, MuscleSpec, Override, PointSpec, Stage,
+};
 use crate::spec::params::{parse_override_name, Param, Setting};
 use crate::spec::urdf::UrdfIndex;
 use crate::spec::{ModelSpec, Sources, UrdfSpec};
-use crate::subject::{self, Resolved, SubjectRequest};
+use crate::subject::{self, Resolved, ResolvedMuscle, SubjectRequest};
 
 pub use crate::spec::source::{is_content_error, read_text, LoadError, TextSource, MAX_FILE_BYTES};
 
@@ -463,6 +465,227 @@ fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
     }
 }
 
+/// What a muscle's path points refer to: the URDF's links and moving joints, and the
+/// subject's length scale k.
+struct PathContext<'a> {
+    urdf_name: &'a str,
+    link_names: Vec<&'a str>,
+    joint_names: Vec<&'a str>,
+    coordinates: &'a [Coordinate],
+    topology: &'a TreeTopology,
+    k: f64,
+}
+
+/// One path point on its body, its condition resolved and its distance bounded; `None` (with
+/// the diagnostic) for an unknown link or an out-of-range point, and `ok` false also for an
+/// unknown joint (the point is still checked further).
+fn path_point(
+    p: &PointSpec,
+    ms: &MuscleSpec,
+    cx: &PathContext,
+    ok: &mut bool,
+    d: &mut Diagnostics,
+) -> Option<PathPoint> {
+    let Some(body) = cx.link_names.iter().position(|n| *n == p.link.value) else {
+        let mut diag = Diagnostic::error(
+            "unknown-link",
+            Some(p.link.span.clone()),
+            format!(
+                "muscle `{}` has a point on link `{}`, which {} does not have",
+                ms.name.value, p.link.value, cx.urdf_name
+            ),
+        )
+        .with_expected(format!("a link of the URDF ({})", cx.link_names.join(", ")));
+        if let Some(h) = did_you_mean(&p.link.value, cx.link_names.iter().copied()) {
+            diag = diag.with_hint(h);
+        }
+        d.push(diag);
+        return None;
+    };
+    let condition = point_condition(p, cx, ok, d);
+    let [x, y, z] = p.xyz.value;
+    let local = Vector3::new(x, y, z) * cx.k;
+    // A physical bound, not the far-path-point warning's 0.5 m: a point 1e300 m away
+    // loaded with a warning and gave a model that cannot run (issue 11).
+    let max = crate::limits::MAX_PATH_POINT_DISTANCE_M;
+    if !(local.norm() <= max) {
+        d.push(
+            Diagnostic::error(
+                "path-point-out-of-range",
+                Some(p.xyz.span.clone()),
+                format!(
+                    "point of muscle `{}` is {:.3e} m from the origin of link `{}` (more than {max} m)",
+                    ms.name.value,
+                    local.norm(),
+                    p.link.value
+                ),
+            )
+            .with_expected(format!("a point within {max} m of its link's origin, in metres"))
+            .with_hint("path points are in the link's frame, in metres: a point in millimetres?"),
+        );
+        return None;
+    }
+    Some(PathPoint {
+        body,
+        local,
+        condition,
+    })
+}
+
+/// The joint range of a conditional point, its joint resolved (an unknown one is
+/// `unknown-joint` and sets `ok` false).
+fn point_condition(
+    p: &PointSpec,
+    cx: &PathContext,
+    ok: &mut bool,
+    d: &mut Diagnostics,
+) -> Option<Condition> {
+    match &p.condition {
+        None => None,
+        Some(c) => match cx.coordinates.iter().position(|x| x.name == c.joint.value) {
+            Some(ci) => Some(Condition {
+                coordinate: ci,
+                min: c.min.value,
+                max: c.max.value,
+            }),
+            None => {
+                let mut diag = Diagnostic::error(
+                    "unknown-joint",
+                    Some(c.joint.span.clone()),
+                    format!(
+                        "conditional point names joint `{}`, which is not a moving joint of {}",
+                        c.joint.value, cx.urdf_name
+                    ),
+                )
+                .with_expected(format!(
+                    "a revolute, continuous or prismatic joint ({})",
+                    cx.joint_names.join(", ")
+                ));
+                if let Some(h) = did_you_mean(&c.joint.value, cx.joint_names.iter().copied()) {
+                    diag = diag.with_hint(h);
+                }
+                d.push(diag);
+                *ok = false;
+                None
+            }
+        },
+    }
+}
+
+/// A muscle's path over the tree: its points ([`path_point`]), on at least two links, across
+/// at least one moving joint; `None` with the diagnostics otherwise.
+fn muscle_path(ms: &MuscleSpec, cx: &PathContext, d: &mut Diagnostics) -> Option<Path> {
+    let mut ok = true;
+    let points: Vec<PathPoint> = ms
+        .points
+        .iter()
+        .filter_map(|p| path_point(p, ms, cx, &mut ok, d))
+        .collect();
+    if !ok || points.len() != ms.points.len() {
+        return None;
+    }
+    if points.len() >= 2 && points.iter().all(|p| p.body == points[0].body) {
+        d.push(
+            Diagnostic::error(
+                "single-link-path",
+                Some(ms.span.clone()),
+                format!(
+                    "every point of muscle `{}` is on link `{}`",
+                    ms.name.value, cx.link_names[points[0].body]
+                ),
+            )
+            .with_expected("points on at least two links, across a joint"),
+        );
+        return None;
+    }
+    let path = Path::new(points, cx.topology);
+    if path.coordinates.is_empty() {
+        d.push(
+            Diagnostic::error(
+                "crosses-no-joint",
+                Some(ms.span.clone()),
+                format!(
+                    "muscle `{}` crosses no moving joint: its length never changes",
+                    ms.name.value
+                ),
+            )
+            .with_expected("a path across at least one revolute, continuous or prismatic joint"),
+        );
+        return None;
+    }
+    Some(path)
+}
+
+/// A muscle's compiled unit: its resolved parameters checked (the pennation against the
+/// constant-thickness maximum, in degrees at the attribute; every range of [`Muscle::check`])
+/// and built; `None` with the diagnostics otherwise.
+fn muscle_unit(
+    ms: &MuscleSpec,
+    rm: &ResolvedMuscle,
+    path: Path,
+    settings: &MuscleSettings,
+    d: &mut Diagnostics,
+) -> Option<MuscleUnit> {
+    let params = rm.params.to_params();
+    // Constant thickness needs the pennation below its maximum: say it in the file's
+    // degrees, at the attribute (Muscle::new would say it in radians, at the muscle).
+    let max_deg = settings.maximum_pennation.to_degrees();
+    let pennation_deg = rm.params.pennation_deg;
+    if settings.pennation_model == PennationModel::ConstantThickness && pennation_deg >= max_deg {
+        let span = ms
+            .params
+            .get(&Param::PennationDeg)
+            .map(|p| p.span.clone())
+            .unwrap_or_else(|| ms.span.clone());
+        d.push(
+            Diagnostic::error(
+                "out-of-range",
+                Some(span),
+                format!(
+                    "muscle `{}`: `pennation_deg` = {pennation_deg} is above the maximum \
+                     pennation {max_deg:.4} deg of the constant-thickness model (after the \
+                     subject rules and overrides)",
+                    ms.name.value
+                ),
+            )
+            .with_expected(format!("`pennation_deg` below {max_deg:.4}"))
+            .with_hint(
+                "lower it, raise `maximum_pennation_deg`, or use \
+                 pennation_model=\"fixed_angle\"",
+            ),
+        );
+        return None;
+    }
+    // Every range was checked at its attribute; what is left is what depends on several
+    // values after the rules (fv_extrapolation_threshold above 1/flen): all of it is said.
+    let errors = Muscle::check(&ms.name.value, &params, settings);
+    for e in &errors {
+        d.push(Diagnostic::error(
+            "bad-muscle",
+            Some(ms.span.clone()),
+            format!("{e} (after the subject rules and overrides)"),
+        ));
+    }
+    if !errors.is_empty() {
+        return None;
+    }
+    match Muscle::new(ms.name.value.clone(), params, settings.clone()) {
+        Ok(muscle) => Some(MuscleUnit {
+            muscle,
+            path,
+            acknowledged: ms.acknowledge.clone(),
+        }),
+        Err(e) => {
+            d.push(Diagnostic::error(
+                "bad-muscle",
+                Some(ms.span.clone()),
+                format!("{e} (after the subject rules and overrides)"),
+            ));
+            None
+        }
+    }
+}
+
 fn build(
     spec: &MuscleFile,
     tree: &Tree,
@@ -479,171 +702,20 @@ fn build(
     let settings = resolved.settings.to_settings();
     let k = resolved.subject.length_scale;
 
+    let cx = PathContext {
+        urdf_name: &urdf.name,
+        link_names,
+        joint_names,
+        coordinates: &coordinates,
+        topology: &topology,
+        k,
+    };
     let mut units = Vec::new();
     for (ms, rm) in spec.muscles.iter().zip(&resolved.muscles) {
-        let mut points = Vec::new();
-        let mut ok = true;
-        for p in &ms.points {
-            let Some(body) = link_names.iter().position(|n| *n == p.link.value) else {
-                let mut diag = Diagnostic::error(
-                    "unknown-link",
-                    Some(p.link.span.clone()),
-                    format!(
-                        "muscle `{}` has a point on link `{}`, which {} does not have",
-                        ms.name.value, p.link.value, urdf.name
-                    ),
-                )
-                .with_expected(format!("a link of the URDF ({})", link_names.join(", ")));
-                if let Some(h) = did_you_mean(&p.link.value, link_names.iter().copied()) {
-                    diag = diag.with_hint(h);
-                }
-                d.push(diag);
-                ok = false;
-                continue;
-            };
-            let condition = match &p.condition {
-                None => None,
-                Some(c) => match coordinates.iter().position(|x| x.name == c.joint.value) {
-                    Some(ci) => Some(Condition {
-                        coordinate: ci,
-                        min: c.min.value,
-                        max: c.max.value,
-                    }),
-                    None => {
-                        let mut diag = Diagnostic::error(
-                            "unknown-joint",
-                            Some(c.joint.span.clone()),
-                            format!("conditional point names joint `{}`, which is not a moving joint of {}", c.joint.value, urdf.name),
-                        )
-                        .with_expected(format!("a revolute, continuous or prismatic joint ({})", joint_names.join(", ")));
-                        if let Some(h) = did_you_mean(&c.joint.value, joint_names.iter().copied()) {
-                            diag = diag.with_hint(h);
-                        }
-                        d.push(diag);
-                        ok = false;
-                        None
-                    }
-                },
-            };
-            let [x, y, z] = p.xyz.value;
-            let local = Vector3::new(x, y, z) * k;
-            // A physical bound, not the far-path-point warning's 0.5 m: a point 1e300 m away
-            // loaded with a warning and gave a model that cannot run (issue 11).
-            let max = crate::limits::MAX_PATH_POINT_DISTANCE_M;
-            if !(local.norm() <= max) {
-                d.push(
-                    Diagnostic::error(
-                        "path-point-out-of-range",
-                        Some(p.xyz.span.clone()),
-                        format!(
-                            "point of muscle `{}` is {:.3e} m from the origin of link `{}` (more than {max} m)",
-                            ms.name.value,
-                            local.norm(),
-                            p.link.value
-                        ),
-                    )
-                    .with_expected(format!("a point within {max} m of its link's origin, in metres"))
-                    .with_hint("path points are in the link's frame, in metres: a point in millimetres?"),
-                );
-                ok = false;
-                continue;
-            }
-            points.push(PathPoint {
-                body,
-                local,
-                condition,
-            });
-        }
-        if !ok {
+        let Some(path) = muscle_path(ms, &cx, d) else {
             continue;
-        }
-        if points.len() >= 2 && points.iter().all(|p| p.body == points[0].body) {
-            d.push(
-                Diagnostic::error(
-                    "single-link-path",
-                    Some(ms.span.clone()),
-                    format!(
-                        "every point of muscle `{}` is on link `{}`",
-                        ms.name.value, link_names[points[0].body]
-                    ),
-                )
-                .with_expected("points on at least two links, across a joint"),
-            );
-            continue;
-        }
-        let path = Path::new(points, &topology);
-        if path.coordinates.is_empty() {
-            d.push(
-                Diagnostic::error(
-                    "crosses-no-joint",
-                    Some(ms.span.clone()),
-                    format!(
-                        "muscle `{}` crosses no moving joint: its length never changes",
-                        ms.name.value
-                    ),
-                )
-                .with_expected(
-                    "a path across at least one revolute, continuous or prismatic joint",
-                ),
-            );
-            continue;
-        }
-        let params = rm.params.to_params();
-        // Constant thickness needs the pennation below its maximum: say it in the file's
-        // degrees, at the attribute (Muscle::new would say it in radians, at the muscle).
-        let max_deg = settings.maximum_pennation.to_degrees();
-        let pennation_deg = rm.params.pennation_deg;
-        if settings.pennation_model == PennationModel::ConstantThickness && pennation_deg >= max_deg
-        {
-            let span = ms
-                .params
-                .get(&Param::PennationDeg)
-                .map(|p| p.span.clone())
-                .unwrap_or_else(|| ms.span.clone());
-            d.push(
-                Diagnostic::error(
-                    "out-of-range",
-                    Some(span),
-                    format!(
-                        "muscle `{}`: `pennation_deg` = {pennation_deg} is above the maximum \
-                         pennation {max_deg:.4} deg of the constant-thickness model (after the \
-                         subject rules and overrides)",
-                        ms.name.value
-                    ),
-                )
-                .with_expected(format!("`pennation_deg` below {max_deg:.4}"))
-                .with_hint(
-                    "lower it, raise `maximum_pennation_deg`, or use \
-                     pennation_model=\"fixed_angle\"",
-                ),
-            );
-            continue;
-        }
-        // Every range was checked at its attribute; what is left is what depends on several
-        // values after the rules (fv_extrapolation_threshold above 1/flen): all of it is said.
-        let errors = Muscle::check(&ms.name.value, &params, &settings);
-        for e in &errors {
-            d.push(Diagnostic::error(
-                "bad-muscle",
-                Some(ms.span.clone()),
-                format!("{e} (after the subject rules and overrides)"),
-            ));
-        }
-        if !errors.is_empty() {
-            continue;
-        }
-        match Muscle::new(ms.name.value.clone(), params, settings.clone()) {
-            Ok(muscle) => units.push(MuscleUnit {
-                muscle,
-                path,
-                acknowledged: ms.acknowledge.clone(),
-            }),
-            Err(e) => d.push(Diagnostic::error(
-                "bad-muscle",
-                Some(ms.span.clone()),
-                format!("{e} (after the subject rules and overrides)"),
-            )),
-        }
+        };
+        units.extend(muscle_unit(ms, rm, path, &settings, d));
     }
     for n in &resolved.notes {
         d.push(Diagnostic::warning("override-replaced", None, n.clone()));

@@ -49,7 +49,7 @@ use crate::compile::{self, scale_robot, sha256_hex, LoadOptions, TextSource};
 use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex};
 use crate::model::Model;
 use crate::muscle::TendonSlack;
-use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override};
+use crate::spec::muscles::{self as muscle_spec, MuscleFile, MuscleSpec, Override};
 use crate::spec::params::{OverrideTarget, Param, Setting};
 use crate::subject::{self, Resolved, Subject};
 use crate::urdf_text::{self, UrdfIndex};
@@ -90,30 +90,12 @@ pub fn scale_files(
     let (original, _) = compile::compile(urdf, muscles, opts)?;
     let (spec, _) = muscle_spec::parse(&muscles.name, &muscles.text)?;
     let Some(rules) = &spec.subjects else {
-        let mut d = Diagnostics::new();
-        d.push(
-            Diagnostic::error(
-                "no-subject-rules",
-                None,
-                format!(
-                    "{} describes one subject and has no subject rules: there is nothing to scale",
-                    muscles.name
-                ),
-            )
-            .with_hint("scale the original model file instead"),
-        );
-        return Err(d);
+        return Err(no_subject_rules(muscles));
     };
     let reference_height = rules.reference_height.value;
     let base_variant = opts.variant.clone().unwrap_or_else(|| "none".into());
     let base = subject::resolve(&spec, &opts.subject, Some(&base_variant), &opts.overrides)?;
-    let mut kept: Vec<(usize, Resolved)> = Vec::new();
-    if opts.variant.is_none() {
-        for (i, v) in spec.variants.iter().enumerate() {
-            let r = subject::resolve(&spec, &opts.subject, Some(&v.name.value), &opts.overrides)?;
-            kept.push((i, r));
-        }
-    }
+    let kept = kept_variants(&spec, opts)?;
 
     let header = Header {
         urdf,
@@ -165,6 +147,39 @@ pub fn scale_files(
         subject: base.subject.clone(),
         variants,
     })
+}
+
+/// `no-subject-rules`: a file that describes one subject has nothing to scale.
+fn no_subject_rules(muscles: &TextSource) -> Diagnostics {
+    let mut d = Diagnostics::new();
+    d.push(
+        Diagnostic::error(
+            "no-subject-rules",
+            None,
+            format!(
+                "{} describes one subject and has no subject rules: there is nothing to scale",
+                muscles.name
+            ),
+        )
+        .with_hint("scale the original model file instead"),
+    );
+    d
+}
+
+/// Every variant of the file resolved for this subject (none when `opts` applies one).
+fn kept_variants(
+    spec: &MuscleFile,
+    opts: &LoadOptions,
+) -> Result<Vec<(usize, Resolved)>, Diagnostics> {
+    if opts.variant.is_some() {
+        return Ok(Vec::new());
+    }
+    let resolve = |v: &str| subject::resolve(spec, &opts.subject, Some(v), &opts.overrides);
+    spec.variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| resolve(&v.name.value).map(|r| (i, r)))
+        .collect()
 }
 
 /// Whether two models are the same to the last bit in everything a simulation reads.
@@ -402,6 +417,100 @@ impl Dropped {
     }
 }
 
+/// One `<link>`: its `<inertial>` when the source had one.
+fn link_xml(out: &mut String, l: &urdf_rs::Link, spans: &UrdfIndex) {
+    let has_inertial = spans
+        .link(&l.name)
+        .map(|s| s.inertial.is_some())
+        .unwrap_or(true);
+    if !has_inertial {
+        let _ = writeln!(out, "  <link name=\"{}\"/>", attr(&l.name));
+        return;
+    }
+    let i = &l.inertial;
+    let m = &i.inertia;
+    let _ = writeln!(out, "  <link name=\"{}\">", attr(&l.name));
+    out.push_str("    <inertial>\n");
+    let _ = writeln!(
+        out,
+        "      <origin xyz=\"{}\" rpy=\"{}\"/>",
+        vec3(&i.origin.xyz.0),
+        vec3(&i.origin.rpy.0)
+    );
+    let _ = writeln!(out, "      <mass value=\"{}\"/>", num(i.mass.value));
+    let _ = writeln!(
+        out,
+        "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
+        num(m.ixx),
+        num(m.ixy),
+        num(m.ixz),
+        num(m.iyy),
+        num(m.iyz),
+        num(m.izz)
+    );
+    out.push_str("    </inertial>\n  </link>\n");
+}
+
+/// One `<joint>`: type, origin, parent, child, axis, `<limit>` where the source had one (a
+/// prismatic joint's bounds and mimic offset scaled by `k`), `<mimic>`.
+fn joint_xml(out: &mut String, j: &urdf_rs::Joint, spans: &UrdfIndex, k: f64) {
+    let ty = match j.joint_type {
+        urdf_rs::JointType::Revolute => "revolute",
+        urdf_rs::JointType::Continuous => "continuous",
+        urdf_rs::JointType::Prismatic => "prismatic",
+        urdf_rs::JointType::Fixed => "fixed",
+        urdf_rs::JointType::Floating => "floating",
+        urdf_rs::JointType::Planar => "planar",
+        urdf_rs::JointType::Spherical => "spherical",
+    };
+    let _ = writeln!(out, "  <joint name=\"{}\" type=\"{ty}\">", attr(&j.name));
+    let _ = writeln!(
+        out,
+        "    <origin xyz=\"{}\" rpy=\"{}\"/>",
+        vec3(&j.origin.xyz.0),
+        vec3(&j.origin.rpy.0)
+    );
+    let _ = writeln!(out, "    <parent link=\"{}\"/>", attr(&j.parent.link));
+    let _ = writeln!(out, "    <child link=\"{}\"/>", attr(&j.child.link));
+    let _ = writeln!(out, "    <axis xyz=\"{}\"/>", vec3(&j.axis.xyz.0));
+    let has_limit = spans.joint(&j.name).map(|s| s.has_limit).unwrap_or(false);
+    if has_limit {
+        let lim = &j.limit;
+        let mut a = String::new();
+        for (name, v) in [
+            ("lower", lim.lower),
+            ("upper", lim.upper),
+            ("effort", lim.effort),
+            ("velocity", lim.velocity),
+            ("acceleration", lim.acceleration),
+            ("deceleration", lim.deceleration),
+            ("jerk", lim.jerk),
+        ] {
+            // Omitted bounds are infinite (URDF >= 1.2); they stay omitted.
+            if v.is_finite() {
+                let _ = write!(a, " {name}=\"{}\"", num(v));
+            }
+        }
+        let _ = writeln!(out, "    <limit{a}/>");
+    }
+    if let Some(mm) = &j.mimic {
+        let mut a = format!(" joint=\"{}\"", attr(&mm.joint));
+        if let Some(x) = mm.multiplier {
+            let _ = write!(a, " multiplier=\"{}\"", num(x));
+        }
+        if let Some(x) = mm.offset {
+            let x = if matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
+                x * k
+            } else {
+                x
+            };
+            let _ = write!(a, " offset=\"{}\"", num(x));
+        }
+        let _ = writeln!(out, "    <mimic{a}/>");
+    }
+    out.push_str("  </joint>\n");
+}
+
 fn urdf_xml(
     robot: &urdf_rs::Robot,
     spans: &UrdfIndex,
@@ -425,96 +534,83 @@ fn urdf_xml(
         .unwrap_or_default();
     let _ = writeln!(out, "<robot name=\"{}\"{version}>", attr(&robot.name));
     for l in &robot.links {
-        let has_inertial = spans
-            .link(&l.name)
-            .map(|s| s.inertial.is_some())
-            .unwrap_or(true);
-        if !has_inertial {
-            let _ = writeln!(out, "  <link name=\"{}\"/>", attr(&l.name));
-            continue;
-        }
-        let i = &l.inertial;
-        let m = &i.inertia;
-        let _ = writeln!(out, "  <link name=\"{}\">", attr(&l.name));
-        out.push_str("    <inertial>\n");
-        let _ = writeln!(
-            out,
-            "      <origin xyz=\"{}\" rpy=\"{}\"/>",
-            vec3(&i.origin.xyz.0),
-            vec3(&i.origin.rpy.0)
-        );
-        let _ = writeln!(out, "      <mass value=\"{}\"/>", num(i.mass.value));
-        let _ = writeln!(
-            out,
-            "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
-            num(m.ixx),
-            num(m.ixy),
-            num(m.ixz),
-            num(m.iyy),
-            num(m.iyz),
-            num(m.izz)
-        );
-        out.push_str("    </inertial>\n  </link>\n");
+        link_xml(&mut out, l, spans);
     }
     for j in &robot.joints {
-        let ty = match j.joint_type {
-            urdf_rs::JointType::Revolute => "revolute",
-            urdf_rs::JointType::Continuous => "continuous",
-            urdf_rs::JointType::Prismatic => "prismatic",
-            urdf_rs::JointType::Fixed => "fixed",
-            urdf_rs::JointType::Floating => "floating",
-            urdf_rs::JointType::Planar => "planar",
-            urdf_rs::JointType::Spherical => "spherical",
-        };
-        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{ty}\">", attr(&j.name));
-        let _ = writeln!(
-            out,
-            "    <origin xyz=\"{}\" rpy=\"{}\"/>",
-            vec3(&j.origin.xyz.0),
-            vec3(&j.origin.rpy.0)
-        );
-        let _ = writeln!(out, "    <parent link=\"{}\"/>", attr(&j.parent.link));
-        let _ = writeln!(out, "    <child link=\"{}\"/>", attr(&j.child.link));
-        let _ = writeln!(out, "    <axis xyz=\"{}\"/>", vec3(&j.axis.xyz.0));
-        let has_limit = spans.joint(&j.name).map(|s| s.has_limit).unwrap_or(false);
-        if has_limit {
-            let lim = &j.limit;
-            let mut a = String::new();
-            for (name, v) in [
-                ("lower", lim.lower),
-                ("upper", lim.upper),
-                ("effort", lim.effort),
-                ("velocity", lim.velocity),
-                ("acceleration", lim.acceleration),
-                ("deceleration", lim.deceleration),
-                ("jerk", lim.jerk),
-            ] {
-                // Omitted bounds are infinite (URDF >= 1.2); they stay omitted.
-                if v.is_finite() {
-                    let _ = write!(a, " {name}=\"{}\"", num(v));
-                }
-            }
-            let _ = writeln!(out, "    <limit{a}/>");
-        }
-        if let Some(mm) = &j.mimic {
-            let mut a = format!(" joint=\"{}\"", attr(&mm.joint));
-            if let Some(x) = mm.multiplier {
-                let _ = write!(a, " multiplier=\"{}\"", num(x));
-            }
-            if let Some(x) = mm.offset {
-                let x = if matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
-                    x * k
-                } else {
-                    x
-                };
-                let _ = write!(a, " offset=\"{}\"", num(x));
-            }
-            let _ = writeln!(out, "    <mimic{a}/>");
-        }
-        out.push_str("  </joint>\n");
+        joint_xml(&mut out, j, spans, k);
     }
     out.push_str("</robot>\n");
     out
+}
+
+/// One `<muscle>` with every parameter (the slack in its form) and its points scaled by `k`.
+fn muscle_xml(out: &mut String, ms: &MuscleSpec, rm: &subject::ResolvedMuscle, k: f64) {
+    let _ = write!(out, "  <muscle name=\"{}\"", attr(&ms.name.value));
+    for p in Param::ALL {
+        // The slack in the form the file gave it (a length stays a length).
+        let (name, v) = match (p, rm.params.tendon_slack) {
+            (Param::TendonSlackRatio, TendonSlack::Length(l)) => ("tendon_slack", l),
+            (Param::TendonSlackRatio, TendonSlack::Ratio(r)) => (p.name(), r),
+            _ => (p.name(), rm.params.get(p)),
+        };
+        let _ = write!(out, " {name}=\"{}\"", num(v));
+    }
+    if !ms.acknowledge.is_empty() {
+        let _ = write!(out, " acknowledge=\"{}\"", attr(&ms.acknowledge.join(" ")));
+    }
+    out.push_str(">\n");
+    for p in &ms.points {
+        let [x, y, z] = p.xyz.value;
+        let xyz = [x * k, y * k, z * k];
+        let _ = write!(
+            out,
+            "    <point link=\"{}\" xyz=\"{}\"",
+            attr(&p.link.value),
+            vec3(&xyz)
+        );
+        if let Some(c) = &p.condition {
+            let _ = write!(
+                out,
+                " joint=\"{}\" min=\"{}\" max=\"{}\"",
+                attr(&c.joint.value),
+                num(c.min.value),
+                num(c.max.value)
+            );
+        }
+        out.push_str("/>\n");
+    }
+    out.push_str("  </muscle>\n");
+}
+
+/// `<variants>` with each kept variant's overrides re-expressed for this subject.
+fn variants_xml(out: &mut String, spec: &MuscleFile, kept: &[(usize, Resolved)]) {
+    if !kept.is_empty() {
+        let default = spec
+            .default_variant
+            .as_ref()
+            .map(|d| format!(" default=\"{}\"", attr(&d.value)))
+            .unwrap_or_default();
+        let _ = writeln!(out, "  <variants{default}>");
+        for (i, r) in kept {
+            let v = &spec.variants[*i];
+            let desc = v
+                .description
+                .as_ref()
+                .map(|d| format!(" description=\"{}\"", attr(d)))
+                .unwrap_or_default();
+            let _ = writeln!(out, "    <variant name=\"{}\"{desc}>", attr(&v.name.value));
+            for (n, val) in variant_sets(spec, &v.sets, r) {
+                let _ = writeln!(
+                    out,
+                    "      <set name=\"{}\" value=\"{}\"/>",
+                    attr(&n),
+                    attr(&val)
+                );
+            }
+            out.push_str("    </variant>\n");
+        }
+        out.push_str("  </variants>\n");
+    }
 }
 
 fn write_muscles(
@@ -573,70 +669,9 @@ fn write_muscles(
     let _ = writeln!(out, "  <subject{rec}/>");
 
     for (ms, rm) in spec.muscles.iter().zip(&base.muscles) {
-        let _ = write!(out, "  <muscle name=\"{}\"", attr(&ms.name.value));
-        for p in Param::ALL {
-            // The slack in the form the file gave it (a length stays a length).
-            let (name, v) = match (p, rm.params.tendon_slack) {
-                (Param::TendonSlackRatio, TendonSlack::Length(l)) => ("tendon_slack", l),
-                (Param::TendonSlackRatio, TendonSlack::Ratio(r)) => (p.name(), r),
-                _ => (p.name(), rm.params.get(p)),
-            };
-            let _ = write!(out, " {name}=\"{}\"", num(v));
-        }
-        if !ms.acknowledge.is_empty() {
-            let _ = write!(out, " acknowledge=\"{}\"", attr(&ms.acknowledge.join(" ")));
-        }
-        out.push_str(">\n");
-        for p in &ms.points {
-            let [x, y, z] = p.xyz.value;
-            let xyz = [x * k, y * k, z * k];
-            let _ = write!(
-                out,
-                "    <point link=\"{}\" xyz=\"{}\"",
-                attr(&p.link.value),
-                vec3(&xyz)
-            );
-            if let Some(c) = &p.condition {
-                let _ = write!(
-                    out,
-                    " joint=\"{}\" min=\"{}\" max=\"{}\"",
-                    attr(&c.joint.value),
-                    num(c.min.value),
-                    num(c.max.value)
-                );
-            }
-            out.push_str("/>\n");
-        }
-        out.push_str("  </muscle>\n");
+        muscle_xml(&mut out, ms, rm, k);
     }
-
-    if !kept.is_empty() {
-        let default = spec
-            .default_variant
-            .as_ref()
-            .map(|d| format!(" default=\"{}\"", attr(&d.value)))
-            .unwrap_or_default();
-        let _ = writeln!(out, "  <variants{default}>");
-        for (i, r) in kept {
-            let v = &spec.variants[*i];
-            let desc = v
-                .description
-                .as_ref()
-                .map(|d| format!(" description=\"{}\"", attr(d)))
-                .unwrap_or_default();
-            let _ = writeln!(out, "    <variant name=\"{}\"{desc}>", attr(&v.name.value));
-            for (n, val) in variant_sets(spec, &v.sets, r) {
-                let _ = writeln!(
-                    out,
-                    "      <set name=\"{}\" value=\"{}\"/>",
-                    attr(&n),
-                    attr(&val)
-                );
-            }
-            out.push_str("    </variant>\n");
-        }
-        out.push_str("  </variants>\n");
-    }
+    variants_xml(&mut out, spec, kept);
     out.push_str("</musclesim-model>\n");
     out
 }

@@ -230,6 +230,64 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
     r.finish(ROOT_ATTRS, d);
     check_children(root, ROOT_CHILDREN, d);
 
+    let Children {
+        gravity,
+        settings,
+        defaults,
+        muscles,
+        subjects,
+        subject,
+        variants,
+        default_variant,
+    } = read_children(root, d);
+
+    let file = MuscleFile {
+        index: index.clone(),
+        format: format.unwrap_or(FORMAT_VERSION),
+        root: root.span.clone(),
+        name,
+        urdf: urdf.clone().unwrap_or(Spanned {
+            value: String::new(),
+            span: root.span.clone(),
+        }),
+        balance_inertia,
+        gravity,
+        settings,
+        defaults,
+        muscles,
+        subjects,
+        subject,
+        variants,
+        default_variant,
+    };
+    check_default_variant(&file, d);
+    check_subject_kind(&file, &root.name_span, d);
+    check_variant_muscles(&file, d);
+    check_rule_muscles(&file, d);
+    // Only on an otherwise clean file: a parameter written with a bad value, or a missing
+    // required attribute, is reported already.
+    if !d.has_errors() {
+        check_complete(&file, d);
+    }
+    // A missing `urdf` is reported already; the file is unusable without it.
+    urdf?;
+    Some(file)
+}
+
+/// What the root's children hold, as read.
+struct Children {
+    gravity: Option<Spanned<[f64; 3]>>,
+    settings: BTreeMap<Setting, Spanned<SettingValue>>,
+    defaults: BTreeMap<Param, Spanned<f64>>,
+    muscles: Vec<MuscleSpec>,
+    subjects: Option<SubjectRules>,
+    subject: Option<SubjectRecord>,
+    variants: Vec<Variant>,
+    default_variant: Option<Spanned<String>>,
+}
+
+/// Every child of the root, in document order (a repeated once-only element is reported).
+fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
     let mut gravity = None;
     let mut settings = BTreeMap::new();
     let mut defaults = BTreeMap::new();
@@ -244,13 +302,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         match c.name.as_str() {
             "gravity" => {
                 once(c, gravity.is_some(), d);
-                let mut r = AttrReader::new(c);
-                if c.attr("xyz").is_none() {
-                    missing(c, "xyz", d);
-                }
-                gravity = r.vector3("xyz", d);
-                r.finish(&["xyz"], d);
-                check_children(c, &[], d);
+                gravity = read_gravity(c, d);
             }
             "settings" => {
                 once(c, !settings.is_empty(), d);
@@ -258,86 +310,46 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
             }
             "defaults" => {
                 once(c, !defaults.is_empty(), d);
-                let mut r = AttrReader::new(c);
-                for p in Param::ALL {
-                    if let Some(v) = r.number(p.name(), d) {
-                        check_param(p, &v, d);
-                        defaults.insert(p, v);
-                    }
-                }
-                let known: Vec<&str> = Param::names().collect();
-                r.finish(&known, d);
-                check_children(c, &[], d);
+                read_defaults(c, &mut defaults, d);
             }
-            "muscle" => {
-                if let Some(m) = read_muscle(c, d) {
-                    if let Some(prev) = muscles.iter().find(|p| p.name.value == m.name.value) {
-                        d.push(
-                            Diagnostic::error(
-                                "duplicate-muscle",
-                                Some(m.name.span.clone()),
-                                format!(
-                                    "muscle `{}` is defined twice (first at line {})",
-                                    m.name.value, prev.name.span.line
-                                ),
-                            )
-                            .with_expected("unique muscle names"),
-                        );
-                    }
-                    muscles.push(m);
-                }
-            }
+            "muscle" => push_muscle(&mut muscles, read_muscle(c, d), d),
             "subjects" => {
                 once(c, subjects.is_some(), d);
                 subjects = read_subjects(c, d);
             }
             "subject" => {
                 once(c, subject.is_some(), d);
-                let mut r = AttrReader::new(c);
-                let age = r.string("age").map(|s| s.value);
-                let sex = r.string("sex").map(|s| s.value);
-                let height = r.number("height", d).map(|s| s.value);
-                let mass = r.number("mass", d).map(|s| s.value);
-                r.finish(&["age", "sex", "height", "mass"], d);
-                check_children(c, &[], d);
-                subject = Some(SubjectRecord {
-                    span: c.span.clone(),
-                    age,
-                    sex,
-                    height,
-                    mass,
-                });
+                subject = Some(read_subject_record(c, d));
             }
             "variants" => {
                 once(c, seen_variants, d);
                 seen_variants = true;
-                let mut r = AttrReader::new(c);
-                default_variant = r.string("default");
-                r.finish(&["default"], d);
-                check_children(c, &["variant"], d);
-                for v in c.children_named("variant") {
-                    if let Some(v) = read_variant(v, d) {
-                        if variants
-                            .iter()
-                            .any(|x: &Variant| x.name.value == v.name.value)
-                        {
-                            d.push(Diagnostic::error(
-                                "duplicate-variant",
-                                Some(v.name.span.clone()),
-                                format!("variant `{}` is defined twice", v.name.value),
-                            ));
-                        }
-                        variants.push(v);
-                    }
-                }
+                default_variant = read_variants(c, &mut variants, d);
             }
             _ => {}
         }
     }
+    Children {
+        gravity,
+        settings,
+        defaults,
+        muscles,
+        subjects,
+        subject,
+        variants,
+        default_variant,
+    }
+}
 
-    if let Some(dv) = &default_variant {
-        if !variants.iter().any(|v| v.name.value == dv.value) {
-            let names: Vec<&str> = variants.iter().map(|v| v.name.value.as_str()).collect();
+/// The default variant is one of the file's (else `unknown-variant`).
+fn check_default_variant(file: &MuscleFile, d: &mut Diagnostics) {
+    if let Some(dv) = &file.default_variant {
+        if !file.variants.iter().any(|v| v.name.value == dv.value) {
+            let names: Vec<&str> = file
+                .variants
+                .iter()
+                .map(|v| v.name.value.as_str())
+                .collect();
             let mut diag = Diagnostic::error(
                 "unknown-variant",
                 Some(dv.span.clone()),
@@ -350,8 +362,12 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
             d.push(diag);
         }
     }
-    if subjects.is_some() && subject.is_some() {
-        if let Some(s) = &subject {
+}
+
+/// A file has `<subject>` or `<subjects>`, not both; a file without muscles is a warning.
+fn check_subject_kind(file: &MuscleFile, file_root_name: &Span, d: &mut Diagnostics) {
+    if file.subjects.is_some() && file.subject.is_some() {
+        if let Some(s) = &file.subject {
             d.push(Diagnostic::error(
                 "subject-and-rules",
                 Some(s.span.clone()),
@@ -359,22 +375,27 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
             ));
         }
     }
-    if muscles.is_empty() && !d.has_errors() {
+    if file.muscles.is_empty() && !d.has_errors() {
         d.push(Diagnostic::warning(
             "no-muscles",
-            Some(root.name_span.clone()),
+            Some(file_root_name.clone()),
             "the file defines no muscle",
         ));
     }
+}
+
+/// Variant overrides that name a muscle name one of the file's (else `unknown-muscle`).
+fn check_variant_muscles(file: &MuscleFile, d: &mut Diagnostics) {
     // Variant overrides that name a muscle must name one of the file's.
-    for v in &variants {
+    for v in &file.variants {
         for o in &v.sets {
             if let OverrideTarget::Param {
                 muscle: Some(m), ..
             } = &o.target
             {
-                if !muscles.iter().any(|x| &x.name.value == m) {
-                    let names: Vec<&str> = muscles.iter().map(|x| x.name.value.as_str()).collect();
+                if !file.muscles.iter().any(|x| &x.name.value == m) {
+                    let names: Vec<&str> =
+                        file.muscles.iter().map(|x| x.name.value.as_str()).collect();
                     let mut diag = Diagnostic::error(
                         "unknown-muscle",
                         o.span.clone(),
@@ -392,13 +413,17 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
             }
         }
     }
-    if let Some(s) = &subjects {
+}
+
+/// Subject rules that name a muscle name one of the file's (else `unknown-muscle`).
+fn check_rule_muscles(file: &MuscleFile, d: &mut Diagnostics) {
+    if let Some(s) = &file.subjects {
         for g in s.ages.iter().chain(&s.sexes) {
             for rule in &g.rules {
                 if let Some(m) = &rule.muscle {
-                    if !muscles.iter().any(|x| x.name.value == m.value) {
+                    if !file.muscles.iter().any(|x| x.name.value == m.value) {
                         let names: Vec<&str> =
-                            muscles.iter().map(|x| x.name.value.as_str()).collect();
+                            file.muscles.iter().map(|x| x.name.value.as_str()).collect();
                         let mut diag = Diagnostic::error(
                             "unknown-muscle",
                             Some(m.span.clone()),
@@ -417,29 +442,6 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
             }
         }
     }
-
-    let file = MuscleFile {
-        index: index.clone(),
-        format: format.unwrap_or(FORMAT_VERSION),
-        root: root.span.clone(),
-        name,
-        urdf: urdf?,
-        balance_inertia,
-        gravity,
-        settings,
-        defaults,
-        muscles,
-        subjects,
-        subject,
-        variants,
-        default_variant,
-    };
-    // Only on an otherwise clean file: a parameter written with a bad value, or a missing
-    // required attribute, is reported already.
-    if !d.has_errors() {
-        check_complete(&file, d);
-    }
-    Some(file)
 }
 
 /// Every muscle has every parameter, on itself or in `<defaults>` (a muscle without any slack
@@ -454,6 +456,98 @@ fn check_complete(file: &MuscleFile, d: &mut Diagnostics) {
             }
         }
     }
+}
+
+/// `<gravity xyz>` (m/s^2).
+fn read_gravity(c: &Element, d: &mut Diagnostics) -> Option<Spanned<[f64; 3]>> {
+    let mut r = AttrReader::new(c);
+    if c.attr("xyz").is_none() {
+        missing(c, "xyz", d);
+    }
+    let gravity = r.vector3("xyz", d);
+    r.finish(&["xyz"], d);
+    check_children(c, &[], d);
+    gravity
+}
+
+/// `<defaults>`: model-level parameter values, each range-checked at its attribute.
+fn read_defaults(c: &Element, defaults: &mut BTreeMap<Param, Spanned<f64>>, d: &mut Diagnostics) {
+    let mut r = AttrReader::new(c);
+    for p in Param::ALL {
+        if let Some(v) = r.number(p.name(), d) {
+            check_param(p, &v, d);
+            defaults.insert(p, v);
+        }
+    }
+    let known: Vec<&str> = Param::names().collect();
+    r.finish(&known, d);
+    check_children(c, &[], d);
+}
+
+/// Add a read muscle (a second of the same name is `duplicate-muscle`).
+fn push_muscle(muscles: &mut Vec<MuscleSpec>, m: Option<MuscleSpec>, d: &mut Diagnostics) {
+    if let Some(m) = m {
+        if let Some(prev) = muscles.iter().find(|p| p.name.value == m.name.value) {
+            d.push(
+                Diagnostic::error(
+                    "duplicate-muscle",
+                    Some(m.name.span.clone()),
+                    format!(
+                        "muscle `{}` is defined twice (first at line {})",
+                        m.name.value, prev.name.span.line
+                    ),
+                )
+                .with_expected("unique muscle names"),
+            );
+        }
+        muscles.push(m);
+    }
+}
+
+/// `<subject>`: the one subject a scaled file describes.
+fn read_subject_record(c: &Element, d: &mut Diagnostics) -> SubjectRecord {
+    let mut r = AttrReader::new(c);
+    let age = r.string("age").map(|s| s.value);
+    let sex = r.string("sex").map(|s| s.value);
+    let height = r.number("height", d).map(|s| s.value);
+    let mass = r.number("mass", d).map(|s| s.value);
+    r.finish(&["age", "sex", "height", "mass"], d);
+    check_children(c, &[], d);
+    SubjectRecord {
+        span: c.span.clone(),
+        age,
+        sex,
+        height,
+        mass,
+    }
+}
+
+/// `<variants>`: each `<variant>` (a repeated name is `duplicate-variant`); the default's name.
+fn read_variants(
+    c: &Element,
+    variants: &mut Vec<Variant>,
+    d: &mut Diagnostics,
+) -> Option<Spanned<String>> {
+    let mut r = AttrReader::new(c);
+    let default_variant = r.string("default");
+    r.finish(&["default"], d);
+    check_children(c, &["variant"], d);
+    for v in c.children_named("variant") {
+        if let Some(v) = read_variant(v, d) {
+            if variants
+                .iter()
+                .any(|x: &Variant| x.name.value == v.name.value)
+            {
+                d.push(Diagnostic::error(
+                    "duplicate-variant",
+                    Some(v.name.span.clone()),
+                    format!("variant `{}` is defined twice", v.name.value),
+                ));
+            }
+            variants.push(v);
+        }
+    }
+    default_variant
 }
 
 fn missing(el: &Element, attr: &str, d: &mut Diagnostics) {
@@ -537,19 +631,13 @@ pub const ACKNOWLEDGEABLE: &[&str] = &[
     "no-equilibrium",
 ];
 
-fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
-    let mut r = AttrReader::new(c);
-    let name = r.required_string("name", d);
-    if let Some(n) = &name {
-        check_model_name("muscle name", &n.value, &n.span, d);
-    }
-    let mut params = BTreeMap::new();
-    for p in Param::ALL {
-        if let Some(v) = r.number(p.name(), d) {
-            check_param(p, &v, d);
-            params.insert(p, v);
-        }
-    }
+/// The muscle's tendon slack: its `tendon_slack_ratio` (in `params`) or its `tendon_slack`
+/// length, range-checked; `None` when neither or both are given (reported by the caller).
+fn read_slack(
+    r: &mut AttrReader,
+    params: &BTreeMap<Param, Spanned<f64>>,
+    d: &mut Diagnostics,
+) -> Option<Spanned<TendonSlack>> {
     let slack_length = r.number(TENDON_SLACK_LENGTH.name, d);
     if let Some(ts) = &slack_length {
         if !TENDON_SLACK_LENGTH.range.contains(ts.value) {
@@ -563,7 +651,7 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             );
         }
     }
-    let tendon_slack = match (params.get(&Param::TendonSlackRatio), slack_length) {
+    match (params.get(&Param::TendonSlackRatio), slack_length) {
         (Some(r), None) => Some(Spanned {
             value: TendonSlack::Ratio(r.value),
             span: r.span.clone(),
@@ -573,7 +661,11 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             span: l.span,
         }),
         _ => None,
-    };
+    }
+}
+
+/// The `acknowledge` codes of a muscle (an unknown one is `unknown-code` at its token).
+fn read_acknowledge(r: &mut AttrReader, d: &mut Diagnostics) -> Vec<String> {
     let mut acknowledge = Vec::new();
     if let Some(a) = r.string("acknowledge") {
         for (span, code) in super::reader::token_spans(&a) {
@@ -593,6 +685,24 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             d.push(diag);
         }
     }
+    acknowledge
+}
+
+fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
+    let mut r = AttrReader::new(c);
+    let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        check_model_name("muscle name", &n.value, &n.span, d);
+    }
+    let mut params = BTreeMap::new();
+    for p in Param::ALL {
+        if let Some(v) = r.number(p.name(), d) {
+            check_param(p, &v, d);
+            params.insert(p, v);
+        }
+    }
+    let tendon_slack = read_slack(&mut r, &params, d);
+    let acknowledge = read_acknowledge(&mut r, d);
     let mut known: Vec<&str> = Param::names().collect();
     known.extend_from_slice(MUSCLE_EXTRA);
     r.finish(&known, d);
@@ -626,60 +736,10 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         );
     }
 
-    let mut points = Vec::new();
-    for p in c.children_named("point") {
-        let mut r = AttrReader::new(p);
-        let link = r.required_string("link", d);
-        if p.attr("xyz").is_none() {
-            missing(p, "xyz", d);
-        }
-        let xyz = r.vector3("xyz", d);
-        let joint = r.string("joint");
-        let min = r.number("min", d);
-        let max = r.number("max", d);
-        r.finish(&["link", "xyz", "joint", "min", "max"], d);
-        check_children(p, &[], d);
-        let condition = match (joint, min, max) {
-            (None, None, None) => None,
-            (Some(joint), Some(min), Some(max)) => {
-                if min.value > max.value {
-                    d.push(
-                        Diagnostic::error(
-                            "range-order",
-                            Some(min.span.clone()),
-                            format!(
-                                "conditional range has min {} > max {}",
-                                min.value, max.value
-                            ),
-                        )
-                        .with_expected("min <= max"),
-                    );
-                }
-                Some(ConditionSpec { joint, min, max })
-            }
-            // All three written but one a bad number: that is reported already, once.
-            _ if ["joint", "min", "max"].iter().all(|a| p.attr(a).is_some()) => None,
-            _ => {
-                d.push(
-                    Diagnostic::error(
-                        "incomplete-condition",
-                        Some(p.span.clone()),
-                        "a conditional point needs all of `joint`, `min` and `max`",
-                    )
-                    .with_expected("`joint=\"...\" min=\"...\" max=\"...\"` together"),
-                );
-                None
-            }
-        };
-        if let (Some(link), Some(xyz)) = (link, xyz) {
-            points.push(PointSpec {
-                span: p.span.clone(),
-                link,
-                xyz,
-                condition,
-            });
-        }
-    }
+    let points = c
+        .children_named("point")
+        .filter_map(|p| read_point(p, d))
+        .collect();
     let name = name?;
     if c.children_named("point").count() < 2 {
         d.push(
@@ -702,6 +762,59 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         tendon_slack,
         points,
         acknowledge,
+    })
+}
+
+/// One `<point>` of a path (`None` when its link or position is missing or bad: reported).
+fn read_point(p: &Element, d: &mut Diagnostics) -> Option<PointSpec> {
+    let mut r = AttrReader::new(p);
+    let link = r.required_string("link", d);
+    if p.attr("xyz").is_none() {
+        missing(p, "xyz", d);
+    }
+    let xyz = r.vector3("xyz", d);
+    let joint = r.string("joint");
+    let min = r.number("min", d);
+    let max = r.number("max", d);
+    r.finish(&["link", "xyz", "joint", "min", "max"], d);
+    check_children(p, &[], d);
+    let condition = match (joint, min, max) {
+        (None, None, None) => None,
+        (Some(joint), Some(min), Some(max)) => {
+            if min.value > max.value {
+                d.push(
+                    Diagnostic::error(
+                        "range-order",
+                        Some(min.span.clone()),
+                        format!(
+                            "conditional range has min {} > max {}",
+                            min.value, max.value
+                        ),
+                    )
+                    .with_expected("min <= max"),
+                );
+            }
+            Some(ConditionSpec { joint, min, max })
+        }
+        // All three written but one a bad number: that is reported already, once.
+        _ if ["joint", "min", "max"].iter().all(|a| p.attr(a).is_some()) => None,
+        _ => {
+            d.push(
+                Diagnostic::error(
+                    "incomplete-condition",
+                    Some(p.span.clone()),
+                    "a conditional point needs all of `joint`, `min` and `max`",
+                )
+                .with_expected("`joint=\"...\" min=\"...\" max=\"...\"` together"),
+            );
+            None
+        }
+    };
+    Some(PointSpec {
+        span: p.span.clone(),
+        link: link?,
+        xyz: xyz?,
+        condition,
     })
 }
 
@@ -752,117 +865,46 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
             "sex" => true,
             _ => continue,
         };
-        let mut r = AttrReader::new(g);
-        let name = r.required_string("name", d);
-        if let Some(n) = &name {
-            let what = if is_sex { "sex name" } else { "age group name" };
-            check_path_name(what, &n.value, &n.span, d);
-        }
-        let description = r.string("description").map(|s| s.value);
-        let height = if is_sex { r.number("height", d) } else { None };
-        if let Some(h) = &height {
-            if !(h.value > 0.0) {
-                d.push(
-                    Diagnostic::error(
-                        "out-of-range",
-                        Some(h.span.clone()),
-                        "height must be positive",
-                    )
-                    .with_expected("a positive height in m"),
-                );
-            }
-        }
-        r.finish(
-            if is_sex {
-                &["name", "description", "height"]
-            } else {
-                &["name", "description"]
-            },
-            d,
-        );
-        check_children(g, &["set", "scale"], d);
-        let mut rules = Vec::new();
-        for rule in &g.children {
-            let is_scale = match rule.name.as_str() {
-                "set" => false,
-                "scale" => true,
-                _ => continue,
-            };
-            let mut r = AttrReader::new(rule);
-            let param = r.required_string("param", d);
-            let muscle = r.string("muscle");
-            let key = if is_scale { "factor" } else { "value" };
-            let val = r.required_number(key, d);
-            r.finish(&["param", "muscle", key], d);
-            check_children(rule, &[], d);
-            let param = param.and_then(|p| match Param::from_name(&p.value) {
-                Some(x) => Some(Spanned {
-                    value: x,
-                    span: p.span,
-                }),
-                None => {
-                    let mut diag = Diagnostic::error(
-                        "unknown-parameter",
-                        Some(p.span.clone()),
-                        format!("rule names unknown parameter `{}`", p.value),
-                    )
-                    .with_expected(super::reader::one_of(&Param::names().collect::<Vec<_>>()));
-                    if p.value == "tendon_slack" {
-                        diag = diag.with_hint(super::params::TENDON_SLACK_NOTE);
-                    } else if let Some(h) = did_you_mean(&p.value, Param::names()) {
-                        diag = diag.with_hint(h);
-                    }
-                    d.push(diag);
-                    None
-                }
-            });
-            if let (Some(param), Some(val)) = (param, val) {
-                if is_scale && !(val.value > 0.0) {
-                    d.push(
-                        Diagnostic::error(
-                            "out-of-range",
-                            Some(val.span.clone()),
-                            "a scale factor must be positive",
-                        )
-                        .with_expected("a positive factor"),
-                    );
-                } else if !is_scale {
-                    check_param(param.value, &val, d);
-                }
-                rules.push(Rule {
-                    span: rule.span.clone(),
-                    param,
-                    muscle,
-                    op: if is_scale {
-                        RuleOp::Scale(val.value)
-                    } else {
-                        RuleOp::Set(val.value)
-                    },
-                });
-            }
-        }
-        if let Some(name) = name {
+        if let Some(group) = read_group(g, is_sex, d) {
             let list = if is_sex { &mut sexes } else { &mut ages };
-            if list.iter().any(|x| x.name.value == name.value) {
+            if list.iter().any(|x| x.name.value == group.name.value) {
                 d.push(Diagnostic::error(
                     "duplicate-group",
-                    Some(name.span.clone()),
-                    format!("`{}` is defined twice", name.value),
+                    Some(group.name.span.clone()),
+                    format!("`{}` is defined twice", group.name.value),
                 ));
             }
-            list.push(Group {
-                name,
-                span: g.span.clone(),
-                description,
-                height,
-                rules,
-            });
+            list.push(group);
         }
     }
-    for (def, list, what) in [
-        (&default_age, &ages, "age group"),
-        (&default_sex, &sexes, "sex"),
-    ] {
+    check_default_groups(
+        [
+            (&default_age, &ages, "age group"),
+            (&default_sex, &sexes, "sex"),
+        ],
+        d,
+    );
+    Some(SubjectRules {
+        span: c.span.clone(),
+        reference_height: reference_height?,
+        reference_mass,
+        mass_exponent: mass_exponent.unwrap_or(Spanned {
+            value: 3.0,
+            span: c.span.clone(),
+        }),
+        default_age,
+        default_sex,
+        ages,
+        sexes,
+    })
+}
+
+/// A default group's name (if given), the groups it must name, and what they are.
+type DefaultGroup<'a> = (&'a Option<Spanned<String>>, &'a Vec<Group>, &'a str);
+
+/// Each `default_age` / `default_sex` names a group of its list (else `unknown-group`).
+fn check_default_groups(defaults: [DefaultGroup; 2], d: &mut Diagnostics) {
+    for (def, list, what) in defaults {
         if let Some(dv) = def {
             if !list.iter().any(|g| g.name.value == dv.value) {
                 let names: Vec<&str> = list.iter().map(|g| g.name.value.as_str()).collect();
@@ -877,18 +919,110 @@ fn read_subjects(c: &Element, d: &mut Diagnostics) -> Option<SubjectRules> {
             }
         }
     }
-    Some(SubjectRules {
-        span: c.span.clone(),
-        reference_height: reference_height?,
-        reference_mass,
-        mass_exponent: mass_exponent.unwrap_or(Spanned {
-            value: 3.0,
-            span: c.span.clone(),
+}
+
+/// One `<age>` or `<sex>` (`is_sex`) group with its rules (`None` without a name: reported).
+fn read_group(g: &Element, is_sex: bool, d: &mut Diagnostics) -> Option<Group> {
+    let mut r = AttrReader::new(g);
+    let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        let what = if is_sex { "sex name" } else { "age group name" };
+        check_path_name(what, &n.value, &n.span, d);
+    }
+    let description = r.string("description").map(|s| s.value);
+    let height = if is_sex { r.number("height", d) } else { None };
+    if let Some(h) = &height {
+        if !(h.value > 0.0) {
+            d.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    Some(h.span.clone()),
+                    "height must be positive",
+                )
+                .with_expected("a positive height in m"),
+            );
+        }
+    }
+    r.finish(
+        if is_sex {
+            &["name", "description", "height"]
+        } else {
+            &["name", "description"]
+        },
+        d,
+    );
+    check_children(g, &["set", "scale"], d);
+    let mut rules = Vec::new();
+    for rule in &g.children {
+        let is_scale = match rule.name.as_str() {
+            "set" => false,
+            "scale" => true,
+            _ => continue,
+        };
+        rules.extend(read_rule(rule, is_scale, d));
+    }
+    Some(Group {
+        name: name?,
+        span: g.span.clone(),
+        description,
+        height,
+        rules,
+    })
+}
+
+/// One `<set>` (`is_scale` false) or `<scale>` rule of a group (`None` when its parameter or
+/// value is missing or unknown: reported).
+fn read_rule(rule: &Element, is_scale: bool, d: &mut Diagnostics) -> Option<Rule> {
+    let mut r = AttrReader::new(rule);
+    let param = r.required_string("param", d);
+    let muscle = r.string("muscle");
+    let key = if is_scale { "factor" } else { "value" };
+    let val = r.required_number(key, d);
+    r.finish(&["param", "muscle", key], d);
+    check_children(rule, &[], d);
+    let param = param.and_then(|p| match Param::from_name(&p.value) {
+        Some(x) => Some(Spanned {
+            value: x,
+            span: p.span,
         }),
-        default_age,
-        default_sex,
-        ages,
-        sexes,
+        None => {
+            let mut diag = Diagnostic::error(
+                "unknown-parameter",
+                Some(p.span.clone()),
+                format!("rule names unknown parameter `{}`", p.value),
+            )
+            .with_expected(super::reader::one_of(&Param::names().collect::<Vec<_>>()));
+            if p.value == "tendon_slack" {
+                diag = diag.with_hint(super::params::TENDON_SLACK_NOTE);
+            } else if let Some(h) = did_you_mean(&p.value, Param::names()) {
+                diag = diag.with_hint(h);
+            }
+            d.push(diag);
+            None
+        }
+    });
+    let (param, val) = (param?, val?);
+    if is_scale && !(val.value > 0.0) {
+        d.push(
+            Diagnostic::error(
+                "out-of-range",
+                Some(val.span.clone()),
+                "a scale factor must be positive",
+            )
+            .with_expected("a positive factor"),
+        );
+    } else if !is_scale {
+        check_param(param.value, &val, d);
+    }
+    Some(Rule {
+        span: rule.span.clone(),
+        param,
+        muscle,
+        op: if is_scale {
+            RuleOp::Scale(val.value)
+        } else {
+            RuleOp::Set(val.value)
+        },
     })
 }
 
