@@ -243,18 +243,19 @@ fn report(f: &Findings, o: &Options<'_>, files: &str) -> i32 {
             let sep = if rest.is_empty() { "" } else { "\n" };
             println!("{head}{}{sep}{rest}", g.suffix());
         }
-        // The summary goes with the diagnostics it sums up (issue 15 item 7), on stdout.
-        if errors == 0 {
-            println!("ok: {files} load ({warnings} warning(s))");
-        } else {
-            println!("{errors} error(s), {warnings} warning(s)");
-        }
+        // Which muscle file format was read, then the summary line (last).
         if let Some(n) = format {
             let formats = musclesim::spec::muscles::FORMATS;
             println!(
                 "read muscle file format {n} (this musclesim reads format {})",
                 formats.supported()
             );
+        }
+        // The summary goes with the diagnostics it sums up (issue 15 item 7), on stdout.
+        if errors == 0 {
+            println!("ok: {files} load ({warnings} warning(s))");
+        } else {
+            println!("{errors} error(s), {warnings} warning(s)");
         }
     }
     if errors > 0 {
