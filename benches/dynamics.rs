@@ -2,7 +2,8 @@
 //! `cargo bench --bench dynamics -- --noplot`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use musclesim::dynamics::{aba, crba, forward_kinematics, from_urdf, rnea, Data, UrdfOptions};
+use musclesim::dynamics::{aba, crba, forward_kinematics, rnea, Data};
+use musclesim::spec::urdf_tree::{from_urdf, UrdfOptions};
 use nalgebra::Vector3;
 use std::hint::black_box;
 

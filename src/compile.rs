@@ -9,8 +9,7 @@ use sha2::{Digest, Sha256};
 
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
 use crate::dynamics::{
-    from_urdf, InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
-    UrdfOptions,
+    InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
 use crate::muscle::{Muscle, MuscleSettings, PennationModel};
@@ -20,6 +19,7 @@ use crate::spec::muscles::{
 };
 use crate::spec::params::{parse_override_name, Param, Setting};
 use crate::spec::urdf::UrdfIndex;
+use crate::spec::urdf_tree::{from_urdf, UrdfOptions};
 use crate::spec::{ModelSpec, Sources, UrdfSpec};
 use crate::subject::{self, Resolved, ResolvedMuscle, SubjectRequest};
 

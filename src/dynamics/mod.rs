@@ -55,7 +55,6 @@ mod kinematics;
 mod rnea;
 pub mod spatial;
 mod tree;
-mod urdf;
 
 #[cfg(test)]
 mod tests;
@@ -73,4 +72,5 @@ pub use rnea::{gravity_forces, nonlinear_effects, rnea};
 pub use tree::{
     Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
 };
-pub use urdf::{from_urdf, UrdfOptions};
+// The tree is built from a URDF in `spec::urdf_tree`: `dynamics` knows nothing of files.
+pub(crate) use tree::check_inertia;

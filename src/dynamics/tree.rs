@@ -751,7 +751,7 @@ impl Tree {
         self.nq
     }
 
-    /// Joint name of each coordinate, by coordinate index (URDF joint order for `from_urdf`).
+    /// Joint name of each coordinate, by coordinate index (URDF joint order for `spec::urdf_tree::from_urdf`).
     pub fn coordinate_names(&self) -> &[String] {
         &self.coordinate_names
     }

@@ -10,6 +10,8 @@
 //! - [`xml`]: the bounded, positioned XML tree every reader walks.
 //! - [`urdf`]: the URDF text pass (positions of every element urdf-rs reads) and
 //!   [`urdf::UrdfSpec`], the URDF parsed once.
+//! - [`urdf_tree`]: urdf-rs's robot -> the dynamics' [`crate::dynamics::Tree`] (the one place
+//!   that knows both).
 //!
 //! A command reads and parses each file once: [`ModelSpec::read`] (or [`ModelSpec::parse`] on
 //! texts in memory) yields the URDF and the muscle file parsed, and everything downstream
@@ -22,6 +24,7 @@ pub mod protocols;
 pub mod reader;
 pub mod source;
 pub mod urdf;
+pub mod urdf_tree;
 pub mod xml;
 
 use std::path::{Path, PathBuf};

@@ -4,9 +4,10 @@
 
 #![allow(clippy::needless_range_loop)] // index loops compare several parallel arrays
 use musclesim::dynamics::{
-    aba, crba, forward_kinematics, from_urdf, gravity_forces, rnea, Data, InertiaPolicy, Tree,
-    TreeElement, TreeErrorKind, TreeWarning, UrdfOptions,
+    aba, crba, forward_kinematics, gravity_forces, rnea, Data, InertiaPolicy, Tree, TreeElement,
+    TreeErrorKind, TreeWarning,
 };
+use musclesim::spec::urdf_tree::{from_urdf, UrdfOptions};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use std::path::Path;

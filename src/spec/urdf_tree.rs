@@ -1,12 +1,24 @@
-//! Building a `Tree` from a parsed URDF (`urdf_rs::Robot`), collecting every problem.
+//! Building a [`Tree`] from a parsed URDF (`urdf_rs::Robot`), collecting every problem: the
+//! one place that turns urdf-rs's types into the dynamics' bodies, so that `dynamics` knows
+//! nothing of files or of urdf-rs.
 //!
-//! Read: links' `<inertial>` (origin, mass, inertia), joints' type, origin, parent, child, axis,
-//! limit (lower, upper), mimic (warned about). Ignored: visual and collision geometry (mesh file
-//! names are never opened), materials, `<dynamics>`, calibration, safety controllers, effort and
-//! velocity limits, transmissions and gazebo tags.
+//! This module implements no equation of Thelen (2003); it builds the skeleton the muscles act
+//! on. Read: links' `<inertial>` (origin, mass, inertia), joints' type, origin, parent, child,
+//! axis, limit (lower, upper), mimic (warned about). Ignored: visual and collision geometry
+//! (mesh file names are never opened), materials, `<dynamics>`, calibration, safety
+//! controllers, effort and velocity limits, transmissions and gazebo tags.
+//!
+//! | URDF quantity | Rust name | unit |
+//! | --- | --- | --- |
+//! | `<inertial><origin>` | `com`, and the rotation of `inertia_com` | m, rad |
+//! | `<mass value>` | `mass` | kg |
+//! | `<inertia ixx ... izz>` | `inertia_com` (about the COM, link axes) | kg m² |
+//! | `<joint><origin>` | `placement` | m, rad |
+//! | `<axis xyz>` | `axis` (unit) | - |
+//! | `<limit lower upper>` | `limits` | rad or m |
 
-use super::inertia::InertiaPolicy;
-use super::tree::{
+use crate::dynamics::inertia::InertiaPolicy;
+use crate::dynamics::{
     check_inertia, Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField,
     TreeWarning,
 };
@@ -71,70 +83,158 @@ pub fn from_urdf(
     options: &UrdfOptions<'_>,
 ) -> Result<Tree, Vec<TreeError>> {
     let mut errors = Vec::new();
-    let mut warnings = Vec::new();
-    let joint_err = |name: &str, field, kind| TreeError {
+    let links = Links::read(robot, options.inertia, &mut errors);
+    let joints = Joints::read(robot, &links.index, options, &mut errors);
+    let order = depth_first(robot, &joints, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let bodies = bodies_in_order(robot, &links, &joints, &order);
+    Tree::with_warnings(bodies, joints.warnings, options.inertia)
+}
+
+/// The links of a robot: index by name, and each link's mass (kg), centre of mass (m) and
+/// inertia about it (kg m²), both in link axes.
+struct Links<'r> {
+    index: HashMap<&'r str, usize>,
+    inertia: Vec<(f64, Vector3<f64>, Matrix3<f64>)>,
+}
+
+impl<'r> Links<'r> {
+    fn read(robot: &'r urdf_rs::Robot, policy: InertiaPolicy, errors: &mut Vec<TreeError>) -> Self {
+        let mut index: HashMap<&str, usize> = HashMap::new();
+        for (i, link) in robot.links.iter().enumerate() {
+            if index.insert(link.name.as_str(), i).is_some() {
+                errors.push(TreeError {
+                    element: TreeElement::Link(link.name.clone()),
+                    field: TreeField::Name,
+                    kind: TreeErrorKind::DuplicateName,
+                });
+            }
+        }
+        let inertia = robot
+            .links
+            .iter()
+            .map(|link| link_inertia(link, policy, errors))
+            .collect();
+        Links { index, inertia }
+    }
+}
+
+/// A link's mass, centre of mass and inertia about it in link axes (the `<inertial>` origin's
+/// rotation applied: `R I Rᵀ`).
+fn link_inertia(
+    link: &urdf_rs::Link,
+    policy: InertiaPolicy,
+    errors: &mut Vec<TreeError>,
+) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let inertial = &link.inertial;
+    let mass = inertial.mass.value;
+    let t = &inertial.inertia;
+    let inertia_origin = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
+    if !finite(&inertial.origin) {
+        errors.push(TreeError {
+            element: TreeElement::Link(link.name.clone()),
+            field: TreeField::InertialOrigin,
+            kind: TreeErrorKind::NonFinite,
+        });
+        return (0.0, Vector3::zeros(), Matrix3::zeros());
+    }
+    let frame = pose(&inertial.origin);
+    let r = frame.rotation.to_rotation_matrix();
+    let inertia = r.matrix() * inertia_origin * r.matrix().transpose();
+    let com = frame.translation.vector;
+    // Errors now, with the structural ones; the rule itself (and its warnings) is applied
+    // once, by `Tree::with_warnings`, to the tensor as written.
+    if let Err(e) = check_inertia(&link.name, mass, &com, &inertia, policy) {
+        errors.extend(e);
+    }
+    (mass, com, inertia)
+}
+
+/// The joints of a robot, by joint index: the joint above each link (by link index), the
+/// child links of each link, and each joint's kind, limits and coordinate.
+struct Joints {
+    parent_joint: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+    kinds: Vec<JointKind>,
+    limits: Vec<Option<(f64, f64)>>,
+    coordinate: Vec<Option<usize>>,
+    warnings: Vec<TreeWarning>,
+}
+
+fn joint_err(name: &str, field: TreeField, kind: TreeErrorKind) -> TreeError {
+    TreeError {
         element: TreeElement::Joint(name.to_string()),
         field,
         kind,
-    };
-
-    // Links: names and inertias.
-    let mut link_index: HashMap<&str, usize> = HashMap::new();
-    for (i, link) in robot.links.iter().enumerate() {
-        if link_index.insert(link.name.as_str(), i).is_some() {
-            errors.push(TreeError {
-                element: TreeElement::Link(link.name.clone()),
-                field: TreeField::Name,
-                kind: TreeErrorKind::DuplicateName,
-            });
-        }
     }
-    let mut link_inertia = Vec::with_capacity(robot.links.len());
-    for link in &robot.links {
-        let inertial = &link.inertial;
-        let mass = inertial.mass.value;
-        let t = &inertial.inertia;
-        let inertia_origin = Matrix3::new(
-            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-        );
-        if !finite(&inertial.origin) {
-            errors.push(TreeError {
-                element: TreeElement::Link(link.name.clone()),
-                field: TreeField::InertialOrigin,
-                kind: TreeErrorKind::NonFinite,
+}
+
+impl Joints {
+    fn read(
+        robot: &urdf_rs::Robot,
+        link_index: &HashMap<&str, usize>,
+        options: &UrdfOptions<'_>,
+        errors: &mut Vec<TreeError>,
+    ) -> Joints {
+        let n = robot.joints.len();
+        let mut j = Joints {
+            parent_joint: vec![None; robot.links.len()],
+            children: vec![Vec::new(); robot.links.len()],
+            kinds: Vec::with_capacity(n),
+            limits: Vec::with_capacity(n),
+            coordinate: Vec::with_capacity(n),
+            warnings: Vec::new(),
+        };
+        let mut joint_names: HashMap<&str, usize> = HashMap::new();
+        let mut nq = 0;
+        for (ji, joint) in robot.joints.iter().enumerate() {
+            let name = joint.name.as_str();
+            if joint_names.insert(name, ji).is_some() {
+                errors.push(joint_err(
+                    name,
+                    TreeField::Name,
+                    TreeErrorKind::DuplicateName,
+                ));
+            }
+            j.link(ji, joint, link_index, errors);
+            if !finite(&joint.origin) {
+                errors.push(joint_err(name, TreeField::Origin, TreeErrorKind::NonFinite));
+            }
+            let kind = joint_kind(joint, errors);
+            j.limits.push(joint_limit(joint, options, errors));
+            if let Some(mimic) = &joint.mimic {
+                if is_moving(&joint.joint_type) {
+                    j.warnings.push(TreeWarning::MimicIgnored {
+                        joint: name.to_string(),
+                        leader: mimic.joint.clone(),
+                    });
+                }
+            }
+            j.coordinate.push(if matches!(kind, JointKind::Fixed) {
+                None
+            } else {
+                nq += 1;
+                Some(nq - 1)
             });
-            link_inertia.push((0.0, Vector3::zeros(), Matrix3::zeros()));
-            continue;
+            j.kinds.push(kind);
         }
-        let frame = pose(&inertial.origin);
-        let r = frame.rotation.to_rotation_matrix();
-        let inertia = r.matrix() * inertia_origin * r.matrix().transpose();
-        let com = frame.translation.vector;
-        // Errors now, with the structural ones; the rule itself (and its warnings) is applied
-        // once, by `Tree::with_warnings`, to the tensor as written.
-        if let Err(e) = check_inertia(&link.name, mass, &com, &inertia, options.inertia) {
-            errors.extend(e);
-        }
-        link_inertia.push((mass, com, inertia));
+        j
     }
 
-    // Joints: names, types, links, axes, limits.
-    let mut joint_names: HashMap<&str, usize> = HashMap::new();
-    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
-    let mut kinds = Vec::with_capacity(robot.joints.len());
-    let mut limits = Vec::with_capacity(robot.joints.len());
-    let mut coordinate = Vec::with_capacity(robot.joints.len());
-    let mut nq = 0;
-    for (ji, joint) in robot.joints.iter().enumerate() {
+    /// Link joint `ji` between its parent and child links (errors for missing links and for a
+    /// child that already has a parent).
+    fn link(
+        &mut self,
+        ji: usize,
+        joint: &urdf_rs::Joint,
+        link_index: &HashMap<&str, usize>,
+        errors: &mut Vec<TreeError>,
+    ) {
         let name = joint.name.as_str();
-        if joint_names.insert(name, ji).is_some() {
-            errors.push(joint_err(
-                name,
-                TreeField::Name,
-                TreeErrorKind::DuplicateName,
-            ));
-        }
         let parent = link_index.get(joint.parent.link.as_str()).copied();
         if parent.is_none() {
             errors.push(joint_err(
@@ -153,7 +253,7 @@ pub fn from_urdf(
                     link: joint.child.link.clone(),
                 },
             )),
-            Some(c) if parent_joint[c].is_some() => errors.push(joint_err(
+            Some(c) if self.parent_joint[c].is_some() => errors.push(joint_err(
                 name,
                 TreeField::Child,
                 TreeErrorKind::SeveralParents {
@@ -161,112 +261,112 @@ pub fn from_urdf(
                 },
             )),
             Some(c) => {
-                parent_joint[c] = Some(ji);
+                self.parent_joint[c] = Some(ji);
                 if let Some(p) = parent {
-                    children[p].push(c);
+                    self.children[p].push(c);
                 }
             }
         }
-        if !finite(&joint.origin) {
-            errors.push(joint_err(name, TreeField::Origin, TreeErrorKind::NonFinite));
-        }
-        let xyz = joint.axis.xyz.0;
-        let axis = Vector3::from(xyz);
-        // Normalised after scaling by the largest component: `1e200 1e200 0` has an infinite
-        // Euclidean norm and normalised directly to (0, 0, 0) (issue 11).
-        let largest = axis.amax();
-        let unit = if axis.iter().all(|c| c.is_finite()) && largest > 0.0 {
-            let scaled = axis / largest;
-            (largest * scaled.norm() > 1e-12).then(|| Unit::new_normalize(scaled))
-        } else {
-            None
-        };
-        let moving = matches!(
-            joint.joint_type,
-            JointType::Revolute | JointType::Continuous | JointType::Prismatic
-        );
-        if moving && unit.is_none() {
+    }
+}
+
+fn is_moving(t: &JointType) -> bool {
+    matches!(
+        t,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+    )
+}
+
+/// The joint's kind with its unit axis (an error for a zero or non-finite axis of a moving
+/// joint and for an unsupported type).
+fn joint_kind(joint: &urdf_rs::Joint, errors: &mut Vec<TreeError>) -> JointKind {
+    let name = joint.name.as_str();
+    let xyz = joint.axis.xyz.0;
+    let axis = Vector3::from(xyz);
+    // Normalised after scaling by the largest component: `1e200 1e200 0` has an infinite
+    // Euclidean norm and normalised directly to (0, 0, 0) (issue 11).
+    let largest = axis.amax();
+    let unit = if axis.iter().all(|c| c.is_finite()) && largest > 0.0 {
+        let scaled = axis / largest;
+        (largest * scaled.norm() > 1e-12).then(|| Unit::new_normalize(scaled))
+    } else {
+        None
+    };
+    if is_moving(&joint.joint_type) && unit.is_none() {
+        errors.push(joint_err(
+            name,
+            TreeField::Axis,
+            TreeErrorKind::InvalidAxis { xyz },
+        ));
+    }
+    let unit = unit.unwrap_or_else(Vector3::x_axis);
+    match joint.joint_type {
+        JointType::Fixed => JointKind::Fixed,
+        JointType::Revolute | JointType::Continuous => JointKind::Revolute { axis: unit },
+        JointType::Prismatic => JointKind::Prismatic { axis: unit },
+        JointType::Floating | JointType::Planar | JointType::Spherical => {
+            let joint_type = format!("{:?}", joint.joint_type).to_lowercase();
             errors.push(joint_err(
                 name,
-                TreeField::Axis,
-                TreeErrorKind::InvalidAxis { xyz },
+                TreeField::Type,
+                TreeErrorKind::UnsupportedJointType { joint_type },
             ));
+            JointKind::Fixed
         }
-        let unit = unit.unwrap_or_else(Vector3::x_axis);
-        let kind = match joint.joint_type {
-            JointType::Fixed => JointKind::Fixed,
-            JointType::Revolute | JointType::Continuous => JointKind::Revolute { axis: unit },
-            JointType::Prismatic => JointKind::Prismatic { axis: unit },
-            JointType::Floating | JointType::Planar | JointType::Spherical => {
-                let joint_type = format!("{:?}", joint.joint_type).to_lowercase();
-                errors.push(joint_err(
-                    name,
-                    TreeField::Type,
-                    TreeErrorKind::UnsupportedJointType { joint_type },
-                ));
-                JointKind::Fixed
-            }
-        };
-        let limit = match joint.joint_type {
-            JointType::Revolute | JointType::Prismatic => {
-                let present = options.has_limit.is_none_or(|f| f(name));
-                let (lower, upper) = (joint.limit.lower, joint.limit.upper);
-                if !present || (lower == f64::NEG_INFINITY && upper == f64::INFINITY) {
-                    None
-                } else {
-                    if lower.is_nan() || upper.is_nan() || lower > upper {
-                        errors.push(joint_err(
-                            name,
-                            TreeField::Limit,
-                            TreeErrorKind::LimitOrder { lower, upper },
-                        ));
-                    }
-                    Some((lower, upper))
-                }
-            }
-            _ => None,
-        };
-        if let Some(mimic) = &joint.mimic {
-            if moving {
-                warnings.push(TreeWarning::MimicIgnored {
-                    joint: name.to_string(),
-                    leader: mimic.joint.clone(),
-                });
-            }
-        }
-        coordinate.push(if matches!(kind, JointKind::Fixed) {
-            None
-        } else {
-            nq += 1;
-            Some(nq - 1)
-        });
-        kinds.push(kind);
-        limits.push(limit);
     }
+}
 
-    // Root and reachability.
-    let roots: Vec<usize> = (0..robot.links.len())
-        .filter(|&l| parent_joint[l].is_none())
+/// The joint's limits (`None` = unlimited: continuous, no `<limit>`, or infinite bounds).
+fn joint_limit(
+    joint: &urdf_rs::Joint,
+    options: &UrdfOptions<'_>,
+    errors: &mut Vec<TreeError>,
+) -> Option<(f64, f64)> {
+    if !matches!(joint.joint_type, JointType::Revolute | JointType::Prismatic) {
+        return None;
+    }
+    let name = joint.name.as_str();
+    let present = options.has_limit.is_none_or(|f| f(name));
+    let (lower, upper) = (joint.limit.lower, joint.limit.upper);
+    if !present || (lower == f64::NEG_INFINITY && upper == f64::INFINITY) {
+        return None;
+    }
+    if lower.is_nan() || upper.is_nan() || lower > upper {
+        errors.push(joint_err(
+            name,
+            TreeField::Limit,
+            TreeErrorKind::LimitOrder { lower, upper },
+        ));
+    }
+    Some((lower, upper))
+}
+
+/// The links in depth-first order from the single root (children in file order); errors for
+/// no root, several roots, and links never reached (on cycles).
+fn depth_first(robot: &urdf_rs::Robot, joints: &Joints, errors: &mut Vec<TreeError>) -> Vec<usize> {
+    let n = robot.links.len();
+    let roots: Vec<usize> = (0..n)
+        .filter(|&l| joints.parent_joint[l].is_none())
         .collect();
     let root = match roots.as_slice() {
-        [r] => Some(*r),
+        [r] => *r,
         [] => {
-            if !robot.links.is_empty() {
-                errors.push(TreeError {
-                    element: TreeElement::Robot,
-                    field: TreeField::Child,
-                    kind: TreeErrorKind::NoRoot,
-                });
-            } else {
-                errors.push(TreeError {
-                    element: TreeElement::Robot,
-                    field: TreeField::Name,
-                    kind: TreeErrorKind::Structure {
+            errors.push(TreeError {
+                element: TreeElement::Robot,
+                field: if n > 0 {
+                    TreeField::Child
+                } else {
+                    TreeField::Name
+                },
+                kind: if n > 0 {
+                    TreeErrorKind::NoRoot
+                } else {
+                    TreeErrorKind::Structure {
                         rule: "the robot has no links",
-                    },
-                });
-            }
-            None
+                    }
+                },
+            });
+            return Vec::new();
         }
         many => {
             let names: Vec<String> = many.iter().map(|&l| robot.links[l].name.clone()).collect();
@@ -279,48 +379,50 @@ pub fn from_urdf(
                     },
                 });
             }
-            None
+            return Vec::new();
         }
     };
-    // Depth-first order from the root; links never reached lie on cycles (or hang from a
-    // second root, already reported).
-    let mut order = Vec::with_capacity(robot.links.len());
-    let mut reached = vec![false; robot.links.len()];
-    if let Some(r) = root {
-        let mut stack = vec![r];
-        while let Some(l) = stack.pop() {
-            if reached[l] {
-                continue;
-            }
-            reached[l] = true;
-            order.push(l);
-            stack.extend(children[l].iter().rev());
+    let mut order = Vec::with_capacity(n);
+    let mut reached = vec![false; n];
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        if reached[l] {
+            continue;
         }
-        for (l, link) in robot.links.iter().enumerate() {
-            if !reached[l] {
-                errors.push(TreeError {
-                    element: TreeElement::Link(link.name.clone()),
-                    field: TreeField::Parent,
-                    kind: TreeErrorKind::Cycle,
-                });
-            }
+        reached[l] = true;
+        order.push(l);
+        stack.extend(joints.children[l].iter().rev());
+    }
+    for (l, link) in robot.links.iter().enumerate() {
+        if !reached[l] {
+            errors.push(TreeError {
+                element: TreeElement::Link(link.name.clone()),
+                field: TreeField::Parent,
+                kind: TreeErrorKind::Cycle,
+            });
         }
     }
-    if !errors.is_empty() {
-        return Err(errors);
-    }
+    order
+}
 
+/// The bodies in `order` (link indices, parents first), each with the joint above it.
+fn bodies_in_order(
+    robot: &urdf_rs::Robot,
+    links: &Links<'_>,
+    joints: &Joints,
+    order: &[usize],
+) -> Vec<Body> {
     let mut body_of_link = vec![0usize; robot.links.len()];
     for (bi, &l) in order.iter().enumerate() {
         body_of_link[l] = bi;
     }
-    let bodies = order
+    order
         .iter()
         .map(|&l| {
-            let (mass, com, inertia_com) = link_inertia[l];
+            let (mass, com, inertia_com) = links.inertia[l];
             let name = robot.links[l].name.clone();
-            match parent_joint[l] {
-                None => Body {
+            let Some(ji) = joints.parent_joint[l] else {
+                return Body {
                     name,
                     parent: None,
                     joint_name: String::new(),
@@ -331,29 +433,27 @@ pub fn from_urdf(
                     mass,
                     com,
                     inertia_com,
-                },
-                Some(ji) => {
-                    let joint = &robot.joints[ji];
-                    let parent = link_index
-                        .get(joint.parent.link.as_str())
-                        .map(|&p| body_of_link[p]);
-                    Body {
-                        name,
-                        parent,
-                        joint_name: joint.name.clone(),
-                        placement: pose(&joint.origin),
-                        joint: kinds[ji].clone(),
-                        coordinate: coordinate[ji],
-                        limits: limits[ji],
-                        mass,
-                        com,
-                        inertia_com,
-                    }
-                }
+                };
+            };
+            let joint = &robot.joints[ji];
+            let parent = links
+                .index
+                .get(joint.parent.link.as_str())
+                .map(|&p| body_of_link[p]);
+            Body {
+                name,
+                parent,
+                joint_name: joint.name.clone(),
+                placement: pose(&joint.origin),
+                joint: joints.kinds[ji].clone(),
+                coordinate: joints.coordinate[ji],
+                limits: joints.limits[ji],
+                mass,
+                com,
+                inertia_com,
             }
         })
-        .collect();
-    Tree::with_warnings(bodies, warnings, options.inertia)
+        .collect()
 }
 
 #[cfg(test)]
