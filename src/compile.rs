@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use sha2::{Digest, Sha256};
 
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
+use crate::dynamics::inertia::InertiaProblem;
 use crate::dynamics::{
     InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
 };
@@ -451,16 +452,16 @@ fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
     };
     let span = span.or(Some(idx.robot.clone()));
     match &e.kind {
-        TreeErrorKind::InertiaNotPositiveSemiDefinite { .. }
-        | TreeErrorKind::InertiaTriangleInequality { .. } => {
-            Diagnostic::error("bad-inertia", span, e.to_string())
-                .with_expected("principal moments >= 0 that satisfy the triangle inequality")
-                .with_hint(
-                    "`--balance-inertia` (or `balance_inertia=\"true\"` in the muscle file) \
+        TreeErrorKind::Inertia(
+            InertiaProblem::NotPositiveSemiDefinite { .. }
+            | InertiaProblem::TriangleInequality { .. },
+        ) => Diagnostic::error("bad-inertia", span, e.to_string())
+            .with_expected("principal moments >= 0 that satisfy the triangle inequality")
+            .with_hint(
+                "`--balance-inertia` (or `balance_inertia=\"true\"` in the muscle file) \
                      projects it onto the nearest physical inertia with the same principal axes, \
                      with a warning giving the change",
-                )
-        }
+            ),
         _ => Diagnostic::error("bad-tree", span, e.to_string()),
     }
 }

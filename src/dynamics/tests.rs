@@ -2,6 +2,7 @@
 #![allow(clippy::needless_range_loop)] // index loops compare several parallel arrays
 
 use super::*;
+use crate::dynamics::inertia::InertiaProblem;
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 const G: f64 = 9.81;
@@ -821,8 +822,9 @@ fn hand_built_tree_errors_are_collected() {
         }
     )));
     assert!(kinds.contains(&(TreeField::Mass, TreeErrorKind::InvalidMass { mass: -1.0 })));
-    assert!(kinds
-        .iter()
-        .any(|(_, k)| matches!(k, TreeErrorKind::InertiaTriangleInequality { .. })));
+    assert!(kinds.iter().any(|(_, k)| matches!(
+        k,
+        TreeErrorKind::Inertia(InertiaProblem::TriangleInequality { .. })
+    )));
     let _ = DMatrix::<f64>::zeros(1, 1);
 }

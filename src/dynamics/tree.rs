@@ -139,21 +139,9 @@ pub enum TreeErrorKind {
     },
     /// A non-finite number in a pose or inertia.
     NonFinite,
-    /// The inertia matrix has a negative principal moment beyond round-off (see
-    /// [`inertia::admit`]).
-    InertiaNotPositiveSemiDefinite {
-        /// Principal moments, ascending, kg·m².
-        principal: [f64; 3],
-        /// The round-off tolerance, kg·m².
-        tolerance: f64,
-    },
-    /// One principal moment exceeds the sum of the other two beyond round-off.
-    InertiaTriangleInequality {
-        /// Principal moments, ascending, kg·m².
-        principal: [f64; 3],
-        /// The round-off tolerance, kg·m².
-        tolerance: f64,
-    },
+    /// The inertia is refused by the rule of [`inertia::admit`] (its one owner): non-finite,
+    /// not symmetric, a negative principal moment or a triangle violation beyond round-off.
+    Inertia(InertiaProblem),
     /// Hand-built tree: the root has a parent or joint, a body's parent index is not smaller than
     /// its own, a coordinate is missing, repeated or out of range.
     Structure {
@@ -208,29 +196,37 @@ impl fmt::Display for TreeError {
                 write!(f, "mass {mass} kg is negative or not finite")
             }
             TreeErrorKind::NonFinite => write!(f, "value is not finite"),
-            TreeErrorKind::InertiaNotPositiveSemiDefinite {
-                principal: [a, b, c],
-                tolerance,
-            } => write!(
-                f,
-                "inertia is not positive semi-definite: principal moments {a:.6e}, {b:.6e}, \
-                 {c:.6e} kg m² (round-off tolerance {tolerance:.1e} kg m²)"
-            ),
-            TreeErrorKind::InertiaTriangleInequality {
-                principal: [a, b, c],
-                tolerance,
-            } => write!(
-                f,
-                "principal moments {a:.6e} + {b:.6e} < {c:.6e} kg m² break the triangle \
-                 inequality by {:.3e} kg m² (round-off tolerance {tolerance:.1e} kg m²)",
-                c - a - b
-            ),
+            TreeErrorKind::Inertia(problem) => write_inertia_problem(f, problem),
             TreeErrorKind::Structure { rule } => write!(f, "{rule}"),
         }
     }
 }
 
 impl std::error::Error for TreeError {}
+
+fn write_inertia_problem(f: &mut fmt::Formatter<'_>, problem: &InertiaProblem) -> fmt::Result {
+    match problem {
+        InertiaProblem::NonFinite => write!(f, "value is not finite"),
+        InertiaProblem::NotSymmetric { .. } => write!(f, "an inertia tensor must be symmetric"),
+        InertiaProblem::NotPositiveSemiDefinite {
+            principal: [a, b, c],
+            tolerance,
+        } => write!(
+            f,
+            "inertia is not positive semi-definite: principal moments {a:.6e}, {b:.6e}, \
+             {c:.6e} kg m² (round-off tolerance {tolerance:.1e} kg m²)"
+        ),
+        InertiaProblem::TriangleInequality {
+            principal: [a, b, c],
+            tolerance,
+        } => write!(
+            f,
+            "principal moments {a:.6e} + {b:.6e} < {c:.6e} kg m² break the triangle \
+             inequality by {:.3e} kg m² (round-off tolerance {tolerance:.1e} kg m²)",
+            c - a - b
+        ),
+    }
+}
 
 /// A non-fatal remark from building a tree.
 #[derive(Clone, Debug, PartialEq)]
@@ -289,29 +285,7 @@ pub(crate) fn check_inertia(
     let admitted = match inertia::admit(mass, inertia, policy) {
         Ok(a) => Some(a),
         Err(problem) => {
-            errors.push(err(
-                TreeField::Inertia,
-                match problem {
-                    InertiaProblem::NonFinite => TreeErrorKind::NonFinite,
-                    InertiaProblem::NotSymmetric { .. } => TreeErrorKind::Structure {
-                        rule: "an inertia tensor must be symmetric",
-                    },
-                    InertiaProblem::NotPositiveSemiDefinite {
-                        principal,
-                        tolerance,
-                    } => TreeErrorKind::InertiaNotPositiveSemiDefinite {
-                        principal,
-                        tolerance,
-                    },
-                    InertiaProblem::TriangleInequality {
-                        principal,
-                        tolerance,
-                    } => TreeErrorKind::InertiaTriangleInequality {
-                        principal,
-                        tolerance,
-                    },
-                },
-            ));
+            errors.push(err(TreeField::Inertia, TreeErrorKind::Inertia(problem)));
             None
         }
     };

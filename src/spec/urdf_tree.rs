@@ -459,6 +459,7 @@ fn bodies_in_order(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::inertia::InertiaProblem;
 
     fn read(text: &str) -> urdf_rs::Robot {
         match urdf_rs::read_from_string(text) {
@@ -530,9 +531,15 @@ mod tests {
         assert!(has(&errors, j("j3"), TreeField::Parent), "missing parent");
         assert!(has(&errors, l("c"), TreeField::Mass), "negative mass");
         assert!(errors.iter().any(|e| e.element == l("d")
-            && matches!(e.kind, TreeErrorKind::InertiaNotPositiveSemiDefinite { .. })));
+            && matches!(
+                e.kind,
+                TreeErrorKind::Inertia(InertiaProblem::NotPositiveSemiDefinite { .. })
+            )));
         assert!(errors.iter().any(|e| e.element == l("e")
-            && matches!(e.kind, TreeErrorKind::InertiaTriangleInequality { .. })));
+            && matches!(
+                e.kind,
+                TreeErrorKind::Inertia(InertiaProblem::TriangleInequality { .. })
+            )));
         // Equality (a flat body, Ixx + Izz = Iyy) is accepted.
         assert!(!errors.iter().any(|e| e.element == l("f")));
         // Messages name the element.

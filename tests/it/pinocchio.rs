@@ -3,6 +3,7 @@
 //! mass-matrix entry.
 
 #![allow(clippy::needless_range_loop)] // index loops compare several parallel arrays
+use musclesim::dynamics::inertia::InertiaProblem;
 use musclesim::dynamics::{
     aba, crba, forward_kinematics, gravity_forces, rnea, Data, InertiaPolicy, Tree, TreeElement,
     TreeErrorKind, TreeWarning,
@@ -188,7 +189,10 @@ fn anymal_c_matches_pinocchio() {
     let mut links: Vec<String> = errors
         .iter()
         .map(|e| match (&e.element, &e.kind) {
-            (TreeElement::Link(l), TreeErrorKind::InertiaTriangleInequality { .. }) => l.clone(),
+            (
+                TreeElement::Link(l),
+                TreeErrorKind::Inertia(InertiaProblem::TriangleInequality { .. }),
+            ) => l.clone(),
             other => panic!("unexpected {other:?}"),
         })
         .collect();
