@@ -172,28 +172,11 @@ pub fn admit(
         inertia: *inertia,
         adjustment: Adjustment::None,
     };
-    // Fast path: a diagonal tensor is its own principal decomposition.
-    let off = [
-        inertia[(0, 1)],
-        inertia[(0, 2)],
-        inertia[(1, 0)],
-        inertia[(1, 2)],
-        inertia[(2, 0)],
-        inertia[(2, 1)],
-    ];
-    if off.iter().all(|&c| c == 0.0) {
-        let mut p = [inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]];
-        p.sort_by(f64::total_cmp);
-        if p[0] >= 0.0 && p[0] + p[1] >= p[2] {
-            return Ok(unchanged);
-        }
+    if diagonal_and_physical(inertia) {
+        return Ok(unchanged);
     }
-    let symmetric = (inertia + inertia.transpose()) * 0.5;
-    let eigen = symmetric.symmetric_eigen();
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-    let principal = order.map(|i| eigen.eigenvalues[i]);
-    let i_max = principal[0].abs().max(principal[2].abs());
+    let p = Principal::of(inertia);
+    let i_max = p.moments[0].abs().max(p.moments[2].abs());
     let tolerance = round_off_tolerance(mass, i_max);
     let asymmetry = (inertia - inertia.transpose()).abs().max();
     if asymmetry > tolerance {
@@ -202,22 +185,14 @@ pub fn admit(
             tolerance,
         });
     }
+    let principal = p.moments;
     let negative = (-principal[0]).max(0.0);
     let triangle = (principal[2] - principal[0] - principal[1]).max(0.0);
     if negative == 0.0 && triangle == 0.0 {
         return Ok(unchanged);
     }
-    let projected = || {
-        let after = project_principal(principal);
-        let mut m = Matrix3::zeros();
-        for (k, &i) in order.iter().enumerate() {
-            let v: Vector3<f64> = eigen.eigenvectors.column(i).into_owned();
-            m += v * v.transpose() * after[k];
-        }
-        (after, (m + m.transpose()) * 0.5)
-    };
     if negative <= tolerance && triangle <= tolerance {
-        let (_, m) = projected();
+        let (_, m) = p.projected();
         return Ok(Admitted {
             inertia: m,
             adjustment: Adjustment::RoundOff,
@@ -234,6 +209,75 @@ pub fn admit(
             tolerance,
         }
     };
+    apply_policy(policy, refused, inertia, &p)
+}
+
+/// The fast path: a diagonal tensor is its own principal decomposition; `true` when it is
+/// diagonal and physical as written.
+fn diagonal_and_physical(inertia: &Matrix3<f64>) -> bool {
+    let off = [
+        inertia[(0, 1)],
+        inertia[(0, 2)],
+        inertia[(1, 0)],
+        inertia[(1, 2)],
+        inertia[(2, 0)],
+        inertia[(2, 1)],
+    ];
+    if !off.iter().all(|&c| c == 0.0) {
+        return false;
+    }
+    let mut p = [inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]];
+    p.sort_by(f64::total_cmp);
+    p[0] >= 0.0 && p[0] + p[1] >= p[2]
+}
+
+/// The principal decomposition of the symmetric part of a tensor (the one eigen solver of
+/// musclesim: nalgebra's `symmetric_eigen`).
+struct Principal {
+    /// The symmetric part `(I + Iᵀ)/2`, kg m².
+    symmetric: Matrix3<f64>,
+    eigen: nalgebra::SymmetricEigen<f64, nalgebra::U3>,
+    /// Column of `eigen` of each moment, ascending.
+    order: [usize; 3],
+    /// Principal moments, ascending, kg m².
+    moments: [f64; 3],
+}
+
+impl Principal {
+    fn of(inertia: &Matrix3<f64>) -> Principal {
+        let symmetric = (inertia + inertia.transpose()) * 0.5;
+        let eigen = symmetric.symmetric_eigen();
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
+        let moments = order.map(|i| eigen.eigenvalues[i]);
+        Principal {
+            symmetric,
+            eigen,
+            order,
+            moments,
+        }
+    }
+
+    /// The moments projected onto the physical cone and the tensor with them on the same
+    /// principal axes.
+    fn projected(&self) -> ([f64; 3], Matrix3<f64>) {
+        let after = project_principal(self.moments);
+        let mut m = Matrix3::zeros();
+        for (k, &i) in self.order.iter().enumerate() {
+            let v: Vector3<f64> = self.eigen.eigenvectors.column(i).into_owned();
+            m += v * v.transpose() * after[k];
+        }
+        (after, (m + m.transpose()) * 0.5)
+    }
+}
+
+/// What `policy` does with a tensor refused beyond round-off.
+fn apply_policy(
+    policy: InertiaPolicy,
+    refused: InertiaProblem,
+    inertia: &Matrix3<f64>,
+    p: &Principal,
+) -> Result<Admitted, InertiaProblem> {
     match policy {
         InertiaPolicy::Refuse => Err(refused),
         InertiaPolicy::KeepTriangleViolation => match refused {
@@ -244,14 +288,14 @@ pub fn admit(
             other => Err(other),
         },
         InertiaPolicy::Balance => {
-            let (after, m) = projected();
-            let change = Vector3::from(after) - Vector3::from(principal);
+            let (after, m) = p.projected();
+            let change = Vector3::from(after) - Vector3::from(p.moments);
             Ok(Admitted {
                 inertia: m,
                 adjustment: Adjustment::Balanced {
-                    before: principal,
+                    before: p.moments,
                     after,
-                    relative_change: change.norm() / symmetric.norm(),
+                    relative_change: change.norm() / p.symmetric.norm(),
                 },
             })
         }

@@ -316,6 +316,136 @@ pub(crate) fn check_inertia(
     }
 }
 
+fn structure(element: TreeElement, field: TreeField, rule: &'static str) -> TreeError {
+    TreeError {
+        element,
+        field,
+        kind: TreeErrorKind::Structure { rule },
+    }
+}
+
+/// The rules `Tree::new` checks body by body, with what they need across bodies.
+struct BodyCheck {
+    /// The body of each coordinate (`usize::MAX` until one claims it).
+    coordinate_body: Vec<usize>,
+    link_names: HashMap<String, usize>,
+    joint_names: HashMap<String, usize>,
+    errors: Vec<TreeError>,
+}
+
+impl BodyCheck {
+    /// Unique names; the root has no parent, a fixed joint and no coordinate; every other
+    /// body's parent comes before it; non-fixed joints, and only they, have coordinates, each
+    /// once.
+    fn names_and_structure(&mut self, i: usize, b: &Body) {
+        let link = || TreeElement::Link(b.name.clone());
+        let joint = || TreeElement::Joint(b.joint_name.clone());
+        if self.link_names.insert(b.name.clone(), i).is_some() {
+            self.errors.push(TreeError {
+                element: link(),
+                field: TreeField::Name,
+                kind: TreeErrorKind::DuplicateName,
+            });
+        }
+        if i == 0 {
+            if b.parent.is_some() || !matches!(b.joint, JointKind::Fixed) || b.coordinate.is_some()
+            {
+                self.errors.push(structure(
+                    link(),
+                    TreeField::Parent,
+                    "the root body must have no parent, a fixed joint and no coordinate",
+                ));
+            }
+            return;
+        }
+        if self.joint_names.insert(b.joint_name.clone(), i).is_some() {
+            self.errors.push(TreeError {
+                element: joint(),
+                field: TreeField::Name,
+                kind: TreeErrorKind::DuplicateName,
+            });
+        }
+        if !matches!(b.parent, Some(p) if p < i) {
+            self.errors.push(structure(
+                link(),
+                TreeField::Parent,
+                "a body's parent must come before it",
+            ));
+        }
+        let nq = self.coordinate_body.len();
+        match (&b.joint, b.coordinate) {
+            (JointKind::Fixed, None) => {}
+            (JointKind::Fixed, Some(_)) => self.errors.push(structure(
+                joint(),
+                TreeField::Coordinate,
+                "a fixed joint has no coordinate",
+            )),
+            (_, Some(c)) if c < nq && self.coordinate_body[c] == usize::MAX => {
+                self.coordinate_body[c] = i
+            }
+            (_, _) => self.errors.push(structure(
+                joint(),
+                TreeField::Coordinate,
+                "a moving joint needs a coordinate in 0..nq not used by another joint",
+            )),
+        }
+    }
+
+    /// Finite axis and placement, ordered limits (the inertia rule is [`check_inertia`]).
+    fn physical(&mut self, b: &Body) {
+        let joint = || TreeElement::Joint(b.joint_name.clone());
+        if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &b.joint {
+            if !axis.iter().all(|c| c.is_finite()) {
+                self.errors.push(TreeError {
+                    element: joint(),
+                    field: TreeField::Axis,
+                    kind: TreeErrorKind::InvalidAxis {
+                        xyz: [axis.x, axis.y, axis.z],
+                    },
+                });
+            }
+        }
+        let p = &b.placement;
+        if !(p.translation.vector.iter().all(|c| c.is_finite())
+            && p.rotation.coords.iter().all(|c| c.is_finite()))
+        {
+            self.errors.push(TreeError {
+                element: joint(),
+                field: TreeField::Origin,
+                kind: TreeErrorKind::NonFinite,
+            });
+        }
+        if let Some((lower, upper)) = b.limits {
+            if lower.is_nan() || upper.is_nan() || lower > upper {
+                self.errors.push(TreeError {
+                    element: joint(),
+                    field: TreeField::Limit,
+                    kind: TreeErrorKind::LimitOrder { lower, upper },
+                });
+            }
+        }
+    }
+}
+
+/// The constants of body `i` the algorithms use.
+fn body_constants(i: usize, b: &Body) -> BodyConstants {
+    BodyConstants::new(
+        b.parent.unwrap_or(0),
+        Transform {
+            rotation: *b.placement.rotation.to_rotation_matrix().matrix(),
+            translation: b.placement.translation.vector,
+        },
+        SpatialInertia::rigid(b.mass, &b.com, &b.inertia_com),
+        match &b.joint {
+            JointKind::Fixed => JointMotion::Fixed,
+            JointKind::Revolute { axis } => JointMotion::Revolute(axis.into_inner()),
+            JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
+        },
+        b.coordinate.unwrap_or(usize::MAX),
+        i,
+    )
+}
+
 /// The joint's motion, pre-digested for the algorithms.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum JointMotion {
@@ -564,11 +694,6 @@ impl Tree {
         policy: InertiaPolicy,
     ) -> Result<Tree, Vec<TreeError>> {
         let mut errors = Vec::new();
-        let structure = |element: TreeElement, field, rule| TreeError {
-            element,
-            field,
-            kind: TreeErrorKind::Structure { rule },
-        };
         if bodies.is_empty() {
             errors.push(structure(
                 TreeElement::Robot,
@@ -581,123 +706,35 @@ impl Tree {
             .iter()
             .filter(|b| !matches!(b.joint, JointKind::Fixed))
             .count();
-        let mut coordinate_body = vec![usize::MAX; nq];
-        let mut link_names = HashMap::new();
-        let mut joint_names = HashMap::new();
+        let mut check = BodyCheck {
+            coordinate_body: vec![usize::MAX; nq],
+            link_names: HashMap::new(),
+            joint_names: HashMap::new(),
+            errors,
+        };
         for (i, b) in bodies.iter_mut().enumerate() {
-            let link = || TreeElement::Link(b.name.clone());
-            let joint = || TreeElement::Joint(b.joint_name.clone());
-            if link_names.insert(b.name.as_str(), i).is_some() {
-                errors.push(TreeError {
-                    element: link(),
-                    field: TreeField::Name,
-                    kind: TreeErrorKind::DuplicateName,
-                });
-            }
-            if i == 0 {
-                if b.parent.is_some()
-                    || !matches!(b.joint, JointKind::Fixed)
-                    || b.coordinate.is_some()
-                {
-                    errors.push(structure(
-                        link(),
-                        TreeField::Parent,
-                        "the root body must have no parent, a fixed joint and no coordinate",
-                    ));
-                }
-            } else {
-                if joint_names.insert(b.joint_name.as_str(), i).is_some() {
-                    errors.push(TreeError {
-                        element: joint(),
-                        field: TreeField::Name,
-                        kind: TreeErrorKind::DuplicateName,
-                    });
-                }
-                if !matches!(b.parent, Some(p) if p < i) {
-                    errors.push(structure(
-                        link(),
-                        TreeField::Parent,
-                        "a body's parent must come before it",
-                    ));
-                }
-                match (&b.joint, b.coordinate) {
-                    (JointKind::Fixed, None) => {}
-                    (JointKind::Fixed, Some(_)) => errors.push(structure(
-                        joint(),
-                        TreeField::Coordinate,
-                        "a fixed joint has no coordinate",
-                    )),
-                    (_, Some(c)) if c < nq && coordinate_body[c] == usize::MAX => {
-                        coordinate_body[c] = i
-                    }
-                    (_, _) => errors.push(structure(
-                        joint(),
-                        TreeField::Coordinate,
-                        "a moving joint needs a coordinate in 0..nq not used by another joint",
-                    )),
-                }
-            }
-            if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &b.joint {
-                if !axis.iter().all(|c| c.is_finite()) {
-                    errors.push(TreeError {
-                        element: joint(),
-                        field: TreeField::Axis,
-                        kind: TreeErrorKind::InvalidAxis {
-                            xyz: [axis.x, axis.y, axis.z],
-                        },
-                    });
-                }
-            }
-            let p = &b.placement;
-            if !(p.translation.vector.iter().all(|c| c.is_finite())
-                && p.rotation.coords.iter().all(|c| c.is_finite()))
-            {
-                errors.push(TreeError {
-                    element: joint(),
-                    field: TreeField::Origin,
-                    kind: TreeErrorKind::NonFinite,
-                });
-            }
-            if let Some((lower, upper)) = b.limits {
-                if lower.is_nan() || upper.is_nan() || lower > upper {
-                    errors.push(TreeError {
-                        element: joint(),
-                        field: TreeField::Limit,
-                        kind: TreeErrorKind::LimitOrder { lower, upper },
-                    });
-                }
-            }
+            check.names_and_structure(i, b);
+            check.physical(b);
             match check_inertia(&b.name, b.mass, &b.com, &b.inertia_com, policy) {
                 Ok((inertia, warning)) => {
                     b.inertia_com = inertia;
                     warnings.extend(warning);
                 }
-                Err(e) => errors.extend(e),
+                Err(e) => check.errors.extend(e),
             }
         }
+        let BodyCheck {
+            coordinate_body,
+            errors,
+            ..
+        } = check;
         if !errors.is_empty() {
             return Err(errors);
         }
         let constants: Vec<BodyConstants> = bodies
             .iter()
             .enumerate()
-            .map(|(i, b)| {
-                BodyConstants::new(
-                    b.parent.unwrap_or(0),
-                    Transform {
-                        rotation: *b.placement.rotation.to_rotation_matrix().matrix(),
-                        translation: b.placement.translation.vector,
-                    },
-                    SpatialInertia::rigid(b.mass, &b.com, &b.inertia_com),
-                    match &b.joint {
-                        JointKind::Fixed => JointMotion::Fixed,
-                        JointKind::Revolute { axis } => JointMotion::Revolute(axis.into_inner()),
-                        JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
-                    },
-                    b.coordinate.unwrap_or(usize::MAX),
-                    i,
-                )
-            })
+            .map(|(i, b)| body_constants(i, b))
             .collect();
         let segments = merge_fixed(&constants);
         let coordinate_names = coordinate_body

@@ -665,46 +665,11 @@ impl Scanner<'_> {
         };
         self.known_children(el, &JOINT_CHILDREN, &JOINT_CHILDREN);
         let jt = jtype.map(|a| (a.value.trim(), &a.value_span));
-        match jt {
-            Some((t, span)) if !JOINT_TYPES.contains(&t) => {
-                let hint = did_you_mean(t, JOINT_TYPES.iter().copied());
-                let d = self.err(
-                    "unknown-joint-type",
-                    span,
-                    format!("unknown joint type `{t}`"),
-                );
-                d.expected =
-                    Some("revolute, continuous, prismatic, fixed, floating or planar".into());
-                d.hint = hint;
-            }
-            Some((t @ ("floating" | "planar" | "spherical"), span)) => {
-                self.err(
-                    "unsupported-joint-type",
-                    span,
-                    format!("joint type `{t}` is not supported"),
-                )
-                .expected = Some("revolute, continuous, prismatic or fixed".into());
-            }
-            _ => {}
+        if let Some((t, span)) = jt {
+            self.joint_type(t, span);
         }
         let jt = jt.map(|(t, _)| t).unwrap_or("");
-        let links = [("parent", 0), ("child", 1)].map(|(tag, _)| match el.child(tag) {
-            Some(p) => {
-                self.known_attrs(p, &["link"]);
-                self.require_attr(p, "link")
-                    .map(|a| (a.value.trim().to_string(), a.value_span.clone()))
-            }
-            None => {
-                self.err(
-                    "missing-element",
-                    &el.span,
-                    format!("joint `{}` has no `<{tag}>`", spans.name),
-                )
-                .expected = Some(format!("`<{tag} link=\"...\"/>`"));
-                None
-            }
-        });
-        let [parent, child] = links;
+        let [parent, child] = ["parent", "child"].map(|tag| self.joint_link(el, tag, &spans.name));
         spans.parent = parent.as_ref().map(|p| p.1.clone());
         spans.child = child.as_ref().map(|p| p.1.clone());
         if let Some(o) = el.child("origin") {
@@ -713,21 +678,7 @@ impl Scanner<'_> {
         }
         if let Some(a) = el.child("axis") {
             spans.axis = Some(a.span.clone());
-            self.known_attrs(a, &["xyz"]);
-            if let Some(v) = self.numbers(a, "xyz", 3, true) {
-                if v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && jt != "fixed" {
-                    let span = a
-                        .attr("xyz")
-                        .map(|x| x.value_span.clone())
-                        .unwrap_or_else(|| a.span.clone());
-                    self.err(
-                        "zero-axis",
-                        &span,
-                        format!("joint `{}` has a zero axis", spans.name),
-                    )
-                    .expected = Some("a non-zero direction such as `0 0 1`".into());
-                }
-            }
+            self.axis(a, jt, &spans.name);
         }
         match el.child("limit") {
             Some(l) => {
@@ -748,6 +699,83 @@ impl Scanner<'_> {
             }
             None => {}
         }
+        self.joint_extras(el);
+        let mimic = el.child("mimic").and_then(|m| {
+            spans.mimic = Some(m.span.clone());
+            self.mimic(m, &spans.name)
+        });
+        (spans, parent, child, mimic)
+    }
+
+    /// `unknown-joint-type` (with a "did you mean") or `unsupported-joint-type`.
+    fn joint_type(&mut self, t: &str, span: &Span) {
+        match t {
+            _ if !JOINT_TYPES.contains(&t) => {
+                let hint = did_you_mean(t, JOINT_TYPES.iter().copied());
+                let d = self.err(
+                    "unknown-joint-type",
+                    span,
+                    format!("unknown joint type `{t}`"),
+                );
+                d.expected =
+                    Some("revolute, continuous, prismatic, fixed, floating or planar".into());
+                d.hint = hint;
+            }
+            "floating" | "planar" | "spherical" => {
+                self.err(
+                    "unsupported-joint-type",
+                    span,
+                    format!("joint type `{t}` is not supported"),
+                )
+                .expected = Some("revolute, continuous, prismatic or fixed".into());
+            }
+            _ => {}
+        }
+    }
+
+    /// The link named by the joint's `<parent>` or `<child>` (`tag`) and where its name is.
+    fn joint_link(&mut self, el: &Element, tag: &str, joint: &str) -> NameRef {
+        match el.child(tag) {
+            Some(p) => {
+                self.known_attrs(p, &["link"]);
+                self.require_attr(p, "link")
+                    .map(|a| (a.value.trim().to_string(), a.value_span.clone()))
+            }
+            None => {
+                self.err(
+                    "missing-element",
+                    &el.span,
+                    format!("joint `{joint}` has no `<{tag}>`"),
+                )
+                .expected = Some(format!("`<{tag} link=\"...\"/>`"));
+                None
+            }
+        }
+    }
+
+    /// `<axis xyz>`: three numbers, not all zero for a joint that moves.
+    fn axis(&mut self, a: &Element, jt: &str, joint: &str) {
+        self.known_attrs(a, &["xyz"]);
+        let Some(v) = self.numbers(a, "xyz", 3, true) else {
+            return;
+        };
+        if v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && jt != "fixed" {
+            let span = a
+                .attr("xyz")
+                .map(|x| x.value_span.clone())
+                .unwrap_or_else(|| a.span.clone());
+            self.err(
+                "zero-axis",
+                &span,
+                format!("joint `{joint}` has a zero axis"),
+            )
+            .expected = Some("a non-zero direction such as `0 0 1`".into());
+        }
+    }
+
+    /// The numbers of `<dynamics>`, `<safety_controller>` and `<calibration>` (read by nothing
+    /// here, but urdf-rs would drop a typo in them silently).
+    fn joint_extras(&mut self, el: &Element) {
         if let Some(d) = el.child("dynamics") {
             self.known_attrs(d, &["damping", "friction"]);
             self.number(d, "damping", false);
@@ -767,25 +795,22 @@ impl Scanner<'_> {
             self.number(c, "rising", false);
             self.number(c, "falling", false);
         }
-        let mut mimic = None;
-        if let Some(m) = el.child("mimic") {
-            spans.mimic = Some(m.span.clone());
-            self.known_attrs(m, &["joint", "multiplier", "offset"]);
-            self.number(m, "multiplier", false);
-            self.number(m, "offset", false);
-            if let Some(j) = self.require_attr(m, "joint") {
-                mimic = Some((j.value.trim().to_string(), j.value_span.clone()));
-            }
-            self.warn(
-                "mimic-joint",
-                &m.span,
-                format!(
-                    "joint `{}` mimics another joint: it loads as an independent coordinate",
-                    spans.name
-                ),
-            );
-        }
-        (spans, parent, child, mimic)
+    }
+
+    /// `<mimic>`: warned about (it loads as an independent coordinate); the joint it names.
+    fn mimic(&mut self, m: &Element, joint: &str) -> NameRef {
+        self.known_attrs(m, &["joint", "multiplier", "offset"]);
+        self.number(m, "multiplier", false);
+        self.number(m, "offset", false);
+        let leader = self
+            .require_attr(m, "joint")
+            .map(|j| (j.value.trim().to_string(), j.value_span.clone()));
+        self.warn(
+            "mimic-joint",
+            &m.span,
+            format!("joint `{joint}` mimics another joint: it loads as an independent coordinate"),
+        );
+        leader
     }
 
     fn limit(&mut self, el: &Element, jt: &str, joint: &str) {
@@ -844,82 +869,79 @@ impl Scanner<'_> {
         joint_links: &[(NameRef, NameRef)],
         mimics: &[(String, Span)],
     ) {
-        let mut links: HashMap<&str, usize> = HashMap::new();
-        for (k, l) in idx.links.iter().enumerate() {
-            if l.name.is_empty() {
-                continue;
-            }
-            if let Some(&first) = links.get(l.name.as_str()) {
-                let f = &idx.links[first].element;
-                let span = l.name_attr.as_ref().unwrap_or(&l.element);
-                self.err(
-                    "duplicate-link",
-                    span,
-                    format!(
-                        "link `{}` is defined twice (first at line {})",
-                        l.name, f.line
-                    ),
-                )
-                .expected = Some("unique link names".into());
-            } else {
-                links.insert(l.name.as_str(), k);
-            }
-        }
-        let mut joints: HashMap<&str, usize> = HashMap::new();
-        for (k, j) in idx.joints.iter().enumerate() {
-            if j.name.is_empty() {
-                continue;
-            }
-            if let Some(&first) = joints.get(j.name.as_str()) {
-                let f = &idx.joints[first].element;
-                let span = j.name_attr.as_ref().unwrap_or(&j.element);
-                self.err(
-                    "duplicate-joint",
-                    span,
-                    format!(
-                        "joint `{}` is defined twice (first at line {})",
-                        j.name, f.line
-                    ),
-                )
-                .expected = Some("unique joint names".into());
-            } else {
-                joints.insert(j.name.as_str(), k);
-            }
-        }
+        let links = self.unique_names(
+            idx.links
+                .iter()
+                .map(|l| (&l.name, l.name_attr.as_ref(), &l.element)),
+            "link",
+        );
+        let joints = self.unique_names(
+            idx.joints
+                .iter()
+                .map(|j| (&j.name, j.name_attr.as_ref(), &j.element)),
+            "joint",
+        );
         if idx.links.is_empty() {
             self.err("no-links", &idx.robot, "robot has no `<link>`".into())
                 .expected = Some("at least one `<link name=\"...\">`".into());
             return;
         }
-        // Resolve references; parent_of[child link] = (joint, parent link).
+        let (parent_of, dangling) = self.resolve_joints(idx, joint_links, &links);
+        self.unknown_mimics(mimics, &joints);
+        self.cycles(idx, &parent_of);
+        if !dangling {
+            self.several_roots(idx, &parent_of, &links);
+        }
+    }
+
+    /// The first element of each name (`duplicate-link` / `duplicate-joint` at the repeats);
+    /// `items` are (name, its `name` value, the element) in document order.
+    fn unique_names<'i>(
+        &mut self,
+        items: impl Iterator<Item = (&'i String, Option<&'i Span>, &'i Span)>,
+        what: &str,
+    ) -> HashMap<&'i str, usize> {
+        let mut first: HashMap<&str, (usize, u32)> = HashMap::new();
+        for (k, (name, name_attr, element)) in items.enumerate() {
+            if name.is_empty() {
+                continue;
+            }
+            if let Some(&(_, line)) = first.get(name.as_str()) {
+                let span = name_attr.unwrap_or(element);
+                let code = if what == "link" {
+                    "duplicate-link"
+                } else {
+                    "duplicate-joint"
+                };
+                self.err(
+                    code,
+                    span,
+                    format!("{what} `{name}` is defined twice (first at line {line})"),
+                )
+                .expected = Some(format!("unique {what} names"));
+            } else {
+                first.insert(name.as_str(), (k, element.line));
+            }
+        }
+        first.into_iter().map(|(n, (k, _))| (n, k)).collect()
+    }
+
+    /// `parent_of[child link] = (joint, parent link)`, with `unknown-link` and
+    /// `multiple-parents` errors; `true` when a joint's links are missing or unknown (the tree
+    /// shape is then open, and several roots are not reported: they would only repeat that).
+    fn resolve_joints(
+        &mut self,
+        idx: &UrdfIndex,
+        joint_links: &[(NameRef, NameRef)],
+        links: &HashMap<&str, usize>,
+    ) -> (Vec<Option<(usize, usize)>>, bool) {
         let mut parent_of: Vec<Option<(usize, usize)>> = vec![None; idx.links.len()];
-        // A joint whose links are missing or unknown leaves the tree shape open: then
-        // several roots are not reported (they would only repeat that error).
         let mut dangling = false;
         for (k, (parent, child)) in joint_links.iter().enumerate() {
             dangling |= parent.is_none() || child.is_none();
-            let resolve = |s: &mut Self, r: &NameRef| -> Option<usize> {
-                let (name, span) = r.as_ref()?;
-                match links.get(name.as_str()) {
-                    Some(&i) => Some(i),
-                    None => {
-                        let hint = did_you_mean(name, links.keys().copied());
-                        let d = s.err(
-                            "unknown-link",
-                            span,
-                            format!(
-                                "joint `{}` names link `{name}`, which is not defined",
-                                idx.joints[k].name
-                            ),
-                        );
-                        d.expected = Some("the name of a `<link>` in this file".into());
-                        d.hint = hint;
-                        None
-                    }
-                }
-            };
-            let p = resolve(self, parent);
-            let c = resolve(self, child);
+            let joint = idx.joints[k].name.as_str();
+            let p = self.resolve_link(parent, links, joint);
+            let c = self.resolve_link(child, links, joint);
             let (Some(p), Some(c)) = (p, c) else {
                 dangling = true;
                 continue;
@@ -933,8 +955,8 @@ impl Scanner<'_> {
                     "multiple-parents",
                     cspan,
                     format!(
-                        "link `{}` is the child of joint `{}` (line {}) and of joint `{}`",
-                        idx.links[c].name, o.name, o.element.line, idx.joints[k].name
+                        "link `{}` is the child of joint `{}` (line {}) and of joint `{joint}`",
+                        idx.links[c].name, o.name, o.element.line
                     ),
                 )
                 .expected = Some("each link the child of at most one joint (a tree)".into());
@@ -942,6 +964,33 @@ impl Scanner<'_> {
             }
             parent_of[c] = Some((k, p));
         }
+        (parent_of, dangling)
+    }
+
+    /// The index of the link `r` names (`unknown-link` with a "did you mean" when none).
+    fn resolve_link(
+        &mut self,
+        r: &NameRef,
+        links: &HashMap<&str, usize>,
+        joint: &str,
+    ) -> Option<usize> {
+        let (name, span) = r.as_ref()?;
+        if let Some(&i) = links.get(name.as_str()) {
+            return Some(i);
+        }
+        let hint = did_you_mean(name, links.keys().copied());
+        let d = self.err(
+            "unknown-link",
+            span,
+            format!("joint `{joint}` names link `{name}`, which is not defined"),
+        );
+        d.expected = Some("the name of a `<link>` in this file".into());
+        d.hint = hint;
+        None
+    }
+
+    /// `unknown-joint` warnings for mimics of joints not in the file.
+    fn unknown_mimics(&mut self, mimics: &[(String, Span)], joints: &HashMap<&str, usize>) {
         for (name, span) in mimics {
             if !joints.contains_key(name.as_str()) {
                 // A warning, not an error: the mimic is ignored anyway (the joint loads as an
@@ -958,7 +1007,11 @@ impl Scanner<'_> {
                 d.hint = hint;
             }
         }
-        // Cycles: walk up from every link; colour 0 unvisited, 1 on the current path, 2 done.
+    }
+
+    /// `cycle` errors: walk up from every link; colour 0 unvisited, 1 on the current path,
+    /// 2 done.
+    fn cycles(&mut self, idx: &UrdfIndex, parent_of: &[Option<(usize, usize)>]) {
         let mut colour = vec![0u8; idx.links.len()];
         for start in 0..idx.links.len() {
             let mut path = Vec::new();
@@ -974,55 +1027,67 @@ impl Scanner<'_> {
             if colour[at] == 1 && parent_of[at].is_some() && path.contains(&at) {
                 // The cycle is the path from `at` on; report at its last joint in the file.
                 let pos = path.iter().position(|&x| x == at).unwrap_or(0);
-                let cyc = &path[pos..];
-                let joint = cyc
-                    .iter()
-                    .filter_map(|&l| parent_of[l].map(|(j, _)| j))
-                    .max_by_key(|&j| idx.joints[j].element.offset);
-                if let Some(j) = joint {
-                    let names: Vec<&str> = cyc
-                        .iter()
-                        .rev()
-                        .map(|&l| idx.links[l].name.as_str())
-                        .collect();
-                    let js = &idx.joints[j];
-                    let span = js.child.as_ref().unwrap_or(&js.element);
-                    self.err(
-                        "cycle",
-                        span,
-                        format!("joints form a cycle through links {}", names.join(" -> ")),
-                    )
-                    .expected = Some("a tree of links".into());
-                }
+                self.cycle(idx, parent_of, &path[pos..]);
             }
             for l in path {
                 colour[l] = 2;
             }
         }
+    }
+
+    /// One `cycle` error for the links `cyc`, at the child of its last joint in the file.
+    fn cycle(&mut self, idx: &UrdfIndex, parent_of: &[Option<(usize, usize)>], cyc: &[usize]) {
+        let joint = cyc
+            .iter()
+            .filter_map(|&l| parent_of[l].map(|(j, _)| j))
+            .max_by_key(|&j| idx.joints[j].element.offset);
+        let Some(j) = joint else {
+            return;
+        };
+        let names: Vec<&str> = cyc
+            .iter()
+            .rev()
+            .map(|&l| idx.links[l].name.as_str())
+            .collect();
+        let js = &idx.joints[j];
+        let span = js.child.as_ref().unwrap_or(&js.element);
+        self.err(
+            "cycle",
+            span,
+            format!("joints form a cycle through links {}", names.join(" -> ")),
+        )
+        .expected = Some("a tree of links".into());
+    }
+
+    /// `multiple-roots` at every root link after the first.
+    fn several_roots(
+        &mut self,
+        idx: &UrdfIndex,
+        parent_of: &[Option<(usize, usize)>],
+        links: &HashMap<&str, usize>,
+    ) {
         let mut roots = idx
             .links
             .iter()
             .enumerate()
             .filter(|(k, l)| parent_of[*k].is_none() && links.get(l.name.as_str()) == Some(k));
-        if dangling {
+        let Some((_, first)) = roots.next() else {
             return;
-        }
-        if let Some((_, first)) = roots.next() {
-            let first_name = first.name.clone();
-            let first_line = first.element.line;
-            let rest: Vec<&LinkSpans> = roots.map(|(_, l)| l).collect();
-            for l in rest {
-                let span = l.name_attr.as_ref().unwrap_or(&l.element);
-                self.err(
-                    "multiple-roots",
-                    span,
-                    format!(
-                        "link `{}` has no parent joint, nor has `{first_name}` (line {first_line}): the robot has several roots",
-                        l.name
-                    ),
-                )
-                .expected = Some("one root link; connect this link with a joint".into());
-            }
+        };
+        let first_name = first.name.clone();
+        let first_line = first.element.line;
+        let rest: Vec<&LinkSpans> = roots.map(|(_, l)| l).collect();
+        for l in rest {
+            let span = l.name_attr.as_ref().unwrap_or(&l.element);
+            self.err(
+                "multiple-roots",
+                span,
+                format!(
+                    "link `{}` has no parent joint, nor has `{first_name}` (line {first_line}): the robot has several roots",
+                    l.name
+                ),
+            )
+            .expected = Some("one root link; connect this link with a joint".into());
         }
     }
 }
