@@ -255,27 +255,7 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
             )));
         }
     }
-    let joint = match &a.joint {
-        Some(j) => {
-            let c = model.coordinate(j).ok_or_else(|| {
-                CliError::Usage(format!(
-                    "--joint: no moving joint `{j}`; the joints are {}",
-                    names.join(", ")
-                ))
-            })?;
-            if !model.coordinates[c.0].revolute {
-                return Err(CliError::Usage(format!(
-                    "--joint: `{j}` is prismatic; inspect sweeps revolute joints"
-                )));
-            }
-            Some(c.0)
-        }
-        None => model
-            .muscles
-            .iter()
-            .flat_map(|u| u.path.coordinates.iter().copied())
-            .find(|c| model.coordinates[*c].revolute),
-    };
+    let joint = swept_joint(&model, a.joint.as_deref(), &names)?;
 
     let mut out = String::new();
     let _ = writeln!(out, "Model `{}`", model.name);
@@ -291,91 +271,191 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
         }
         return Ok(0);
     };
-    let jname = model.coordinates[joint].name.clone();
-    let (lo, hi) = model.coordinates[joint]
-        .limits
-        .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-    // Limits in the file are radians: show and sweep them as the degrees they were meant to be
-    // (rounded to 1e-6 deg, so -1.57079633 rad is -90 deg).
-    let round = |x: f64| (x * 1e6).round() / 1e6;
-    let from = a.from_deg.unwrap_or(round(lo.to_degrees()));
-    let to = a.to_deg.unwrap_or(round(hi.to_degrees()));
-    if !(from.is_finite() && to.is_finite()) {
-        return Err(CliError::Usage(
-            "--from-deg and --to-deg must be finite".into(),
-        ));
+    let plan = Plan::new(&model, joint, posture, &a)?;
+    let table = sweep(
+        &model,
+        joint,
+        &plan.posture,
+        &angles(plan.from, plan.to, a.step_deg),
+    )?;
+    plan.write_table(&mut out, &table);
+    let reference = match &a.compare {
+        Some(path) => Some(plan.compare(&mut out, sources, path, &map)?),
+        None => None,
+    };
+    print!("{out}");
+
+    if let Some(path) = &a.csv {
+        write(path, plan.csv(&table).as_bytes(), &inputs)?;
+        eprintln!("wrote {}", path.display());
     }
-    if grid_points((to - from).abs(), a.step_deg, MAX_SWEEP_POINTS).is_none() {
+    if let Some(path) = &a.svg {
+        let svg = plan.svg(reference.as_deref(), &map, path)?;
+        write(path, svg.as_bytes(), &inputs)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(0)
+}
+
+/// The revolute joint to sweep: `--joint`, else the first revolute joint a muscle crosses
+/// (`None` when no muscle crosses one).
+fn swept_joint(
+    model: &Model,
+    joint: Option<&str>,
+    names: &[&str],
+) -> Result<Option<usize>, CliError> {
+    let Some(j) = joint else {
+        return Ok(model
+            .muscles
+            .iter()
+            .flat_map(|u| u.path.coordinates.iter().copied())
+            .find(|c| model.coordinates[*c].revolute));
+    };
+    let c = model.coordinate(j).ok_or_else(|| {
+        CliError::Usage(format!(
+            "--joint: no moving joint `{j}`; the joints are {}",
+            names.join(", ")
+        ))
+    })?;
+    if !model.coordinates[c.0].revolute {
         return Err(CliError::Usage(format!(
-            "--step-deg {} over {from} to {to} deg gives {:.3e} angles, more than the limit of {MAX_SWEEP_POINTS}: use a --step-deg of at least {:.2e}",
-            a.step_deg,
-            (to - from).abs() / a.step_deg,
-            musclesim::limits::round_up_3((to - from).abs() / (MAX_SWEEP_POINTS - 1) as f64)
+            "--joint: `{j}` is prismatic; inspect sweeps revolute joints"
         )));
     }
-    let posture_text: Vec<String> = names
-        .iter()
-        .zip(&posture)
-        .filter(|(n, _)| **n != jname)
-        .map(|(n, v)| {
-            if model.coordinates[model.coordinate(n).map(|c| c.0).unwrap_or(0)].revolute {
-                format!("{n} = {} deg", deg(*v))
-            } else {
-                format!("{n} = {v:.4} m")
-            }
-        })
-        .collect();
-    let table = sweep(&model, joint, &posture, &angles(from, to, a.step_deg))?;
-    let _ = writeln!(
-        out,
-        "\nOver {jname} from {from} to {to} deg (other joints: {}):",
-        if posture_text.is_empty() {
-            "none".to_string()
-        } else {
-            posture_text.join(", ")
+    Ok(Some(c.0))
+}
+
+/// One sweep: the joint, its range in degrees and the posture of the other joints.
+struct Plan<'m> {
+    model: &'m Model,
+    joint: usize,
+    jname: String,
+    /// Every coordinate, rad or m (the swept one is overwritten at each angle).
+    posture: Vec<f64>,
+    from: f64,
+    to: f64,
+    /// The other joints' positions as shown (`knee_r = -20 deg`).
+    posture_text: Vec<String>,
+}
+
+impl<'m> Plan<'m> {
+    fn new(
+        model: &'m Model,
+        joint: usize,
+        posture: Vec<f64>,
+        a: &InspectArgs,
+    ) -> Result<Plan<'m>, CliError> {
+        let jname = model.coordinates[joint].name.clone();
+        let (lo, hi) = model.coordinates[joint]
+            .limits
+            .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+        // Limits in the file are radians: show and sweep them as the degrees they were meant
+        // to be (rounded to 1e-6 deg, so -1.57079633 rad is -90 deg).
+        let round = |x: f64| (x * 1e6).round() / 1e6;
+        let from = a.from_deg.unwrap_or(round(lo.to_degrees()));
+        let to = a.to_deg.unwrap_or(round(hi.to_degrees()));
+        if !(from.is_finite() && to.is_finite()) {
+            return Err(CliError::Usage(
+                "--from-deg and --to-deg must be finite".into(),
+            ));
         }
-    );
-    let _ = writeln!(
-        out,
-        "  L^MT = musculotendon length; r = moment arm (> 0 moves {jname} positive); L^M rest / active = normalised fiber length in static equilibrium at the minimum activation / at a = 1; M_max = maximum isometric moment r F^T(a = 1)"
-    );
-    for (m, u) in model.muscles.iter().enumerate() {
+        if grid_points((to - from).abs(), a.step_deg, MAX_SWEEP_POINTS).is_none() {
+            return Err(CliError::Usage(format!(
+                "--step-deg {} over {from} to {to} deg gives {:.3e} angles, more than the limit of {MAX_SWEEP_POINTS}: use a --step-deg of at least {:.2e}",
+                a.step_deg,
+                (to - from).abs() / a.step_deg,
+                musclesim::limits::round_up_3((to - from).abs() / (MAX_SWEEP_POINTS - 1) as f64)
+            )));
+        }
+        let names = model.coordinate_names();
+        let posture_text: Vec<String> = names
+            .iter()
+            .zip(&posture)
+            .filter(|(n, _)| **n != jname)
+            .map(|(n, v)| {
+                if model.coordinates[model.coordinate(n).map(|c| c.0).unwrap_or(0)].revolute {
+                    format!("{n} = {} deg", deg(*v))
+                } else {
+                    format!("{n} = {v:.4} m")
+                }
+            })
+            .collect();
+        Ok(Plan {
+            model,
+            joint,
+            jname,
+            posture,
+            from,
+            to,
+            posture_text,
+        })
+    }
+
+    /// The sweep table, one block per muscle.
+    fn write_table(&self, out: &mut String, table: &Sweep) {
+        let (jname, joint) = (&self.jname, self.joint);
         let _ = writeln!(
             out,
-            "\n  {}\n  {:>9} {:>10} {:>10} {:>12} {:>14} {:>12}",
-            u.muscle.name,
-            "angle deg",
-            "L^MT m",
-            "r m",
-            "L^M rest L0",
-            "L^M active L0",
-            "M_max N m"
+            "\nOver {jname} from {} to {} deg (other joints: {}):",
+            self.from,
+            self.to,
+            if self.posture_text.is_empty() {
+                "none".to_string()
+            } else {
+                self.posture_text.join(", ")
+            }
         );
-        for (d, s) in &table {
-            let s = &s[m];
+        let _ = writeln!(
+            out,
+            "  L^MT = musculotendon length; r = moment arm (> 0 moves {jname} positive); L^M rest / active = normalised fiber length in static equilibrium at the minimum activation / at a = 1; M_max = maximum isometric moment r F^T(a = 1)"
+        );
+        for (m, u) in self.model.muscles.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "  {:>9.1} {:>10.5} {:>10.5} {:>12.4} {:>14.4} {:>12.3}",
-                d,
-                s.lmt,
-                s.arms[joint],
-                fiber(&s.rest),
-                fiber(&s.active),
-                s.max_isometric_moment(joint)
+                "\n  {}\n  {:>9} {:>10} {:>10} {:>12} {:>14} {:>12}",
+                u.muscle.name,
+                "angle deg",
+                "L^MT m",
+                "r m",
+                "L^M rest L0",
+                "L^M active L0",
+                "M_max N m"
             );
+            for (d, s) in table {
+                let s = &s[m];
+                let _ = writeln!(
+                    out,
+                    "  {:>9.1} {:>10.5} {:>10.5} {:>12.4} {:>14.4} {:>12.3}",
+                    d,
+                    s.lmt,
+                    s.arms[joint],
+                    fiber(&s.rest),
+                    fiber(&s.active),
+                    s.max_isometric_moment(joint)
+                );
+            }
         }
     }
 
-    let mut reference = None;
-    if let Some(path) = &a.compare {
+    /// `--compare`: the largest difference from the reference moment arms per muscle; the
+    /// reference rows.
+    fn compare(
+        &self,
+        out: &mut String,
+        sources: &Sources,
+        path: &Path,
+        map: &BTreeMap<String, String>,
+    ) -> Result<Vec<check::ReferenceRow>, CliError> {
+        let model = self.model;
         let text = sources.read(path).map_err(CliError::from_read)?.text;
         let rows = check::parse_moment_arm_reference(&text)
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
-        let cmp = check::compare_moment_arms(&model, joint, &posture, &rows, &map)
+        let cmp = check::compare_moment_arms(model, self.joint, &self.posture, &rows, map)
             .map_err(|e| CliError::Failed(e.to_string()))?;
         let _ = writeln!(
             out,
-            "\nMoment arms about {jname} against {} (largest |ours - reference|):",
+            "\nMoment arms about {} against {} (largest |ours - reference|):",
+            self.jname,
             path.display()
         );
         let _ = writeln!(
@@ -408,21 +488,23 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
                 missing.join(", ")
             );
         }
-        reference = Some(rows);
+        Ok(rows)
     }
-    print!("{out}");
 
-    if let Some(path) = &a.csv {
+    /// `--csv`: the sweep table, one row per angle and muscle.
+    fn csv(&self, table: &Sweep) -> String {
+        let joint = self.joint;
         let mut csv = format!(
             "# {}\nangle_deg,muscle,mt_length_m,moment_arm_m,fiber_length_rest_norm,fiber_length_active_norm,max_isometric_moment_Nm\n",
             rcsv::comment(&format!(
-                "musclesim inspect: model {}, joint {jname}, posture {}",
-                model.name,
-                posture_text.join("; ")
+                "musclesim inspect: model {}, joint {}, posture {}",
+                self.model.name,
+                self.jname,
+                self.posture_text.join("; ")
             ))
         );
-        for (d, s) in &table {
-            for (m, u) in model.muscles.iter().enumerate() {
+        for (d, s) in table {
+            for (m, u) in self.model.muscles.iter().enumerate() {
                 let s = &s[m];
                 let _ = writeln!(
                     csv,
@@ -436,11 +518,24 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
                 );
             }
         }
-        write(path, csv.as_bytes(), &inputs)?;
-        eprintln!("wrote {}", path.display());
+        csv
     }
-    if let Some(path) = &a.svg {
-        let fine = sweep(&model, joint, &posture, &angles(from, to, 1.0))?;
+
+    /// `--svg`: moment arms (with the reference's, dashed) and maximum isometric moments over
+    /// the range at 1 deg.
+    fn svg(
+        &self,
+        reference: Option<&[check::ReferenceRow]>,
+        map: &BTreeMap<String, String>,
+        path: &Path,
+    ) -> Result<String, CliError> {
+        let (jname, joint) = (&self.jname, self.joint);
+        let fine = sweep(
+            self.model,
+            joint,
+            &self.posture,
+            &angles(self.from, self.to, 1.0),
+        )?;
         let x_label = format!("{jname} (deg)");
         let mut arms = Chart::new(
             format!("Moment arms about {jname}"),
@@ -452,7 +547,7 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
             x_label,
             "moment (N·m)",
         );
-        for (m, u) in model.muscles.iter().enumerate() {
+        for (m, u) in self.model.muscles.iter().enumerate() {
             let name = &u.muscle.name;
             arms.series.push(Series::line(
                 name.clone(),
@@ -466,27 +561,25 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
                     .collect(),
                 palette(m),
             ));
-            if let Some(rows) = &reference {
-                let theirs = map.get(name).unwrap_or(name);
-                let pts: Vec<(f64, f64)> = rows
-                    .iter()
-                    .filter(|r| &r.muscle == theirs)
-                    .map(|r| (r.angle.to_degrees(), r.moment_arm))
-                    .collect();
-                if !pts.is_empty() {
-                    arms.series.push(Series::dashed(
-                        format!("{theirs} (reference)"),
-                        pts,
-                        palette(m),
-                    ));
-                }
+            let Some(rows) = reference else {
+                continue;
+            };
+            let theirs = map.get(name).unwrap_or(name);
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| &r.muscle == theirs)
+                .map(|r| (r.angle.to_degrees(), r.moment_arm))
+                .collect();
+            if !pts.is_empty() {
+                arms.series.push(Series::dashed(
+                    format!("{theirs} (reference)"),
+                    pts,
+                    palette(m),
+                ));
             }
         }
         arms.hlines.push((0.0, String::new()));
-        let svg = render_svg(&Figure::row(vec![arms, moments], 900, 600))
-            .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-        write(path, svg.as_bytes(), &inputs)?;
-        eprintln!("wrote {}", path.display());
+        render_svg(&Figure::row(vec![arms, moments], 900, 600))
+            .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
     }
-    Ok(0)
 }
