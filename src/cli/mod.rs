@@ -74,116 +74,16 @@ pub struct UrdfArgs {
 pub enum Command {
     /// Check a URDF, a muscle file and optionally a protocol file; print every diagnostic
     /// as `file:line:column: code: message`.
-    Validate {
-        urdf: PathBuf,
-        muscles: PathBuf,
-        protocols: Option<PathBuf>,
-        /// Print the diagnostics as JSON.
-        #[arg(long)]
-        json: bool,
-        /// One line per diagnostic, without the source excerpt.
-        #[arg(long)]
-        short: bool,
-        #[command(flatten)]
-        subject: SubjectArgs,
-        #[command(flatten)]
-        model: ModelArgs,
-    },
+    Validate(ValidateArgs),
     /// Regenerate the paper's tables and figures (Tables 3-5, Figs. 2-5) on the embedded
     /// model, side by side with the paper's values.
-    Reproduce {
-        /// Use the model folder on disk (muscles.xml, protocols.xml, paper.toml) instead of the
-        /// embedded one.
-        #[arg(long)]
-        model: Option<PathBuf>,
-        /// Results folder (replaced whole).
-        #[arg(long, default_value = "results", conflicts_with = "json")]
-        out: PathBuf,
-        /// Print the results as one JSON object and write no files (default variant only).
-        #[arg(long)]
-        json: bool,
-        /// Reproduce only this variant (no comparison of variants or choices).
-        #[arg(long)]
-        variant: Option<String>,
-        /// Skip the modelling-choices table.
-        #[arg(long)]
-        no_choices: bool,
-        /// Override the protocol file's relative tolerance.
-        #[arg(long)]
-        rtol: Option<f64>,
-        /// Override the protocol file's absolute tolerance.
-        #[arg(long)]
-        atol: Option<f64>,
-        /// Worker threads (default: all cores; 1 = serial; results are identical).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Override a setting or parameter for every configuration (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        sets: Vec<String>,
-        /// Override a setting or parameter after the subject rules (repeatable).
-        #[arg(long = "set-after", value_name = "NAME=VALUE")]
-        sets_after: Vec<String>,
-        /// No progress messages.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Multiply every protocol's tolerances by this factor (0.1 = ten times tighter).
-        #[arg(long, conflicts_with_all = ["rtol", "atol"])]
-        tolerance_factor: Option<f64>,
-        #[command(flatten)]
-        urdf: UrdfArgs,
-    },
+    Reproduce(ReproduceArgs),
     /// Run one or all protocols of a protocol file on one subject; write the time series and
     /// the outcome table.
-    Run {
-        protocols: PathBuf,
-        /// Only this protocol.
-        #[arg(long)]
-        protocol: Option<String>,
-        #[command(flatten)]
-        subject: SubjectArgs,
-        #[command(flatten)]
-        model: ModelArgs,
-        /// Output folder (replaced whole); without it the outcomes are printed only.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override the protocol file's relative tolerance.
-        #[arg(long)]
-        rtol: Option<f64>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Print the outcomes as JSON.
-        #[arg(long)]
-        json: bool,
-    },
+    Run(RunArgs),
     /// Evaluate a URDF's dynamics at one state: link poses, inverse dynamics, gravity forces,
     /// forward dynamics and the mass matrix, by joint and link name.
-    Dynamics {
-        urdf: PathBuf,
-        muscles: Option<PathBuf>,
-        /// Joint positions, `joint=value,...` (rad or m; a `deg` suffix converts).
-        #[arg(long, value_name = "LIST")]
-        q: Option<String>,
-        /// Joint velocities, `joint=value,...` (rad/s or m/s).
-        #[arg(long, value_name = "LIST")]
-        v: Option<String>,
-        /// Joint accelerations for inverse dynamics, `joint=value,...`.
-        #[arg(long, value_name = "LIST")]
-        a: Option<String>,
-        /// Joint forces for forward dynamics, `joint=value,...` (N m or N).
-        #[arg(long, value_name = "LIST")]
-        tau: Option<String>,
-        /// Gravity `x,y,z` in m/s^2 (default: the muscle file's, else 0,0,-9.81).
-        #[arg(long, allow_hyphen_values = true)]
-        gravity: Option<String>,
-        /// Print JSON (default: readable text).
-        #[arg(long)]
-        json: bool,
-        #[command(flatten)]
-        subject: SubjectArgs,
-        #[command(flatten)]
-        urdf_args: UrdfArgs,
-    },
+    Dynamics(DynamicsArgs),
     /// A general forward simulation of a URDF (passive under gravity) or a URDF with muscles.
     Simulate(simulate::SimulateArgs),
     /// Print the model as a person wants to see it: the body tree (joints, axes, limits), each
@@ -199,30 +99,150 @@ pub enum Command {
     /// subject. The written muscle file has no subject rules (loading it with subject options
     /// is an error) and simulates exactly like the subject built in memory. Protocols are not
     /// copied: a protocols.xml naming `muscles.xml` can be copied next to the written files.
-    Scale {
-        /// The source URDF.
-        urdf: PathBuf,
-        /// The source muscle file (with subject rules).
-        muscles: PathBuf,
-        #[command(flatten)]
-        subject: SubjectArgs,
-        /// Apply this variant (`none` = the file as written) to the written values and keep no
-        /// variants (default: keep every variant, re-expressed for this subject).
-        #[arg(long)]
-        variant: Option<String>,
-        /// Override a setting or parameter in the written values: `minimum_activation=0.01`,
-        /// `soleus.f0=3000` (repeatable; applied before the subject rules).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        sets: Vec<String>,
-        /// Override a setting or parameter after the subject rules (repeatable).
-        #[arg(long = "set-after", value_name = "NAME=VALUE")]
-        sets_after: Vec<String>,
-        /// Output folder (created if needed; other files in it are left alone).
-        #[arg(long)]
-        out: PathBuf,
-        #[command(flatten)]
-        urdf_args: UrdfArgs,
-    },
+    Scale(ScaleArgs),
+}
+
+/// The arguments of `musclesim validate`.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    urdf: PathBuf,
+    muscles: PathBuf,
+    protocols: Option<PathBuf>,
+    /// Print the diagnostics as JSON.
+    #[arg(long)]
+    json: bool,
+    /// One line per diagnostic, without the source excerpt.
+    #[arg(long)]
+    short: bool,
+    #[command(flatten)]
+    subject: SubjectArgs,
+    #[command(flatten)]
+    model: ModelArgs,
+}
+
+/// The arguments of `musclesim reproduce`.
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Use the model folder on disk (muscles.xml, protocols.xml, paper.toml) instead of the
+    /// embedded one.
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Results folder (replaced whole).
+    #[arg(long, default_value = "results", conflicts_with = "json")]
+    out: PathBuf,
+    /// Print the results as one JSON object and write no files (default variant only).
+    #[arg(long)]
+    json: bool,
+    /// Reproduce only this variant (no comparison of variants or choices).
+    #[arg(long)]
+    variant: Option<String>,
+    /// Skip the modelling-choices table.
+    #[arg(long)]
+    no_choices: bool,
+    /// Override the protocol file's relative tolerance.
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Override the protocol file's absolute tolerance.
+    #[arg(long)]
+    atol: Option<f64>,
+    /// Worker threads (default: all cores; 1 = serial; results are identical).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Override a setting or parameter for every configuration (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// Override a setting or parameter after the subject rules (repeatable).
+    #[arg(long = "set-after", value_name = "NAME=VALUE")]
+    sets_after: Vec<String>,
+    /// No progress messages.
+    #[arg(long, short)]
+    quiet: bool,
+    /// Multiply every protocol's tolerances by this factor (0.1 = ten times tighter).
+    #[arg(long, conflicts_with_all = ["rtol", "atol"])]
+    tolerance_factor: Option<f64>,
+    #[command(flatten)]
+    urdf: UrdfArgs,
+}
+
+/// The arguments of `musclesim run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    protocols: PathBuf,
+    /// Only this protocol.
+    #[arg(long)]
+    protocol: Option<String>,
+    #[command(flatten)]
+    subject: SubjectArgs,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Output folder (replaced whole); without it the outcomes are printed only.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override the protocol file's relative tolerance.
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print the outcomes as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The arguments of `musclesim dynamics`.
+#[derive(Args, Debug)]
+pub struct DynamicsArgs {
+    urdf: PathBuf,
+    muscles: Option<PathBuf>,
+    /// Joint positions, `joint=value,...` (rad or m; a `deg` suffix converts).
+    #[arg(long, value_name = "LIST")]
+    q: Option<String>,
+    /// Joint velocities, `joint=value,...` (rad/s or m/s).
+    #[arg(long, value_name = "LIST")]
+    v: Option<String>,
+    /// Joint accelerations for inverse dynamics, `joint=value,...`.
+    #[arg(long, value_name = "LIST")]
+    a: Option<String>,
+    /// Joint forces for forward dynamics, `joint=value,...` (N m or N).
+    #[arg(long, value_name = "LIST")]
+    tau: Option<String>,
+    /// Gravity `x,y,z` in m/s^2 (default: the muscle file's, else 0,0,-9.81).
+    #[arg(long, allow_hyphen_values = true)]
+    gravity: Option<String>,
+    /// Print JSON (default: readable text).
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    subject: SubjectArgs,
+    #[command(flatten)]
+    urdf_args: UrdfArgs,
+}
+
+/// The arguments of `musclesim scale`.
+#[derive(Args, Debug)]
+pub struct ScaleArgs {
+    /// The source URDF.
+    urdf: PathBuf,
+    /// The source muscle file (with subject rules).
+    muscles: PathBuf,
+    #[command(flatten)]
+    subject: SubjectArgs,
+    /// Apply this variant (`none` = the file as written) to the written values and keep no
+    /// variants (default: keep every variant, re-expressed for this subject).
+    #[arg(long)]
+    variant: Option<String>,
+    /// Override a setting or parameter in the written values: `minimum_activation=0.01`,
+    /// `soleus.f0=3000` (repeatable; applied before the subject rules).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// Override a setting or parameter after the subject rules (repeatable).
+    #[arg(long = "set-after", value_name = "NAME=VALUE")]
+    sets_after: Vec<String>,
+    /// Output folder (created if needed; other files in it are left alone).
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    urdf_args: UrdfArgs,
 }
 
 /// Run a parsed command line.
@@ -233,128 +253,86 @@ pub fn run(cli: Cli) -> Result<i32, CliError> {
 /// Run a parsed command line, reading every input file through `sources`.
 pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
     match cli.command {
-        Command::Validate {
-            urdf,
-            muscles,
-            protocols,
-            json,
-            short,
-            subject,
-            model,
-        } => validate::run(
+        Command::Validate(a) => validate::run(
             sources,
             &validate::Options {
-                urdf: &urdf,
-                muscles: &muscles,
-                protocols: protocols.as_deref(),
-                json,
-                short,
-                subject: &subject,
-                model: &model,
+                urdf: &a.urdf,
+                muscles: &a.muscles,
+                protocols: a.protocols.as_deref(),
+                json: a.json,
+                short: a.short,
+                subject: &a.subject,
+                model: &a.model,
             },
         ),
-        Command::Reproduce {
-            model,
-            out,
-            json,
-            variant,
-            no_choices,
-            rtol,
-            atol,
-            jobs,
-            sets,
-            sets_after,
-            quiet,
-            tolerance_factor,
-            urdf,
-        } => reproduce::run(
+        Command::Reproduce(a) => reproduce::run(sources, a.into()),
+        Command::Run(a) => run::run(
             sources,
-            reproduce::Options {
-                model,
-                out,
-                json,
-                variant,
-                no_choices,
-                rtol,
-                atol,
-                jobs,
-                sets,
-                sets_after,
-                quiet,
-                tolerance_factor,
-                balance_inertia: urdf.balance_inertia,
-            },
+            &a.protocols,
+            a.protocol,
+            &a.subject,
+            &a.model,
+            a.out.as_deref(),
+            a.rtol,
+            a.jobs,
+            a.json,
         ),
-        Command::Run {
-            protocols,
-            protocol,
-            subject,
-            model,
-            out,
-            rtol,
-            jobs,
-            json,
-        } => run::run(
-            sources,
-            &protocols,
-            protocol,
-            &subject,
-            &model,
-            out.as_deref(),
-            rtol,
-            jobs,
-            json,
-        ),
-        Command::Dynamics {
-            urdf,
-            muscles,
-            q,
-            v,
-            a,
-            tau,
-            gravity,
-            json,
-            subject,
-            urdf_args,
-        } => dynamics::run(
-            sources,
-            dynamics::Options {
-                urdf,
-                muscles,
-                q,
-                v,
-                a,
-                tau,
-                gravity,
-                json,
-                subject,
-                balance_inertia: urdf_args.balance_inertia,
-            },
-        ),
+        Command::Dynamics(a) => dynamics::run(sources, a.into()),
         Command::Simulate(a) => simulate::run(sources, a),
         Command::Inspect(a) => inspect::run(sources, a),
-        Command::Scale {
-            urdf,
-            muscles,
-            subject,
-            variant,
-            sets,
-            sets_after,
-            out,
-            urdf_args,
-        } => scale::run(
-            sources,
-            scale::Options {
-                urdf,
-                muscles,
-                subject,
-                variant,
-                sets,
-                sets_after,
-                out,
-                balance_inertia: urdf_args.balance_inertia,
-            },
-        ),
+        Command::Scale(a) => scale::run(sources, a.into()),
+    }
+}
+
+impl From<ReproduceArgs> for reproduce::Options {
+    fn from(a: ReproduceArgs) -> Self {
+        reproduce::Options {
+            model: a.model,
+            out: a.out,
+            json: a.json,
+            variant: a.variant,
+            no_choices: a.no_choices,
+            rtol: a.rtol,
+            atol: a.atol,
+            jobs: a.jobs,
+            sets: a.sets,
+            sets_after: a.sets_after,
+            quiet: a.quiet,
+            tolerance_factor: a.tolerance_factor,
+            balance_inertia: a.urdf.balance_inertia,
+        }
+    }
+}
+
+impl From<DynamicsArgs> for dynamics::Options {
+    fn from(a: DynamicsArgs) -> Self {
+        dynamics::Options {
+            urdf: a.urdf,
+            muscles: a.muscles,
+            q: a.q,
+            v: a.v,
+            a: a.a,
+            tau: a.tau,
+            gravity: a.gravity,
+            json: a.json,
+            subject: a.subject,
+            balance_inertia: a.urdf_args.balance_inertia,
+        }
+    }
+}
+
+impl From<ScaleArgs> for scale::Options {
+    fn from(a: ScaleArgs) -> Self {
+        scale::Options {
+            urdf: a.urdf,
+            muscles: a.muscles,
+            subject: a.subject,
+            variant: a.variant,
+            sets: a.sets,
+            sets_after: a.sets_after,
+            out: a.out,
+            balance_inertia: a.urdf_args.balance_inertia,
+        }
     }
 }
 
