@@ -6,9 +6,13 @@
 //! attribute value and text run carries its [`Span`] (file, line, column, byte offset), so that
 //! later checks can point at the exact character at fault.
 //!
-//! The token stream comes from quick-xml's event [`Reader`]; the start tags are re-scanned here
-//! byte by byte, because quick-xml gives no offsets of attributes and checks none of their
-//! syntax.
+//! The token stream comes from quick-xml's event [`Reader`], and each start tag's attributes
+//! from quick-xml's checked attribute iterator (`attributes().with_checks(true)`: `=`, quotes,
+//! duplicates) and `normalized_value`. Spans come from the offsets of the key and value slices
+//! in the text. What quick-xml leaves to its caller is checked here, in text order: white space
+//! before each attribute, attribute names (quick-xml ends a name only at `=` or white space),
+//! `<` in a value, and every bad reference in a value positioned (quick-xml stops at the
+//! first).
 //!
 //! | XML notion | Rust name | unit |
 //! | --- | --- | --- |
@@ -34,8 +38,11 @@
 
 use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex, Span};
 use quick_xml::errors::{Error as QxError, IllFormedError, SyntaxError};
-use quick_xml::events::Event;
+use quick_xml::events::attributes::AttrError;
+use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
+use quick_xml::XmlVersion;
+use std::collections::HashMap;
 
 /// One attribute of a start tag.
 #[derive(Clone, Debug, PartialEq)]
@@ -611,7 +618,7 @@ impl<'a> TreeBuilder<'a> {
         let close_len = close.len();
         // Interior: between '<' and '>' (or '/>').
         let inner_end = end.saturating_sub(close_len).max(start + 1);
-        let mut p = start + 1;
+        let p = start + 1;
         let name_end = scan_name(src, p, inner_end);
         let name = &src[p..name_end];
         if name.is_empty() || !name.starts_with(is_name_start) {
@@ -639,110 +646,196 @@ impl<'a> TreeBuilder<'a> {
             text: String::new(),
             text_span: None,
         };
-        p = name_end;
-        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-        loop {
-            let ws_start = p;
-            p = skip_space(src, p, inner_end);
-            if p >= inner_end {
-                break;
-            }
-            if p == ws_start {
-                let c = next_char(src, p);
-                let msg = format!("`{c}` where white space, an attribute or the tag end must be");
-                self.error(
-                    "malformed-xml",
-                    p,
-                    c.len_utf8(),
-                    msg,
-                    "white space before an attribute",
-                );
-                return Ok(el);
-            }
-            let n_start = p;
-            let n_end = scan_name(src, p, inner_end);
-            let aname = &src[n_start..n_end];
-            if aname.is_empty() || !aname.starts_with(is_name_start) {
-                let c = next_char(src, p);
-                let msg = format!("`{c}` cannot start an attribute name");
-                self.error(
-                    "malformed-xml",
-                    p,
-                    c.len_utf8(),
-                    msg,
-                    "an attribute name, `>` or `/>`",
-                );
-                return Ok(el);
-            }
-            p = skip_space(src, n_end, inner_end);
-            if src.as_bytes().get(p) != Some(&b'=') || p >= inner_end {
-                let msg = format!("attribute `{aname}` has no `=` and value");
-                self.error(
-                    "malformed-xml",
-                    p,
-                    0,
-                    msg,
-                    "`=\"value\"` after the attribute name",
-                );
-                return Ok(el);
-            }
-            p = skip_space(src, p + 1, inner_end);
-            let q = src.as_bytes().get(p).copied();
-            if p >= inner_end || !matches!(q, Some(b'"') | Some(b'\'')) {
-                let msg = format!("value of attribute `{aname}` is not quoted");
-                self.error("malformed-xml", p, 0, msg, "a value in `\"` or `'` quotes");
-                return Ok(el);
-            }
-            let quote = q.unwrap_or(b'"') as char;
-            let v_start = p + 1;
-            let Some(rel) = src[v_start..inner_end].find(quote) else {
-                let msg = format!("value of attribute `{aname}` has no closing `{quote}`");
-                self.error("malformed-xml", p, 1, msg, &format!("closing `{quote}`"));
-                return Ok(el);
+        self.scan_attributes(&mut el, start, name_end, inner_end);
+        Ok(el)
+    }
+
+    /// The attributes of the start tag `src[start..inner_end]` (its name ends at `name_end`)
+    /// into `el`, through quick-xml's checked attribute iterator; stops at a syntax error.
+    fn scan_attributes(
+        &mut self,
+        el: &mut Element,
+        start: usize,
+        name_end: usize,
+        inner_end: usize,
+    ) {
+        let src = self.src;
+        let content = &src[start + 1..inner_end];
+        let tag = BytesStart::from_content(content, name_end - (start + 1));
+        let mut attrs = tag.attributes();
+        attrs.with_checks(true);
+        // Where the previous item (the name, then each attribute) ended, absolute.
+        let mut prev_end = name_end;
+        // Where each attribute name first appears, built at the first repeat.
+        let mut first_of: Option<HashMap<String, (u32, u32)>> = None;
+        for a in attrs {
+            let Some((p, aname)) = self.attribute_name(prev_end, inner_end) else {
+                return;
             };
-            let v_end = v_start + rel;
-            p = v_end + 1;
-            let value = self.unescape_attr(v_start, v_end);
-            // A linear scan for the usual few attributes, a map beyond (40 000 attributes on
-            // one element made the scan quadratic, issue 11).
-            let first = if el.attrs.len() < SCAN_ATTRS {
-                el.attrs.iter().position(|a| a.name == aname)
-            } else {
-                if seen.is_empty() {
-                    seen.extend(
+            let n_end = p + aname.len();
+            let attr = match a {
+                Ok(attr) if attr.key.as_ref().len() == aname.len() => attr,
+                // quick-xml ends a name only at `=` or white space: a name that runs into a
+                // quote, `/` or `<` lacks its `=` where the name ends.
+                Ok(_) => return self.no_value(aname, skip_space(src, n_end, inner_end)),
+                Err(AttrError::Duplicated(..)) => {
+                    // The repeat's value is read (and its errors reported) as any other's.
+                    let Some(after) = self.duplicate_value(aname, n_end, inner_end) else {
+                        return;
+                    };
+                    prev_end = after;
+                    let first = first_of.get_or_insert_with(|| {
                         el.attrs
                             .iter()
-                            .enumerate()
-                            .map(|(i, a)| (a.name.clone(), i)),
-                    );
+                            .map(|x| (x.name.clone(), (x.name_span.line, x.name_span.column)))
+                            .collect()
+                    });
+                    let at = first.get(aname).copied().unwrap_or((0, 0));
+                    self.duplicate(&el.name, aname, p, at);
+                    continue;
                 }
-                seen.get(aname).copied()
+                Err(e) => return self.attr_error(&e, aname, n_end, inner_end),
             };
-            if let Some(first) = first.map(|i| &el.attrs[i]) {
-                let msg = format!(
-                    "attribute `{aname}` appears twice on `<{}>` (first at line {}, column {})",
-                    el.name, first.name_span.line, first.name_span.column
-                );
-                self.error(
-                    "duplicate-attribute",
-                    n_start,
-                    aname.len(),
-                    msg,
-                    "each attribute once",
-                );
-                continue;
-            }
-            if !seen.is_empty() {
-                seen.insert(aname.to_string(), el.attrs.len());
+            let raw: &str = &attr.value;
+            let v_start = offset_in(src, raw);
+            let v_end = v_start + raw.len();
+            prev_end = v_end + 1;
+            let value = if raw.contains(['&', '<']) {
+                // Every bad reference positioned, and `<` refused (quick-xml stops at the first
+                // bad reference and takes `<` as it is).
+                self.unescape_attr(v_start, v_end)
+            } else {
+                match attr.normalized_value(XmlVersion::Implicit1_0) {
+                    Ok(v) => v.into_owned(),
+                    Err(_) => self.unescape_attr(v_start, v_end),
+                }
+            };
+            if let Some(first) = &mut first_of {
+                let s = self.span(p, aname.len());
+                first.insert(aname.to_string(), (s.line, s.column));
             }
             el.attrs.push(Attr {
                 name: aname.to_string(),
                 value,
-                name_span: self.span(n_start, aname.len()),
+                name_span: self.span(p, aname.len()),
                 value_span: self.span(v_start, v_end - v_start),
             });
         }
-        Ok(el)
+    }
+
+    /// The checks quick-xml leaves to its caller before an attribute, in the order the text
+    /// has them: white space after the previous item (which ended at `prev_end`), and a name
+    /// that starts as XML names do. The name's start and the name as our rule reads it.
+    fn attribute_name(&mut self, prev_end: usize, inner_end: usize) -> Option<(usize, &'a str)> {
+        let src = self.src;
+        let p = skip_space(src, prev_end, inner_end);
+        if p == prev_end && p < inner_end {
+            let c = next_char(src, p);
+            let msg = format!("`{c}` where white space, an attribute or the tag end must be");
+            self.error(
+                "malformed-xml",
+                p,
+                c.len_utf8(),
+                msg,
+                "white space before an attribute",
+            );
+            return None;
+        }
+        let aname = &src[p..scan_name(src, p, inner_end)];
+        if aname.is_empty() || !aname.starts_with(is_name_start) {
+            let c = next_char(src, p);
+            let msg = format!("`{c}` cannot start an attribute name");
+            self.error(
+                "malformed-xml",
+                p,
+                c.len_utf8(),
+                msg,
+                "an attribute name, `>` or `/>`",
+            );
+            return None;
+        }
+        Some((p, aname))
+    }
+
+    /// `duplicate-attribute` at the repeat of `aname` (at `at`, first at `(line, column)`).
+    fn duplicate(&mut self, element: &str, aname: &str, at: usize, (line, column): (u32, u32)) {
+        let msg = format!(
+            "attribute `{aname}` appears twice on `<{element}>` (first at line {line}, column {column})"
+        );
+        self.error(
+            "duplicate-attribute",
+            at,
+            aname.len(),
+            msg,
+            "each attribute once",
+        );
+    }
+
+    /// The value of a repeated attribute `aname` (whose name ends at `n_end`), read for its
+    /// errors only; where it ends, or `None` after a syntax error.
+    fn duplicate_value(&mut self, aname: &str, n_end: usize, inner_end: usize) -> Option<usize> {
+        let src = self.src;
+        let eq = skip_space(src, n_end, inner_end);
+        if src.as_bytes().get(eq) != Some(&b'=') || eq >= inner_end {
+            self.no_value(aname, eq);
+            return None;
+        }
+        let p = skip_space(src, eq + 1, inner_end);
+        let q = src.as_bytes().get(p).copied();
+        let quote = match q {
+            Some(q @ (b'"' | b'\'')) if p < inner_end => q as char,
+            _ => {
+                let e = AttrError::UnquotedValue(0);
+                self.attr_error(&e, aname, n_end, inner_end);
+                return None;
+            }
+        };
+        let Some(rel) = src[p + 1..inner_end].find(quote) else {
+            let e = AttrError::ExpectedQuote(0, quote as u8);
+            self.attr_error(&e, aname, n_end, inner_end);
+            return None;
+        };
+        let v_end = p + 1 + rel;
+        self.unescape_attr(p + 1, v_end);
+        Some(v_end + 1)
+    }
+
+    /// `attribute ... has no = and value` at `at`.
+    fn no_value(&mut self, aname: &str, at: usize) {
+        let msg = format!("attribute `{aname}` has no `=` and value");
+        self.error(
+            "malformed-xml",
+            at,
+            0,
+            msg,
+            "`=\"value\"` after the attribute name",
+        );
+    }
+
+    /// A syntax error quick-xml found in the attribute `aname` (whose name ends at `n_end`),
+    /// positioned and worded as the attribute's own text says.
+    fn attr_error(&mut self, e: &AttrError, aname: &str, n_end: usize, inner_end: usize) {
+        let src = self.src;
+        let eq = skip_space(src, n_end, inner_end);
+        if src.as_bytes().get(eq) != Some(&b'=') || eq >= inner_end {
+            // quick-xml read past the end of the name (into a quote, `/` or `<`).
+            self.no_value(aname, eq);
+            return;
+        }
+        let p = skip_space(src, eq + 1, inner_end);
+        match e {
+            AttrError::ExpectedEq(_) => self.no_value(aname, eq),
+            AttrError::ExpectedValue(_) | AttrError::UnquotedValue(_) => {
+                let msg = format!("value of attribute `{aname}` is not quoted");
+                self.error("malformed-xml", p, 0, msg, "a value in `\"` or `'` quotes");
+            }
+            AttrError::ExpectedQuote(_, q) => {
+                let quote = *q as char;
+                let msg = format!("value of attribute `{aname}` has no closing `{quote}`");
+                self.error("malformed-xml", p, 1, msg, &format!("closing `{quote}`"));
+            }
+            AttrError::Duplicated(..) => {}
+        }
     }
 
     /// The unescaped, normalised value of the raw attribute text `src[from..to]`; reports
@@ -797,14 +890,16 @@ impl<'a> TreeBuilder<'a> {
     }
 }
 
+/// The byte offset of `part`, a slice of `src`, in `src`.
+fn offset_in(src: &str, part: &str) -> usize {
+    (part.as_ptr() as usize).saturating_sub(src.as_ptr() as usize)
+}
+
 fn to_usize(v: u64) -> usize {
     usize::try_from(v).unwrap_or(usize::MAX)
 }
 
-/// End of the name starting at `p` (stops at white space, `=`, `/`, `>`, quotes or `to`).
-/// Attributes of one element checked for duplicates by a scan; more go through a map.
-const SCAN_ATTRS: usize = 16;
-
+/// End of the name starting at `p` (stops at white space, `=`, `/`, `>`, quotes, `<` or `to`).
 fn scan_name(src: &str, p: usize, to: usize) -> usize {
     let s = &src[p..to];
     p + s
