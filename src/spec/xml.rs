@@ -661,66 +661,102 @@ impl<'a> TreeBuilder<'a> {
     ) {
         let src = self.src;
         let content = &src[start + 1..inner_end];
-        let tag = BytesStart::from_content(content, name_end - (start + 1));
-        let mut attrs = tag.attributes();
-        attrs.with_checks(true);
         // Where the previous item (the name, then each attribute) ended, absolute.
         let mut prev_end = name_end;
-        // Where each attribute name first appears, built at the first repeat.
+        // Where each attribute name first appears, built at the first repeat; from then on the
+        // repeats are found here (quick-xml's recovery after a repeat skips only to the next
+        // white space, so its iterator is restarted after the repeat's value).
         let mut first_of: Option<HashMap<String, (u32, u32)>> = None;
-        for a in attrs {
-            let Some((p, aname)) = self.attribute_name(prev_end, inner_end) else {
-                return;
-            };
-            let n_end = p + aname.len();
-            let attr = match a {
-                Ok(attr) if attr.key.as_ref().len() == aname.len() => attr,
-                // quick-xml ends a name only at `=` or white space: a name that runs into a
-                // quote, `/` or `<` lacks its `=` where the name ends.
-                Ok(_) => return self.no_value(aname, skip_space(src, n_end, inner_end)),
-                Err(AttrError::Duplicated(..)) => {
-                    // The repeat's value is read (and its errors reported) as any other's.
-                    let Some(after) = self.duplicate_value(aname, n_end, inner_end) else {
-                        return;
-                    };
-                    prev_end = after;
-                    let first = first_of.get_or_insert_with(|| {
-                        el.attrs
-                            .iter()
-                            .map(|x| (x.name.clone(), (x.name_span.line, x.name_span.column)))
-                            .collect()
-                    });
-                    let at = first.get(aname).copied().unwrap_or((0, 0));
-                    self.duplicate(&el.name, aname, p, at);
-                    continue;
+        'restart: loop {
+            // `name_len` is where quick-xml starts reading attributes: the name, or the end of
+            // the last repeat.
+            let tag = BytesStart::from_content(content, prev_end - (start + 1));
+            let mut attrs = tag.attributes();
+            attrs.with_checks(first_of.is_none());
+            for a in attrs {
+                match self.scan_attribute(el, a, &mut first_of, &mut prev_end, inner_end) {
+                    Next::Attribute => {}
+                    Next::Restart => continue 'restart,
+                    Next::Stop => return,
                 }
-                Err(e) => return self.attr_error(&e, aname, n_end, inner_end),
-            };
-            let raw: &str = &attr.value;
-            let v_start = offset_in(src, raw);
-            let v_end = v_start + raw.len();
-            prev_end = v_end + 1;
-            let value = if raw.contains(['&', '<']) {
-                // Every bad reference positioned, and `<` refused (quick-xml stops at the first
-                // bad reference and takes `<` as it is).
-                self.unescape_attr(v_start, v_end)
-            } else {
-                match attr.normalized_value(XmlVersion::Implicit1_0) {
-                    Ok(v) => v.into_owned(),
-                    Err(_) => self.unescape_attr(v_start, v_end),
-                }
-            };
-            if let Some(first) = &mut first_of {
-                let s = self.span(p, aname.len());
-                first.insert(aname.to_string(), (s.line, s.column));
             }
-            el.attrs.push(Attr {
-                name: aname.to_string(),
-                value,
-                name_span: self.span(p, aname.len()),
-                value_span: self.span(v_start, v_end - v_start),
-            });
+            return;
         }
+    }
+
+    /// One item of quick-xml's attribute iterator into `el`; what to do next.
+    fn scan_attribute(
+        &mut self,
+        el: &mut Element,
+        a: Result<quick_xml::events::attributes::Attribute<'_>, AttrError>,
+        first_of: &mut Option<HashMap<String, (u32, u32)>>,
+        prev_end: &mut usize,
+        inner_end: usize,
+    ) -> Next {
+        let src = self.src;
+        let Some((p, aname)) = self.attribute_name(*prev_end, inner_end) else {
+            return Next::Stop;
+        };
+        let n_end = p + aname.len();
+        let attr = match a {
+            Ok(attr) if attr.key.as_ref().len() == aname.len() => attr,
+            // quick-xml ends a name only at `=` or white space: a name that runs into a quote,
+            // `/` or `<` lacks its `=` where the name ends.
+            Ok(_) => {
+                self.no_value(aname, skip_space(src, n_end, inner_end));
+                return Next::Stop;
+            }
+            Err(AttrError::Duplicated(..)) => {
+                // The repeat's value is read (and its errors reported) as any other's.
+                let Some(after) = self.duplicate_value(aname, n_end, inner_end) else {
+                    return Next::Stop;
+                };
+                *prev_end = after;
+                let first = first_of.get_or_insert_with(|| {
+                    el.attrs
+                        .iter()
+                        .map(|x| (x.name.clone(), (x.name_span.line, x.name_span.column)))
+                        .collect()
+                });
+                let at = first.get(aname).copied().unwrap_or((0, 0));
+                self.duplicate(&el.name, aname, p, at);
+                return Next::Restart;
+            }
+            Err(e) => {
+                self.attr_error(&e, aname, n_end, inner_end);
+                return Next::Stop;
+            }
+        };
+        let raw: &str = &attr.value;
+        let v_start = offset_in(src, raw);
+        let v_end = v_start + raw.len();
+        *prev_end = v_end + 1;
+        let value = if raw.contains(['&', '<']) {
+            // Every bad reference positioned, and `<` refused (quick-xml stops at the first
+            // bad reference and takes `<` as it is).
+            self.unescape_attr(v_start, v_end)
+        } else {
+            match attr.normalized_value(XmlVersion::Implicit1_0) {
+                Ok(v) => v.into_owned(),
+                Err(_) => self.unescape_attr(v_start, v_end),
+            }
+        };
+        if let Some(first) = first_of {
+            // After a restart the repeats are ours to find.
+            if let Some(&at) = first.get(aname) {
+                self.duplicate(&el.name, aname, p, at);
+                return Next::Attribute;
+            }
+            let s = self.span(p, aname.len());
+            first.insert(aname.to_string(), (s.line, s.column));
+        }
+        el.attrs.push(Attr {
+            name: aname.to_string(),
+            value,
+            name_span: self.span(p, aname.len()),
+            value_span: self.span(v_start, v_end - v_start),
+        });
+        Next::Attribute
     }
 
     /// The checks quick-xml leaves to its caller before an attribute, in the order the text
@@ -729,7 +765,10 @@ impl<'a> TreeBuilder<'a> {
     fn attribute_name(&mut self, prev_end: usize, inner_end: usize) -> Option<(usize, &'a str)> {
         let src = self.src;
         let p = skip_space(src, prev_end, inner_end);
-        if p == prev_end && p < inner_end {
+        if p >= inner_end {
+            return None;
+        }
+        if p == prev_end {
             let c = next_char(src, p);
             let msg = format!("`{c}` where white space, an attribute or the tag end must be");
             self.error(
@@ -888,6 +927,15 @@ impl<'a> TreeBuilder<'a> {
         push_normalised(&mut out, rest, true);
         out
     }
+}
+
+/// What [`TreeBuilder::scan_attributes`] does after one attribute.
+enum Next {
+    Attribute,
+    /// After a repeat: a new quick-xml iterator from the end of its value.
+    Restart,
+    /// After a syntax error (reported): the rest of the tag is not read.
+    Stop,
 }
 
 /// The byte offset of `part`, a slice of `src`, in `src`.
@@ -1117,6 +1165,26 @@ mod tests {
     fn duplicate_attribute() {
         let text = "<r>\n <link name='a' name='b'/>\n</r>";
         assert_eq!(errs(text), [("duplicate-attribute", 2, 17)]);
+    }
+
+    /// quick-xml's recovery after a repeat skips only to the next white space: a repeat whose
+    /// value holds spaces gave a spurious `malformed-xml` after it (urdf_bad/
+    /// duplicate_attribute.urdf); the iterator is restarted after the repeat's value.
+    #[test]
+    fn a_repeat_with_spaces_in_its_value_is_one_error() {
+        assert_eq!(
+            errs(r#"<axis xyz="0 0 1" xyz="1 0 0"/>"#),
+            [("duplicate-attribute", 1, 19)]
+        );
+        let text = r#"<a x="1 2" x="3 4" y="5 6" x="7" y="8"/>"#;
+        assert_eq!(
+            errs(text),
+            [
+                ("duplicate-attribute", 1, 12),
+                ("duplicate-attribute", 1, 28),
+                ("duplicate-attribute", 1, 34)
+            ]
+        );
     }
 
     #[test]
