@@ -14,7 +14,7 @@ use serde::Deserialize;
 use crate::compile::{self, LoadOptions, TextSource};
 use crate::diagnostics::{Diagnostic, Diagnostics};
 use crate::model::{Model, SourceFile};
-use crate::protocol::{self, Outcome, RunOptions, RunStats, Study};
+use crate::protocol::{self, MeasureKey, Outcome, RunOptions, RunStats, SeriesKey, Study};
 use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, Labels, TorqueReference};
 use crate::spec::{ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 use crate::subject::SubjectRequest;
@@ -193,7 +193,8 @@ pub enum CellKind {
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeasureRef {
-    pub measure: String,
+    /// An outcome key (read by [`MeasureKey`]`::from_str`: a malformed one is a load error).
+    pub measure: MeasureKey,
     pub group: String,
 }
 
@@ -217,7 +218,7 @@ pub struct CellSpec {
     #[serde(default)]
     pub kind: CellKind,
     pub unit: Option<String>,
-    pub measure: Option<String>,
+    pub measure: Option<MeasureKey>,
     pub group: Option<String>,
     pub a: Option<MeasureRef>,
     pub b: Option<MeasureRef>,
@@ -271,34 +272,116 @@ pub struct ChoiceSpec {
     pub twitch_lag: Option<f64>,
 }
 
+/// A figure of `paper.toml`, by its `kind` (an unknown kind, or a field another kind takes, is
+/// a load error at the place toml gives).
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FigureSpec {
+    /// Curves over time (Figs. 2-3): named columns of each series, one panel per series.
+    Time(TimeFigure),
+    /// Isometric and isokinetic torque-angle curves, one panel per direction (Fig. 4).
+    TorqueAngle(TorqueAngleFigure),
+    /// Peak torque over velocity, normalised by an isometric peak, one panel per direction
+    /// (Fig. 5).
+    TorqueVelocity(TorqueVelocityFigure),
+    /// One series' column `y` over its column `x`, one curve per group.
+    SeriesXy(SeriesXyFigure),
+    /// Every muscle's moment arm about a joint over an angle range (reference group's model).
+    MomentArms(MomentArmsFigure),
+}
+
+impl FigureSpec {
+    /// The file name without its extension (a path name).
+    pub fn file(&self) -> &str {
+        match self {
+            FigureSpec::Time(f) => &f.file,
+            FigureSpec::TorqueAngle(f) => &f.file,
+            FigureSpec::TorqueVelocity(f) => &f.file,
+            FigureSpec::SeriesXy(f) => &f.file,
+            FigureSpec::MomentArms(f) => &f.file,
+        }
+    }
+
+    pub fn title(&self) -> &str {
+        match self {
+            FigureSpec::Time(f) => &f.title,
+            FigureSpec::TorqueAngle(f) => &f.title,
+            FigureSpec::TorqueVelocity(f) => &f.title,
+            FigureSpec::SeriesXy(f) => &f.title,
+            FigureSpec::MomentArms(f) => &f.title,
+        }
+    }
+}
+
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct FigureSpec {
-    /// A path name ([`crate::names`]): the file name of the figure without its extension.
+pub struct TimeFigure {
     #[serde(deserialize_with = "path_name")]
     pub file: String,
     pub title: String,
-    pub kind: String,
-    pub series: Option<String>,
-    #[serde(default)]
+    /// The series shown, one panel each.
+    pub series: Vec<SeriesKey>,
     pub groups: Vec<String>,
-    #[serde(default)]
+    /// Columns of each series drawn over `time_s` (an `excitation` column is drawn x 100).
     pub columns: Vec<String>,
-    #[serde(default)]
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueAngleFigure {
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+    pub title: String,
     pub directions: Vec<String>,
-    pub isometric: Option<String>,
-    pub isokinetic: Option<String>,
-    #[serde(default)]
+    pub groups: Vec<String>,
+    /// The torque-angle protocol.
+    pub isometric: String,
+    /// The isokinetic protocol, and the speeds (deg/s) of its runs shown.
+    pub isokinetic: String,
     pub speeds: Vec<f64>,
-    pub normalise_by: Option<String>,
-    pub x: Option<String>,
-    pub y: Option<String>,
-    pub joint: Option<String>,
-    pub from_deg: Option<f64>,
-    pub to_deg: Option<f64>,
-    /// A note under the chart.
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueVelocityFigure {
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+    pub title: String,
+    pub directions: Vec<String>,
+    pub groups: Vec<String>,
+    pub isokinetic: String,
+    /// The protocol whose peak torque of the direction normalises the curve.
+    pub normalise_by: String,
+    /// A note under each chart.
     pub note: Option<String>,
-    /// The y axis title, instead of the kind's own (`series_xy`, `moment_arms`).
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeriesXyFigure {
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+    pub title: String,
+    pub series: SeriesKey,
+    pub groups: Vec<String>,
+    pub x: String,
+    pub y: String,
+    /// The y axis title (default: net torque, signed by the joint's positive direction).
+    pub y_title: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MomentArmsFigure {
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+    pub title: String,
+    /// The coordinate (URDF joint) the moment arms are about.
+    pub joint: String,
+    /// The angle range, deg.
+    pub from_deg: f64,
+    pub to_deg: f64,
+    /// The y axis title (default: moment arm, signed by the joint's positive direction).
     pub y_title: Option<String>,
 }
 
@@ -693,7 +776,7 @@ fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, 
         .get(&m.group)
         .ok_or_else(|| format!("no group `{}`", m.group))?
         .values
-        .get(m.measure.as_str())
+        .get(&m.measure)
         .copied()
         .ok_or_else(|| {
             format!(

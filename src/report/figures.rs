@@ -6,8 +6,11 @@ use std::fmt::Write as _;
 use super::csv;
 
 use crate::plot::{palette, Chart, Figure, Series};
-use crate::protocol::{fmt_speed, Outcome, Quantity, Series as DataSeries, SeriesKey};
-use crate::reproduce::{FigureSpec, Reproduction};
+use crate::protocol::{Outcome, Quantity, Series as DataSeries, SeriesKey, Sweep};
+use crate::reproduce::{
+    FigureSpec, MomentArmsFigure, Reproduction, SeriesXyFigure, TimeFigure, TorqueAngleFigure,
+    TorqueVelocityFigure,
+};
 use crate::spec::protocols::Mode;
 
 /// A figure and the CSV of its curves.
@@ -67,241 +70,245 @@ pub fn figures(rep: &Reproduction, header: &[String]) -> Vec<Drawn> {
         .collect()
 }
 
+/// The charts of a figure and the names of its CSV's x and y columns.
+type Charts = (Vec<Chart>, &'static str, &'static str);
+
 fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn> {
     let mut header = header.to_vec();
     header.push(format!(
         "{} (variant {})",
-        f.title,
+        f.title(),
         rep.default_result().config.name
     ));
-    let (charts, x, y) = match f.kind.as_str() {
-        "time" => {
-            let series: Vec<&str> = f
-                .series
-                .as_deref()
-                .unwrap_or("")
-                .split_whitespace()
-                .collect();
-            let charts: Vec<Chart> = series
-                .iter()
-                .map(|key| {
-                    let key: SeriesKey = key
-                        .parse()
-                        .unwrap_or_else(|_| SeriesKey::new(key, "", None));
-                    let dir = key.direction();
-                    let joint = rep
-                        .labels
-                        .joint(rep.labels.joint_of(dir).unwrap_or("joint"));
-                    let mut c = Chart::new(
-                        format!("{} ({})", rep.labels.direction(dir), key.protocol()),
-                        "time (s)",
-                        if f.columns.iter().any(|c| c.contains("excitation")) {
-                            "torque (N m) / excitation x 100"
-                        } else {
-                            "torque (N m)"
-                        },
-                    );
-                    let mut k = 0;
-                    for g in &f.groups {
-                        let Some(s) = outcome(rep, g).and_then(|o| o.series.get(&key)) else {
-                            continue;
-                        };
-                        for col in &f.columns {
-                            let mut pts = xy(s, "time_s", col);
-                            let label = if col.contains("excitation") {
-                                for p in &mut pts {
-                                    p.1 *= 100.0;
-                                }
-                                format!("{}: agonist excitation x 100", group_label(rep, g))
-                            } else {
-                                format!("{}: net {joint} torque", group_label(rep, g))
-                            };
-                            c.series.push(if col.contains("excitation") {
-                                Series::dashed(label, pts, palette(k))
-                            } else {
-                                Series::line(label, pts, palette(k))
-                            });
-                            k += 1;
-                        }
-                    }
-                    c
-                })
-                .collect();
-            (charts, "time_s", "value")
-        }
-        "torque_angle" => {
-            let iso = f.isometric.as_deref().unwrap_or("isometric_torque_angle");
-            let kin = f.isokinetic.as_deref().unwrap_or("isokinetic");
-            let charts = f
-                .directions
-                .iter()
-                .map(|d| {
-                    let mut c = Chart::new(
-                        rep.labels.direction(d).to_string(),
-                        rep.labels
-                            .angle_axis(rep.labels.joint_of(d).unwrap_or("joint")),
-                        "peak-effort torque (N m)",
-                    );
-                    let mut k = 0;
-                    for g in &f.groups {
-                        let Some(o) = outcome(rep, g) else { continue };
-                        if let Some(s) = o.series.get(format!("{iso}.{d}").as_str()) {
-                            c.series.push(Series::line(
-                                format!("{}: isometric", group_label(rep, g)),
-                                xy(s, "angle_deg", "torque_nm"),
-                                palette(k),
-                            ));
-                            k += 1;
-                        }
-                        for sp in &f.speeds {
-                            for mode in ["shortening", "lengthening"] {
-                                let key =
-                                    format!("{kin}.{d}.{mode}_{}", fmt_speed(sp.to_radians()));
-                                if let Some(s) = o.series.get(key.as_str()) {
-                                    let label =
-                                        format!("{}: {sp} deg/s {mode}", group_label(rep, g));
-                                    let pts = xy(s, "angle_deg", "torque_nm");
-                                    c.series.push(if mode == "lengthening" {
-                                        Series::dashed(label, pts, palette(k))
-                                    } else {
-                                        Series::line(label, pts, palette(k))
-                                    });
-                                    k += 1;
-                                }
-                            }
-                        }
-                    }
-                    c
-                })
-                .collect();
-            (charts, "angle_deg", "torque_nm")
-        }
-        "torque_velocity" => {
-            let kin = f.isokinetic.as_deref().unwrap_or("isokinetic");
-            let norm = f.normalise_by.as_deref().unwrap_or("rapid_isometric");
-            let charts = f
-                .directions
-                .iter()
-                .map(|d| {
-                    let joint = rep.labels.joint(rep.labels.joint_of(d).unwrap_or("joint"));
-                    let mut c = Chart::new(
-                        rep.labels.direction(d).to_string(),
-                        format!("{joint} velocity (deg/s, + = lengthening, - = shortening)"),
-                        format!("peak torque / {} peak torque", norm.replace('_', "-")),
-                    );
-                    c.note = f.note.clone();
-                    for (k, g) in f.groups.iter().enumerate() {
-                        let Some(o) = outcome(rep, g) else { continue };
-                        let iso_key = SeriesKey::new(norm, d, None).measure(Quantity::PeakTorque);
-                        let Some(iso) = o.values.get(&iso_key) else {
-                            continue;
-                        };
-                        let mut pts = vec![(0.0, 1.0)];
-                        for (key, v) in &o.values {
-                            let s = key.series();
-                            let Some(sweep) = s.sweep() else { continue };
-                            if s.protocol() != kin
-                                || s.direction() != d
-                                || key.quantity() != Quantity::PeakTorque
-                            {
-                                continue;
-                            }
-                            let sp = sweep.speed_deg_s();
-                            let x = match sweep.mode {
-                                Mode::Lengthening => sp,
-                                Mode::Shortening => -sp,
-                            };
-                            pts.push((x, v / iso));
-                        }
-                        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                        c.series
-                            .push(Series::line(group_label(rep, g), pts, palette(k)));
-                    }
-                    c
-                })
-                .collect();
-            (charts, "velocity_deg_s", "normalised_peak_torque")
-        }
-        "series_xy" => {
-            let key = f.series.clone().unwrap_or_default();
-            let (xk, yk) = (
-                f.x.clone().unwrap_or_default(),
-                f.y.clone().unwrap_or_default(),
-            );
-            let joint = key
-                .parse::<SeriesKey>()
-                .ok()
-                .and_then(|k| rep.labels.joint_of(k.direction()).map(str::to_string))
-                .unwrap_or_else(|| "joint".into());
-            let mut c = Chart::new(
-                f.title.clone(),
-                rep.labels.angle_axis(&joint),
-                f.y_title
-                    .clone()
-                    .unwrap_or_else(|| match rep.labels.positive(&joint) {
-                        Some(p) => format!("net torque (N m, + = {p})"),
-                        None => "net torque (N m)".into(),
-                    }),
-            );
-            for (k, g) in f.groups.iter().enumerate() {
-                if let Some(s) = outcome(rep, g).and_then(|o| o.series.get(key.as_str())) {
-                    c.series.push(Series::line(
-                        group_label(rep, g),
-                        xy(s, &xk, &yk),
-                        palette(k),
-                    ));
-                }
-            }
-            (vec![c], "angle_deg", "torque_nm")
-        }
-        "moment_arms" => {
-            // The first group of the paper file (the reference subject: young male).
-            let first = rep.paper.group.first()?;
-            let model = rep.default_result().models.get(&first.key)?;
-            let joint = model.coordinate(f.joint.as_deref().unwrap_or(""))?.0;
-            let (from, to) = (f.from_deg.unwrap_or(15.0), f.to_deg.unwrap_or(-45.0));
-            let name = &model.coordinates[joint].name;
-            let mut c = Chart::new(
-                format!("moment arms about {name}"),
-                rep.labels.angle_axis(name),
-                f.y_title
-                    .clone()
-                    .unwrap_or_else(|| match rep.labels.positive(name) {
-                        Some(p) => format!("moment arm (mm, + = {p} moment)"),
-                        None => "moment arm (mm)".into(),
-                    }),
-            );
-            let mut q = vec![0.0; model.nq()];
-            for (name, v) in &rep.holds {
-                if let Some(c) = model.coordinate(name) {
-                    q[c.0] = *v;
-                }
-            }
-            let curves = crate::report::moment_arm_curves(model, &q, joint, from, to, 1.0).ok()?;
-            for (k, (name, pts)) in curves.into_iter().enumerate() {
-                c.series.push(Series::line(
-                    name,
-                    pts.into_iter().map(|(a, r, _)| (a, r * 1000.0)).collect(),
-                    palette(k),
-                ));
-            }
-            (vec![c], "angle_deg", "moment_arm_mm")
-        }
-        _ => return None,
+    let (charts, x, y) = match f {
+        FigureSpec::Time(t) => time_charts(rep, t),
+        FigureSpec::TorqueAngle(t) => torque_angle_charts(rep, t),
+        FigureSpec::TorqueVelocity(t) => torque_velocity_charts(rep, t),
+        FigureSpec::SeriesXy(s) => series_xy_chart(rep, s),
+        FigureSpec::MomentArms(m) => moment_arm_chart(rep, m)?,
     };
     let csv = curves_csv(&header, x, y, &charts);
     let mut fig = Figure::row(charts, W, H);
     let single = fig.panels.len() == 1;
     if let Some(first) = fig.panels.first_mut() {
         if single {
-            first.title = f.title.clone();
+            first.title = f.title().to_string();
         } else {
-            first.title = format!("{} | {}", f.title, first.title);
+            first.title = format!("{} | {}", f.title(), first.title);
         }
     }
     Some(Drawn {
-        file: f.file.clone(),
+        file: f.file().to_string(),
         figure: fig,
         csv,
     })
+}
+
+/// The label of the joint a direction moves (`joint` when the file has no such direction).
+fn joint_of<'a>(rep: &'a Reproduction, direction: &str) -> &'a str {
+    rep.labels.joint_of(direction).unwrap_or("joint")
+}
+
+/// One panel per series: the chosen columns of every group over time.
+fn time_charts(rep: &Reproduction, f: &TimeFigure) -> Charts {
+    let excitation = f.columns.iter().any(|c| c.contains("excitation"));
+    let charts = f
+        .series
+        .iter()
+        .map(|key| {
+            let dir = key.direction();
+            let joint = rep.labels.joint(joint_of(rep, dir));
+            let mut c = Chart::new(
+                format!("{} ({})", rep.labels.direction(dir), key.protocol()),
+                "time (s)",
+                if excitation {
+                    "torque (N m) / excitation x 100"
+                } else {
+                    "torque (N m)"
+                },
+            );
+            let mut k = 0;
+            for g in &f.groups {
+                let Some(s) = outcome(rep, g).and_then(|o| o.series.get(key)) else {
+                    continue;
+                };
+                for col in &f.columns {
+                    let mut pts = xy(s, "time_s", col);
+                    let series = if col.contains("excitation") {
+                        for p in &mut pts {
+                            p.1 *= 100.0;
+                        }
+                        let label = format!("{}: agonist excitation x 100", group_label(rep, g));
+                        Series::dashed(label, pts, palette(k))
+                    } else {
+                        let label = format!("{}: net {joint} torque", group_label(rep, g));
+                        Series::line(label, pts, palette(k))
+                    };
+                    c.series.push(series);
+                    k += 1;
+                }
+            }
+            c
+        })
+        .collect();
+    (charts, "time_s", "value")
+}
+
+/// One panel per direction: every group's isometric curve and isokinetic runs.
+fn torque_angle_charts(rep: &Reproduction, f: &TorqueAngleFigure) -> Charts {
+    let charts = f
+        .directions
+        .iter()
+        .map(|d| {
+            let mut c = Chart::new(
+                rep.labels.direction(d).to_string(),
+                rep.labels.angle_axis(joint_of(rep, d)),
+                "peak-effort torque (N m)",
+            );
+            let mut k = 0;
+            for g in &f.groups {
+                let Some(o) = outcome(rep, g) else { continue };
+                if let Some(s) = o.series.get(&SeriesKey::new(&f.isometric, d, None)) {
+                    c.series.push(Series::line(
+                        format!("{}: isometric", group_label(rep, g)),
+                        xy(s, "angle_deg", "torque_nm"),
+                        palette(k),
+                    ));
+                    k += 1;
+                }
+                for sp in &f.speeds {
+                    for mode in [Mode::Shortening, Mode::Lengthening] {
+                        let sweep = Sweep {
+                            mode,
+                            speed: sp.to_radians(),
+                        };
+                        let Some(s) = o.series.get(&SeriesKey::new(&f.isokinetic, d, Some(sweep)))
+                        else {
+                            continue;
+                        };
+                        let label = format!("{}: {sp} deg/s {}", group_label(rep, g), mode.name());
+                        let pts = xy(s, "angle_deg", "torque_nm");
+                        c.series.push(match mode {
+                            Mode::Lengthening => Series::dashed(label, pts, palette(k)),
+                            Mode::Shortening => Series::line(label, pts, palette(k)),
+                        });
+                        k += 1;
+                    }
+                }
+            }
+            c
+        })
+        .collect();
+    (charts, "angle_deg", "torque_nm")
+}
+
+/// One panel per direction: each group's isokinetic peak torques over the signed speed,
+/// divided by the normalising protocol's peak torque.
+fn torque_velocity_charts(rep: &Reproduction, f: &TorqueVelocityFigure) -> Charts {
+    let charts = f
+        .directions
+        .iter()
+        .map(|d| {
+            let joint = rep.labels.joint(joint_of(rep, d));
+            let mut c = Chart::new(
+                rep.labels.direction(d).to_string(),
+                format!("{joint} velocity (deg/s, + = lengthening, - = shortening)"),
+                format!(
+                    "peak torque / {} peak torque",
+                    f.normalise_by.replace('_', "-")
+                ),
+            );
+            c.note = f.note.clone();
+            for (k, g) in f.groups.iter().enumerate() {
+                let Some(o) = outcome(rep, g) else { continue };
+                let iso_key =
+                    SeriesKey::new(&f.normalise_by, d, None).measure(Quantity::PeakTorque);
+                let Some(iso) = o.values.get(&iso_key) else {
+                    continue;
+                };
+                let mut pts = vec![(0.0, 1.0)];
+                for (key, v) in &o.values {
+                    let s = key.series();
+                    let Some(sweep) = s.sweep() else { continue };
+                    if s.protocol() != f.isokinetic
+                        || s.direction() != d
+                        || key.quantity() != Quantity::PeakTorque
+                    {
+                        continue;
+                    }
+                    let sp = sweep.speed_deg_s();
+                    let x = match sweep.mode {
+                        Mode::Lengthening => sp,
+                        Mode::Shortening => -sp,
+                    };
+                    pts.push((x, v / iso));
+                }
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                c.series
+                    .push(Series::line(group_label(rep, g), pts, palette(k)));
+            }
+            c
+        })
+        .collect();
+    (charts, "velocity_deg_s", "normalised_peak_torque")
+}
+
+/// One series' columns `x` and `y`, a curve per group.
+fn series_xy_chart(rep: &Reproduction, f: &SeriesXyFigure) -> Charts {
+    let joint = joint_of(rep, f.series.direction());
+    let y_title = f
+        .y_title
+        .clone()
+        .unwrap_or_else(|| match rep.labels.positive(joint) {
+            Some(p) => format!("net torque (N m, + = {p})"),
+            None => "net torque (N m)".into(),
+        });
+    let mut c = Chart::new(f.title.clone(), rep.labels.angle_axis(joint), y_title);
+    for (k, g) in f.groups.iter().enumerate() {
+        if let Some(s) = outcome(rep, g).and_then(|o| o.series.get(&f.series)) {
+            c.series.push(Series::line(
+                group_label(rep, g),
+                xy(s, &f.x, &f.y),
+                palette(k),
+            ));
+        }
+    }
+    (vec![c], "angle_deg", "torque_nm")
+}
+
+/// Every muscle's moment arm about the joint over the range, on the model of the paper file's
+/// first group (the reference subject), at the protocols' held posture.
+fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Option<Charts> {
+    let first = rep.paper.group.first()?;
+    let model = rep.default_result().models.get(&first.key)?;
+    let joint = model.coordinate(&f.joint)?.0;
+    let name = &model.coordinates[joint].name;
+    let y_title = f
+        .y_title
+        .clone()
+        .unwrap_or_else(|| match rep.labels.positive(name) {
+            Some(p) => format!("moment arm (mm, + = {p} moment)"),
+            None => "moment arm (mm)".into(),
+        });
+    let mut c = Chart::new(
+        format!("moment arms about {name}"),
+        rep.labels.angle_axis(name),
+        y_title,
+    );
+    let mut q = vec![0.0; model.nq()];
+    for (name, v) in &rep.holds {
+        if let Some(c) = model.coordinate(name) {
+            q[c.0] = *v;
+        }
+    }
+    let curves =
+        crate::report::moment_arm_curves(model, &q, joint, f.from_deg, f.to_deg, 1.0).ok()?;
+    for (k, (name, pts)) in curves.into_iter().enumerate() {
+        c.series.push(Series::line(
+            name,
+            pts.into_iter().map(|(a, r, _)| (a, r * 1000.0)).collect(),
+            palette(k),
+        ));
+    }
+    Some((vec![c], "angle_deg", "moment_arm_mm"))
 }

@@ -13,6 +13,7 @@ mod opensim_fixtures;
 mod opensim_protocol;
 mod output_rules;
 mod overrides;
+mod paper_file;
 mod param_table;
 mod paths;
 mod pinocchio;
