@@ -608,20 +608,13 @@ fn load_model(
     compile::compile_spec(files.model_spec()?, &opts).map(|(m, _)| m)
 }
 
-/// Run the reproduction.
-pub fn reproduce(
-    files: &ModelFiles,
+/// The configurations to run: the default (or the only) variant first, the paper file's other
+/// variants, then each modelling choice on the first; and how many of them are variants.
+fn configurations(
+    paper: &PaperSpec,
     opts: &ReproduceOptions,
-) -> Result<Reproduction, ReproduceError> {
-    let paper =
-        parse_paper(&files.paper).map_err(|d| ReproduceError::Load(Diagnostics(vec![d])))?;
-    let (pfile, mut warnings) = protocol_spec::parse(&files.protocols.name, &files.protocols.text)
-        .map_err(ReproduceError::Load)?;
-    // The default variant, from the muscle file.
-    let spec = files.model_spec().map_err(ReproduceError::Load)?;
-    let mfile = &spec.muscles.file;
-    warnings.extend(spec.muscles.warnings.clone());
-    let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
+    default_variant: Option<String>,
+) -> Result<(Vec<Config>, usize), ReproduceError> {
     let run_base = RunOptions {
         rtol: opts.rtol,
         atol: opts.atol,
@@ -678,6 +671,24 @@ pub fn reproduce(
             });
         }
     }
+    Ok((configs, n_variants))
+}
+
+/// Run the reproduction.
+pub fn reproduce(
+    files: &ModelFiles,
+    opts: &ReproduceOptions,
+) -> Result<Reproduction, ReproduceError> {
+    let paper =
+        parse_paper(&files.paper).map_err(|d| ReproduceError::Load(Diagnostics(vec![d])))?;
+    let (pfile, mut warnings) = protocol_spec::parse(&files.protocols.name, &files.protocols.text)
+        .map_err(ReproduceError::Load)?;
+    // The default variant, from the muscle file.
+    let spec = files.model_spec().map_err(ReproduceError::Load)?;
+    let mfile = &spec.muscles.file;
+    warnings.extend(spec.muscles.warnings.clone());
+    let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
+    let (configs, n_variants) = configurations(&paper, opts, default_variant.clone())?;
     // Every (configuration, group) is independent.
     let jobs: Vec<(usize, usize)> = (0..configs.len())
         .flat_map(|c| (0..paper.group.len()).map(move |g| (c, g)))

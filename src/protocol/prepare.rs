@@ -92,9 +92,25 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
             agonists,
         });
     }
-    // Test angles and ranges outside the URDF limits: warnings, not errors (OpenSim models
-    // exceed limits by design where a coordinate is not clamped; musclesim uses the angle as
-    // given).
+    limit_warnings(model, file, &mut d);
+    if d.has_errors() {
+        return Err(d);
+    }
+    Ok((
+        Study {
+            integrator: file.integrator.clone(),
+            file: file.clone(),
+            holds,
+            directions,
+        },
+        d,
+    ))
+}
+
+/// Test angles and ranges outside the URDF limits: warnings, not errors (OpenSim models
+/// exceed limits by design where a coordinate is not clamped; musclesim uses the angle as
+/// given).
+fn limit_warnings(model: &Model, file: &ProtocolFile, d: &mut Diagnostics) {
     for p in &file.protocols {
         for t in &p.tests {
             let Some(dir) = file
@@ -124,18 +140,6 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
             }
         }
     }
-    if d.has_errors() {
-        return Err(d);
-    }
-    Ok((
-        Study {
-            integrator: file.integrator.clone(),
-            file: file.clone(),
-            holds,
-            directions,
-        },
-        d,
-    ))
 }
 
 /// An `outside-limits` warning when `value` (rad or m) of coordinate `c` lies outside its

@@ -154,7 +154,26 @@ pub fn report_md(rep: &Reproduction, figures: &[String]) -> String {
         let _ = writeln!(out, "## {}\n", t.name);
         table_md(rep, &t.name, &mut out);
     }
-    // Declared misses.
+    misses_md(rep, &mut out);
+    choices_md(rep, &mut out);
+    out.push_str("## Qualitative findings\n\n");
+    for (claim, ok) in qualitative(rep) {
+        let _ = writeln!(
+            out,
+            "- {} {claim}",
+            if ok { "[x]" } else { "[ ] NOT REPRODUCED:" }
+        );
+    }
+    out.push_str("\n## Figures\n\nThe paper's figures have no tabulated data: comparing them with musclesim's is visual.\n\n");
+    for f in figures {
+        let _ = writeln!(out, "- `{f}.svg` / `{f}.png`");
+    }
+    out.push('\n');
+    out
+}
+
+/// The declared misses of the default variant, when any cell declares one.
+fn misses_md(rep: &Reproduction, out: &mut String) {
     let misses: Vec<&CellSpec> = rep.paper.cell.iter().filter(|c| c.miss.is_some()).collect();
     if !misses.is_empty() {
         out.push_str("## Declared misses (default variant)\n\n| cell | paper | musclesim | pinned | reason |\n|---|---:|---:|---:|---|\n");
@@ -180,7 +199,10 @@ pub fn report_md(rep: &Reproduction, figures: &[String]) -> String {
         }
         out.push('\n');
     }
-    // Modelling choices.
+}
+
+/// Each modelling choice's effect on every scored cell, when the run has choices.
+fn choices_md(rep: &Reproduction, out: &mut String) {
     if !rep.choices.is_empty() {
         out.push_str("## Modelling choices\n\nEach choice is applied alone on top of the default variant; the entries are its effect on each cell (musclesim's value with the choice minus without it; ms, N m, W or points), and the last row counts the cells within tolerance.\n\n");
         let mut head = String::from("| cell | default |");
@@ -217,20 +239,6 @@ pub fn report_md(rep: &Reproduction, figures: &[String]) -> String {
         }
         out.push_str("\n\n");
     }
-    out.push_str("## Qualitative findings\n\n");
-    for (claim, ok) in qualitative(rep) {
-        let _ = writeln!(
-            out,
-            "- {} {claim}",
-            if ok { "[x]" } else { "[ ] NOT REPRODUCED:" }
-        );
-    }
-    out.push_str("\n## Figures\n\nThe paper's figures have no tabulated data: comparing them with musclesim's is visual.\n\n");
-    for f in figures {
-        let _ = writeln!(out, "- `{f}.svg` / `{f}.png`");
-    }
-    out.push('\n');
-    out
 }
 
 fn value(rep: &Reproduction, id: &str) -> f64 {

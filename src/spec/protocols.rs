@@ -915,19 +915,7 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     }
     // The range of a torque-angle or isokinetic protocol must not be empty.
     if let (Some(f), Some(t)) = (&from, &to) {
-        if f.value == t.value {
-            d.push(
-                err(
-                    "empty-range",
-                    &t.span,
-                    format!(
-                        "`to_deg` equals `from_deg` ({} deg): the range is empty",
-                        t.value
-                    ),
-                )
-                .with_expected("`to_deg` different from `from_deg`"),
-            );
-        }
+        empty_range(f, t, "", "range", d);
     }
     let power = c
         .child("power")
@@ -1047,6 +1035,33 @@ fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
     })
 }
 
+/// `empty-range` at `to` when `to_deg` equals `from_deg` (`whose`: "" or "the power window's ";
+/// `noun`: what is empty). Returns whether it is empty.
+fn empty_range(
+    from: &Spanned<f64>,
+    to: &Spanned<f64>,
+    whose: &str,
+    noun: &str,
+    d: &mut Diagnostics,
+) -> bool {
+    if from.value != to.value {
+        return false;
+    }
+    let its = if whose.is_empty() { "" } else { "its " };
+    d.push(
+        err(
+            "empty-range",
+            &to.span,
+            format!(
+                "{whose}`to_deg` equals {its}`from_deg` ({} deg): the {noun} is empty",
+                to.value
+            ),
+        )
+        .with_expected("`to_deg` different from `from_deg`"),
+    );
+    true
+}
+
 /// A `<power>` window, checked against the protocol's kind and range (`from_deg`, `to_deg`).
 fn read_power(
     p: &Element,
@@ -1086,19 +1101,8 @@ fn read_power(
         ok
     });
     if let (Some(f), Some(t)) = (&from, &to) {
-        if f.value == t.value {
-            d.push(
-                err(
-                    "empty-range",
-                    &t.span,
-                    format!(
-                        "the power window's `to_deg` equals its `from_deg` ({} deg): the window is empty",
-                        t.value
-                    ),
-                )
-                .with_expected("`to_deg` different from `from_deg`"),
-            );
-        } else if let Some((a, b)) = range.filter(|(a, b)| a.value != b.value) {
+        let empty = empty_range(f, t, "the power window's ", "window", d);
+        if let Some((a, b)) = range.filter(|(a, b)| !empty && a.value != b.value) {
             let (lo, hi) = (a.value.min(b.value), a.value.max(b.value));
             if let Some(out) = [f, t].into_iter().find(|x| !(lo..=hi).contains(&x.value)) {
                 d.push(
