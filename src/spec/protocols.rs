@@ -500,23 +500,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
         return None;
     }
     let mut r = AttrReader::new(root);
-    let mut format = FORMAT_VERSION;
-    if let Some(f) = r.required_number("format", d) {
-        if (OLDEST_FORMAT..=FORMAT_VERSION).any(|v| f.value == v as f64) {
-            format = f.value as u32;
-        } else {
-            d.push(
-                err(
-                    "unsupported-format",
-                    &f.span,
-                    format!("format version {} is not supported", f.value),
-                )
-                .with_expected(format!(
-                    "format=\"{FORMAT_VERSION}\" (format {OLDEST_FORMAT} files are read too)"
-                )),
-            );
-        }
-    }
+    let format = read_format(&mut r, d);
     let muscles = r.required_string("muscles", d);
     r.finish(&["format", "muscles"], d);
     check_children(root, &["integrator", "hold", "direction", "protocol"], d);
@@ -534,106 +518,10 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
                 integrator = read_integrator(c, &integrator, d);
             }
             "hold" => {
-                let mut r = AttrReader::new(c);
-                let joint = r.required_string("joint", d);
-                let deg = r.number("angle_deg", d);
-                let val = r.number("value", d);
-                r.finish(&["joint", "angle_deg", "value"], d);
-                check_children(c, &[], d);
-                // Presence decides, not the parse: a bad number is already reported once.
-                let value = match (c.attr("angle_deg").is_some(), c.attr("value").is_some()) {
-                    (true, false) => deg.map(|a| (a.value.to_radians(), a.span)),
-                    (false, true) => val.map(|v| (v.value, v.span)),
-                    _ => {
-                        d.push(
-                            err(
-                                "missing-attribute",
-                                &c.span,
-                                "`<hold>` needs exactly one of `angle_deg` or `value`",
-                            )
-                            .with_expected(
-                                "`angle_deg=\"...\"` (revolute) or `value=\"...\"` (rad or m)",
-                            ),
-                        );
-                        None
-                    }
-                };
-                if let (Some(joint), Some((value, value_span))) = (joint, value) {
-                    // Two holds of one joint: the second would silently win.
-                    if let Some(first) = holds.iter().find(|h| h.joint.value == joint.value) {
-                        d.push(
-                            err(
-                                "duplicate-hold",
-                                &joint.span,
-                                format!(
-                                    "joint `{}` is held twice (first at line {}, column {})",
-                                    joint.value, first.joint.span.line, first.joint.span.column
-                                ),
-                            )
-                            .with_expected("one `<hold>` per joint"),
-                        );
-                    } else {
-                        holds.push(Hold {
-                            joint,
-                            value,
-                            value_span,
-                        });
-                    }
-                }
+                read_hold(c, &mut holds, d);
             }
             "direction" => {
-                let mut r = AttrReader::new(c);
-                let name = r.required_string("name", d);
-                if let Some(n) = &name {
-                    check_path_name("direction name", &n.value, &n.span, d);
-                }
-                let label = r.string("label");
-                let joint = r.required_string("joint", d);
-                let sign = r.required_number("sign", d);
-                let agonists = r.string("agonists").map(|s| {
-                    token_spans(&s)
-                        .into_iter()
-                        .map(|(span, value)| Spanned { value, span })
-                        .collect()
-                });
-                // `joint_label` is format 2; in a format 1 file it is an unknown attribute.
-                let joint_label = if format >= 2 {
-                    r.string("joint_label")
-                } else {
-                    None
-                };
-                let attrs = ["name", "label", "joint", "sign", "agonists", "joint_label"];
-                r.finish(&attrs[..if format >= 2 { 6 } else { 5 }], d);
-                check_children(c, &[], d);
-                if let Some(s) = &sign {
-                    if s.value != 1.0 && s.value != -1.0 {
-                        d.push(
-                            err(
-                                "out-of-range",
-                                &s.span,
-                                format!("sign {} is not +1 or -1", s.value),
-                            )
-                            .with_expected("`1` or `-1`"),
-                        );
-                    }
-                }
-                if let (Some(name), Some(joint), Some(sign)) = (name, joint, sign) {
-                    if directions.iter().any(|x| x.name.value == name.value) {
-                        d.push(err(
-                            "duplicate-direction",
-                            &name.span,
-                            format!("direction `{}` is defined twice", name.value),
-                        ));
-                    }
-                    directions.push(DirectionSpec {
-                        label: label.map(|l| l.value).unwrap_or_else(|| name.value.clone()),
-                        name,
-                        joint,
-                        sign: sign.value,
-                        agonists,
-                        joint_label,
-                    });
-                }
+                read_direction(c, format, &mut directions, d);
             }
             "protocol" => {
                 if let Some(p) = read_protocol(c, d) {
@@ -657,52 +545,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
     }
     check_counts(root, &integrator, &protocols, d);
     check_joint_labels(&directions, d);
-    // Tests must name defined directions, and a tested joint cannot also be held (the
-    // protocol drives it: the hold would be ignored for that protocol and kept for the others).
-    let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
-    for h in &holds {
-        let tested = protocols.iter().find_map(|p| {
-            p.tests.iter().find_map(|t| {
-                directions
-                    .iter()
-                    .find(|x| x.name.value == t.direction.value && x.joint.value == h.joint.value)
-                    .map(|dir| (p, t, dir))
-            })
-        });
-        if let Some((p, t, dir)) = tested {
-            d.push(
-                err(
-                    "held-tested-joint",
-                    &h.joint.span,
-                    format!(
-                        "joint `{}` is held, but protocol `{}` tests it (direction `{}`, line {})",
-                        h.joint.value, p.name.value, dir.name.value, t.span.line
-                    ),
-                )
-                .with_expected("holds only of joints that no tested direction moves")
-                .with_hint("remove the `<hold>`, or test a direction of another joint"),
-            );
-        }
-    }
-    for p in &protocols {
-        for t in &p.tests {
-            if !names.contains(&t.direction.value.as_str()) {
-                let mut diag = err(
-                    "unknown-direction",
-                    &t.direction.span,
-                    format!(
-                        "protocol `{}` tests unknown direction `{}`",
-                        p.name.value, t.direction.value
-                    ),
-                )
-                .with_expected(one_of(&names));
-                if let Some(h) = did_you_mean(&t.direction.value, names.iter().copied()) {
-                    diag = diag.with_hint(h);
-                }
-                d.push(diag);
-            }
-        }
-    }
+    check_tests(&holds, &directions, &protocols, d);
     Some(ProtocolFile {
         index: index.clone(),
         format,
@@ -746,6 +589,191 @@ fn check_joint_labels(directions: &[DirectionSpec], d: &mut Diagnostics) {
     }
 }
 
+/// The root's `format`: a version this reader reads, else `unsupported-format` (and the
+/// file is read as the newest).
+fn read_format(r: &mut AttrReader<'_>, d: &mut Diagnostics) -> u32 {
+    let mut format = FORMAT_VERSION;
+    if let Some(f) = r.required_number("format", d) {
+        if (OLDEST_FORMAT..=FORMAT_VERSION).any(|v| f.value == v as f64) {
+            format = f.value as u32;
+        } else {
+            d.push(
+                err(
+                    "unsupported-format",
+                    &f.span,
+                    format!("format version {} is not supported", f.value),
+                )
+                .with_expected(format!(
+                    "format=\"{FORMAT_VERSION}\" (format {OLDEST_FORMAT} files are read too)"
+                )),
+            );
+        }
+    }
+    format
+}
+
+/// Tests must name defined directions, and a tested joint cannot also be held (the protocol
+/// drives it: the hold would be ignored for that protocol and kept for the others).
+fn check_tests(
+    holds: &[Hold],
+    directions: &[DirectionSpec],
+    protocols: &[ProtocolSpec],
+    d: &mut Diagnostics,
+) {
+    let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
+    for h in holds {
+        let tested = protocols.iter().find_map(|p| {
+            p.tests.iter().find_map(|t| {
+                directions
+                    .iter()
+                    .find(|x| x.name.value == t.direction.value && x.joint.value == h.joint.value)
+                    .map(|dir| (p, t, dir))
+            })
+        });
+        if let Some((p, t, dir)) = tested {
+            d.push(
+                err(
+                    "held-tested-joint",
+                    &h.joint.span,
+                    format!(
+                        "joint `{}` is held, but protocol `{}` tests it (direction `{}`, line {})",
+                        h.joint.value, p.name.value, dir.name.value, t.span.line
+                    ),
+                )
+                .with_expected("holds only of joints that no tested direction moves")
+                .with_hint("remove the `<hold>`, or test a direction of another joint"),
+            );
+        }
+    }
+    for p in protocols {
+        for t in &p.tests {
+            if !names.contains(&t.direction.value.as_str()) {
+                let mut diag = err(
+                    "unknown-direction",
+                    &t.direction.span,
+                    format!(
+                        "protocol `{}` tests unknown direction `{}`",
+                        p.name.value, t.direction.value
+                    ),
+                )
+                .with_expected(one_of(&names));
+                if let Some(h) = did_you_mean(&t.direction.value, names.iter().copied()) {
+                    diag = diag.with_hint(h);
+                }
+                d.push(diag);
+            }
+        }
+    }
+}
+
+/// A `<hold>`: the joint and exactly one of `angle_deg` / `value`, once per joint.
+fn read_hold(c: &Element, holds: &mut Vec<Hold>, d: &mut Diagnostics) {
+    let mut r = AttrReader::new(c);
+    let joint = r.required_string("joint", d);
+    let deg = r.number("angle_deg", d);
+    let val = r.number("value", d);
+    r.finish(&["joint", "angle_deg", "value"], d);
+    check_children(c, &[], d);
+    // Presence decides, not the parse: a bad number is already reported once.
+    let value = match (c.attr("angle_deg").is_some(), c.attr("value").is_some()) {
+        (true, false) => deg.map(|a| (a.value.to_radians(), a.span)),
+        (false, true) => val.map(|v| (v.value, v.span)),
+        _ => {
+            d.push(
+                err(
+                    "missing-attribute",
+                    &c.span,
+                    "`<hold>` needs exactly one of `angle_deg` or `value`",
+                )
+                .with_expected("`angle_deg=\"...\"` (revolute) or `value=\"...\"` (rad or m)"),
+            );
+            None
+        }
+    };
+    if let (Some(joint), Some((value, value_span))) = (joint, value) {
+        // Two holds of one joint: the second would silently win.
+        if let Some(first) = holds.iter().find(|h| h.joint.value == joint.value) {
+            d.push(
+                err(
+                    "duplicate-hold",
+                    &joint.span,
+                    format!(
+                        "joint `{}` is held twice (first at line {}, column {})",
+                        joint.value, first.joint.span.line, first.joint.span.column
+                    ),
+                )
+                .with_expected("one `<hold>` per joint"),
+            );
+        } else {
+            holds.push(Hold {
+                joint,
+                value,
+                value_span,
+            });
+        }
+    }
+}
+
+/// A `<direction>` of the file of format `format`, once per name.
+fn read_direction(
+    c: &Element,
+    format: u32,
+    directions: &mut Vec<DirectionSpec>,
+    d: &mut Diagnostics,
+) {
+    let mut r = AttrReader::new(c);
+    let name = r.required_string("name", d);
+    if let Some(n) = &name {
+        check_path_name("direction name", &n.value, &n.span, d);
+    }
+    let label = r.string("label");
+    let joint = r.required_string("joint", d);
+    let sign = r.required_number("sign", d);
+    let agonists = r.string("agonists").map(|s| {
+        token_spans(&s)
+            .into_iter()
+            .map(|(span, value)| Spanned { value, span })
+            .collect()
+    });
+    // `joint_label` is format 2; in a format 1 file it is an unknown attribute.
+    let joint_label = if format >= 2 {
+        r.string("joint_label")
+    } else {
+        None
+    };
+    let attrs = ["name", "label", "joint", "sign", "agonists", "joint_label"];
+    r.finish(&attrs[..if format >= 2 { 6 } else { 5 }], d);
+    check_children(c, &[], d);
+    if let Some(s) = &sign {
+        if s.value != 1.0 && s.value != -1.0 {
+            d.push(
+                err(
+                    "out-of-range",
+                    &s.span,
+                    format!("sign {} is not +1 or -1", s.value),
+                )
+                .with_expected("`1` or `-1`"),
+            );
+        }
+    }
+    if let (Some(name), Some(joint), Some(sign)) = (name, joint, sign) {
+        if directions.iter().any(|x| x.name.value == name.value) {
+            d.push(err(
+                "duplicate-direction",
+                &name.span,
+                format!("direction `{}` is defined twice", name.value),
+            ));
+        }
+        directions.push(DirectionSpec {
+            label: label.map(|l| l.value).unwrap_or_else(|| name.value.clone()),
+            name,
+            joint,
+            sign: sign.value,
+            agonists,
+            joint_label,
+        });
+    }
+}
 const PROTOCOL_ATTRS: &[&str] = &[
     "name",
     "kind",
