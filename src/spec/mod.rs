@@ -7,6 +7,7 @@
 //! - [`params`]: the names of parameters and settings shared by files, rules and `--set`.
 //! - [`protocols`]: the protocol file.
 //! - [`reader`]: strict attribute reading with positioned diagnostics.
+//! - [`study`]: the study file of `cohort` and `sensitivity`.
 //! - [`xml`]: the bounded, positioned XML tree every reader walks.
 //! - [`urdf`]: the URDF text pass (positions of every element urdf-rs reads) and
 //!   [`urdf::UrdfSpec`], the URDF parsed once.
@@ -23,6 +24,7 @@ pub mod params;
 pub mod protocols;
 pub mod reader;
 pub mod source;
+pub mod study;
 pub mod urdf;
 pub mod urdf_tree;
 pub mod xml;
