@@ -47,6 +47,7 @@ pub mod reproduce;
 pub mod scale;
 pub mod simulate;
 pub mod spec;
+pub mod studies;
 pub mod study;
 pub mod subject;
 /// The dense solution now lives in [`integrate::trajectory`] (it knows nothing of muscles);

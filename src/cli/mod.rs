@@ -1,8 +1,10 @@
 //! Command-line arguments (clap derive) and the dispatch to one file per subcommand.
 
 mod args;
+mod cohort;
 mod dynamics;
 mod inspect;
+mod merge;
 mod reproduce;
 mod run;
 mod scale;
@@ -92,6 +94,19 @@ pub enum Command {
     /// maximum isometric moment (table, `--csv`, `--svg`); `--compare` reports the largest
     /// difference from a reference moment-arm CSV per muscle.
     Inspect(inspect::InspectArgs),
+    /// Draw a virtual cohort from a study file's distributions and run every subject; with
+    /// `--shard` run one part of it, for `merge`.
+    Cohort(cohort::StudyArgs),
+    /// Merge the shard folders of one study into its complete outputs (byte-identical to a run
+    /// without `--shard`); refuses missing, duplicate or foreign shards.
+    Merge {
+        /// The shard folders (`--shard I/N` outputs), in any order.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Write the URDF and the muscle file of one subject, every parameter resolved.
     ///
     /// Writes OUT/<URDF file name> and OUT/muscles.xml: segment lengths, joint origins,
@@ -280,6 +295,8 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
         Command::Dynamics(a) => dynamics::run(sources, a.into()),
         Command::Simulate(a) => simulate::run(sources, a),
         Command::Inspect(a) => inspect::run(sources, a),
+        Command::Cohort(a) => cohort::run(sources, a),
+        Command::Merge { shards, out } => merge::run(&shards, &out),
         Command::Scale(a) => scale::run(sources, a.into()),
     }
 }

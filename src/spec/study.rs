@@ -239,8 +239,12 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<S
         Some(m) => read_model(m, d),
         None => {
             d.push(
-                err("missing-element", &root.name_span, "the study names no model")
-                    .with_expected("`<model muscles=\"...\" protocols=\"...\"/>`"),
+                err(
+                    "missing-element",
+                    &root.name_span,
+                    "the study names no model",
+                )
+                .with_expected("`<model muscles=\"...\" protocols=\"...\"/>`"),
             );
             None
         }
@@ -256,7 +260,9 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<S
         subject,
         outcomes,
         cohort: root.child("cohort").and_then(|c| read_cohort(c, d)),
-        attribution: root.child("attribution").and_then(|a| read_attribution(a, d)),
+        attribution: root
+            .child("attribution")
+            .and_then(|a| read_attribution(a, d)),
         elasticity: root.child("elasticity").map(|e| read_elasticity(e, d)),
         sobol: root.child("sobol").and_then(|s| read_sobol(s, d)),
     };
@@ -351,7 +357,10 @@ fn integer(
                 err(
                     "bad-integer",
                     &s.span,
-                    format!("`{name}` is `{}`, not an integer in [{min}, {max}]", s.value),
+                    format!(
+                        "`{name}` is `{}`, not an integer in [{min}, {max}]",
+                        s.value
+                    ),
                 )
                 .with_expected(format!("a whole number from {min} to {max}")),
             );
@@ -423,7 +432,9 @@ fn read_group(g: &Element, d: &mut Diagnostics) -> Option<GroupSpec> {
             let mut e = err(
                 "bad-group",
                 &g.span,
-                format!("a group variable `{other}`: groups pick the muscle file's age groups or sexes"),
+                format!(
+                    "a group variable `{other}`: groups pick the muscle file's age groups or sexes"
+                ),
             )
             .with_expected("`age` or `sex`");
             if let Some(h) = did_you_mean(other, ["age", "sex"]) {
@@ -443,7 +454,11 @@ fn read_group(g: &Element, d: &mut Diagnostics) -> Option<GroupSpec> {
         check_children(c, &[], d);
         if let (Some(n), Some(p)) = (name, p) {
             if categories.iter().any(|x| x.value == n.value) {
-                d.push(err("duplicate", &n.span, format!("category `{}` is given twice", n.value)));
+                d.push(err(
+                    "duplicate",
+                    &n.span,
+                    format!("category `{}` is given twice", n.value),
+                ));
             }
             categories.push(n);
             proportions.push(p.value);
@@ -581,8 +596,9 @@ fn read_target(
                 names.extend(Param::names());
                 names.extend(["height", "mass"]);
                 let last = name.value.rsplit('.').next().unwrap_or(&name.value);
-                let mut e = err("unknown-parameter", &name.span, m)
-                    .with_expected("`height`, `mass`, a setting, a parameter, or `muscle.parameter`");
+                let mut e = err("unknown-parameter", &name.span, m).with_expected(
+                    "`height`, `mass`, a setting, a parameter, or `muscle.parameter`",
+                );
                 if let Some(h) = did_you_mean(last, names.iter().copied()) {
                     e = e.with_hint(h);
                 }
@@ -601,7 +617,10 @@ fn read_target(
                 err(
                     "not-applicable",
                     span,
-                    format!("`{attr}` applies to muscle parameters, not to `{}`", name.value),
+                    format!(
+                        "`{attr}` applies to muscle parameters, not to `{}`",
+                        name.value
+                    ),
                 )
                 .with_expected(format!("no `{attr}` on `{}`", name.value)),
             );
@@ -618,8 +637,12 @@ fn read_distribution(p: &Element, r: &mut AttrReader, d: &mut Diagnostics) -> Op
     let (low, high, min, max) = (num("low"), num("high"), num("min"), num("max"));
     let Some(kind) = kind else {
         d.push(
-            err("missing-attribute", &p.span, "`<parameter>` has no `distribution` attribute")
-                .with_expected("`distribution=\"normal\"`, `\"lognormal\"` or `\"uniform\"`"),
+            err(
+                "missing-attribute",
+                &p.span,
+                "`<parameter>` has no `distribution` attribute",
+            )
+            .with_expected("`distribution=\"normal\"`, `\"lognormal\"` or `\"uniform\"`"),
         );
         return None;
     };
@@ -637,24 +660,37 @@ fn read_distribution(p: &Element, r: &mut AttrReader, d: &mut Diagnostics) -> Op
             None
         }
     };
-    let shape = match kind.value.as_str() {
-        "normal" => need(mean, sd, "`mean` and `sd`", d).map(|(mean, sd)| Shape::Normal { mean, sd }),
-        "lognormal" => {
-            need(mu, sigma, "`mu` and `sigma`", d).map(|(mu, sigma)| Shape::LogNormal { mu, sigma })
-        }
-        "uniform" => need(low, high, "`low` and `high`", d).map(|(low, high)| Shape::Uniform { low, high }),
-        other => {
-            let names = ["normal", "lognormal", "uniform"];
-            let mut e = err("bad-distribution", &kind.span, format!("unknown distribution `{other}`"))
-                .with_expected(one_of(&names));
-            if let Some(h) = did_you_mean(other, names) {
-                e = e.with_hint(h);
+    let shape =
+        match kind.value.as_str() {
+            "normal" => {
+                need(mean, sd, "`mean` and `sd`", d).map(|(mean, sd)| Shape::Normal { mean, sd })
             }
-            d.push(e);
-            None
-        }
-    }?;
-    match Continuous::new(shape, Bounds { low: min, high: max }) {
+            "lognormal" => need(mu, sigma, "`mu` and `sigma`", d)
+                .map(|(mu, sigma)| Shape::LogNormal { mu, sigma }),
+            "uniform" => need(low, high, "`low` and `high`", d)
+                .map(|(low, high)| Shape::Uniform { low, high }),
+            other => {
+                let names = ["normal", "lognormal", "uniform"];
+                let mut e = err(
+                    "bad-distribution",
+                    &kind.span,
+                    format!("unknown distribution `{other}`"),
+                )
+                .with_expected(one_of(&names));
+                if let Some(h) = did_you_mean(other, names) {
+                    e = e.with_hint(h);
+                }
+                d.push(e);
+                None
+            }
+        }?;
+    match Continuous::new(
+        shape,
+        Bounds {
+            low: min,
+            high: max,
+        },
+    ) {
         Ok(c) => Some(c),
         Err(e) => {
             d.push(err("bad-distribution", &p.span, e.to_string()));
@@ -695,7 +731,10 @@ fn read_correlations(
             } else {
                 format!("correlation {} is outside [-1, 1]", value.value)
             };
-            d.push(err("bad-correlation", &value.span, msg).with_expected("one value in [-1, 1] per pair"));
+            d.push(
+                err("bad-correlation", &value.span, msg)
+                    .with_expected("one value in [-1, 1] per pair"),
+            );
             continue;
         }
         m[i][j] = value.value;
@@ -783,8 +822,12 @@ fn read_attribution(a: &Element, d: &mut Diagnostics) -> Option<AttributionSpec>
     let (baseline, other) = (baseline?, other?);
     if baseline.value == other.value {
         d.push(
-            err("bad-group", &other.span, "the attribution compares a group with itself")
-                .with_expected("two different age groups of the muscle file"),
+            err(
+                "bad-group",
+                &other.span,
+                "the attribution compares a group with itself",
+            )
+            .with_expected("two different age groups of the muscle file"),
         );
         return None;
     }
@@ -798,14 +841,21 @@ fn read_attribution(a: &Element, d: &mut Diagnostics) -> Option<AttributionSpec>
 fn read_elasticity(e: &Element, d: &mut Diagnostics) -> ElasticitySpec {
     let mut r = AttrReader::new(e);
     let mut steps = Steps::default();
-    for (name, slot) in [("step", &mut steps.initial_step), ("tolerance", &mut steps.tolerance)] {
+    for (name, slot) in [
+        ("step", &mut steps.initial_step),
+        ("tolerance", &mut steps.tolerance),
+    ] {
         if let Some(v) = r.number(name, d) {
             if v.value > 0.0 && v.value < 1.0 {
                 *slot = v.value;
             } else {
                 d.push(
-                    err("out-of-range", &v.span, format!("`{name}` must be in (0, 1)"))
-                        .with_expected("a number such as 0.01"),
+                    err(
+                        "out-of-range",
+                        &v.span,
+                        format!("`{name}` must be in (0, 1)"),
+                    )
+                    .with_expected("a number such as 0.01"),
                 );
             }
         }
@@ -817,7 +867,10 @@ fn read_elasticity(e: &Element, d: &mut Diagnostics) -> ElasticitySpec {
     check_children(e, &["parameter"], d);
     let parameters = read_parameters(e, false, d);
     for p in &parameters {
-        if !matches!(p.target, Target::Param { .. } | Target::Height | Target::Mass) {
+        if !matches!(
+            p.target,
+            Target::Param { .. } | Target::Height | Target::Mass
+        ) {
             d.push(
                 err(
                     "not-applicable",
@@ -852,7 +905,10 @@ fn empty_check(el: &Element, parameters: &[ParameterSpec], d: &mut Diagnostics) 
             err(
                 "too-many",
                 &el.name_span,
-                format!("{} parameters, more than {MAX_PARAMETERS}", parameters.len()),
+                format!(
+                    "{} parameters, more than {MAX_PARAMETERS}",
+                    parameters.len()
+                ),
             )
             .with_expected(format!("at most {MAX_PARAMETERS} parameters")),
         );
@@ -862,7 +918,9 @@ fn empty_check(el: &Element, parameters: &[ParameterSpec], d: &mut Diagnostics) 
 fn read_sobol(s: &Element, d: &mut Diagnostics) -> Option<SobolSpec> {
     let mut r = AttrReader::new(s);
     let base = required_integer(&mut r, s, "base", (2, MAX_SOBOL_BASE), d);
-    let seed = integer(&mut r, "seed", (0, u64::MAX), d).map(|v| v.value).unwrap_or(0);
+    let seed = integer(&mut r, "seed", (0, u64::MAX), d)
+        .map(|v| v.value)
+        .unwrap_or(0);
     let mut bootstrap = Bootstrap {
         seed,
         ..Bootstrap::default()
@@ -874,7 +932,10 @@ fn read_sobol(s: &Element, d: &mut Diagnostics) -> Option<SobolSpec> {
         if c.value > 0.0 && c.value < 1.0 {
             bootstrap.confidence = c.value;
         } else {
-            d.push(err("out-of-range", &c.span, "`confidence` must be in (0, 1)").with_expected("0.95"));
+            d.push(
+                err("out-of-range", &c.span, "`confidence` must be in (0, 1)")
+                    .with_expected("0.95"),
+            );
         }
     }
     r.finish(&["base", "seed", "resamples", "confidence"], d);

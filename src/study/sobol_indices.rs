@@ -327,7 +327,7 @@ fn sums(outputs: &[f64], d: usize, rows: &[usize]) -> Estimates {
 }
 
 /// The `p` quantile of sorted `x` (Hyndman & Fan type 7); NaN when `x` is empty.
-fn quantile(x: &[f64], p: f64) -> f64 {
+pub fn quantile(x: &[f64], p: f64) -> f64 {
     if x.is_empty() {
         return f64::NAN;
     }
