@@ -115,6 +115,7 @@ pub fn run(sources: &Sources, a: StudyArgs) -> Result<i32, CliError> {
     let meta = cohort::meta(&m, spec);
     let part = shard.unwrap_or(Shard::WHOLE);
     let range = part.range(spec.subjects);
+    cohort::check_draws(spec, range.clone()).map_err(from_study)?;
     let progress = Progress::new(range.end - range.start, "subjects", a.quiet);
     let rows = cohort::run_range(&m, spec, range, &|| progress.tick()).map_err(from_study)?;
     let header = cohort_report::header(&meta);

@@ -8,6 +8,9 @@ use musclesim::studies::shards::{self, MergeError};
 use super::args::CliError;
 
 pub fn run(dirs: &[PathBuf], out: &std::path::Path) -> Result<i32, CliError> {
+    // The merged folder is none of the shard folders (nor holds one).
+    musclesim::report::output::check_not_input(out, dirs)
+        .map_err(|e| CliError::Io(e.to_string()))?;
     let (meta, header, rows) = shards::read_shards(dirs).map_err(|e| match e {
         MergeError::Refused(m) => CliError::Failed(format!("merge refused:\n{m}")),
         MergeError::Io(m) => CliError::Io(m),

@@ -146,6 +146,16 @@ pub fn meta(m: &StudyModel, c: &CohortSpec) -> Meta {
     }
 }
 
+/// Draw every subject of `range` (cheap: no simulation), so that a subject refused on every
+/// redraw stops the run before any simulation.
+pub fn check_draws(c: &CohortSpec, range: Range<u64>) -> Result<(), StudyError> {
+    let cohort = sampler(c).map_err(|e| StudyError::Failed(e.to_string()))?;
+    for i in range {
+        cohort.subject(i).map_err(|e| refusal(c, e))?;
+    }
+    Ok(())
+}
+
 /// The subjects `range` drawn and evaluated (in parallel), as table rows in index order;
 /// `done` is called after each subject.
 pub fn run_range(

@@ -192,10 +192,11 @@ fn figure(meta: &Meta, p: &Parsed, groups: &[(&str, Vec<usize>)]) -> Figure {
                     .collect();
                 x.sort_by(f64::total_cmp);
                 let n = x.len() as f64;
+                // A step function: up by 1/n at each value.
                 let pts = x
                     .iter()
                     .enumerate()
-                    .map(|(i, &v)| (v, (i + 1) as f64 / n))
+                    .flat_map(|(i, &v)| [(v, i as f64 / n), (v, (i + 1) as f64 / n)])
                     .collect();
                 c.series
                     .push(Series::line(label.to_string(), pts, palette(gi)));

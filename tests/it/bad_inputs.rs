@@ -29,6 +29,7 @@ use musclesim::compile::{load_files, LoadError, LoadOptions};
 use musclesim::diagnostics::Diagnostic;
 use musclesim::protocol::prepare;
 use musclesim::spec::protocols;
+use musclesim::studies::{StudyError, StudyModel};
 use musclesim::subject::SubjectRequest;
 
 /// Cases whose `.expected` states the correct behaviour but where the library does something
@@ -323,6 +324,37 @@ fn run_protocols(path: &Path) -> Got {
 #[test]
 fn bad_muscle_files_give_the_expected_diagnostics() {
     check_corpus("muscles_bad", &[], 30, run_muscles);
+}
+
+/// A study file must fail to load ([`StudyModel::load`]) or, for a cohort, to draw its
+/// subjects (a value refused on every redraw).
+fn run_study(path: &Path) -> Got {
+    catching(|| {
+        let mut got = Got::default();
+        match StudyModel::load(&musclesim::spec::Sources::new(), path) {
+            Ok((m, warnings)) => {
+                got.add(warnings.0);
+                let drawn = match m.study.cohort.as_ref() {
+                    Some(c) => musclesim::studies::cohort::check_draws(c, 0..c.subjects),
+                    None => Ok(()),
+                };
+                match drawn {
+                    Ok(()) => got.loaded(),
+                    Err(StudyError::Invalid(d)) => got.add(d.0),
+                    Err(e) => got.items.push(format!("failed: {e}")),
+                }
+            }
+            Err(StudyError::Invalid(d)) => got.add(d.0),
+            Err(StudyError::Io(d)) => got.add([d]),
+            Err(StudyError::Failed(m)) => got.items.push(format!("failed: {m}")),
+        }
+        got
+    })
+}
+
+#[test]
+fn bad_study_files_give_the_expected_diagnostics() {
+    check_corpus("study_bad", &[], 20, run_study);
 }
 
 #[test]

@@ -24,4 +24,5 @@ mod robots;
 mod scale;
 mod simulator;
 mod stages;
+mod studies;
 mod urdf_corpus;

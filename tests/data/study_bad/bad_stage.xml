@@ -1,0 +1,8 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- study_bad/bad_stage.xml: a stage that is neither before nor after -->
+<musclesim-study format="1">
+  <model muscles="../../../models/thelen2003/muscles.xml" protocols="../../../models/thelen2003/protocols.xml"/>
+  <cohort subjects="4" seed="1">
+    <parameter name="vmax" stage="later" distribution="normal" mean="10" sd="1"/>
+  </cohort>
+</musclesim-study>

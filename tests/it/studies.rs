@@ -1,0 +1,275 @@
+//! The study commands (issue 17): `cohort`, `merge` (and their shard rules).
+
+use std::path::{Path, PathBuf};
+
+use crate::cli::{root, run, text};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("musclesim-studies-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Every file of a folder, name and bytes, sorted.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().to_string_lossy().to_string(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+const COHORT: &str = "examples/studies/cohort.xml";
+
+fn shards(dir: &Path, n: u32) -> Vec<PathBuf> {
+    (0..n)
+        .map(|i| {
+            let d = dir.join(format!("shard{i}"));
+            let o = run(&[
+                "cohort",
+                COHORT,
+                "--out",
+                s(&d),
+                "--shard",
+                &format!("{i}/{n}"),
+                "--quiet",
+            ]);
+            assert!(o.status.success(), "{}", text(&o));
+            d
+        })
+        .collect()
+}
+
+#[test]
+fn cohort_in_three_shards_merges_to_the_bytes_of_one_run() {
+    let dir = tmp("bytes");
+    let one = dir.join("one");
+    let o = run(&["cohort", COHORT, "--out", s(&one), "--quiet", "--jobs", "2"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let parts = shards(&dir, 3);
+    let merged = dir.join("merged");
+    // Any order of the shard folders.
+    let o = run(&[
+        "merge",
+        s(&parts[2]),
+        s(&parts[0]),
+        s(&parts[1]),
+        "--out",
+        s(&merged),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (a, b) = (files(&one), files(&merged));
+    let names: Vec<&str> = a.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            ".musclesim-files",
+            "fig_outcomes.png",
+            "fig_outcomes.svg",
+            "report.md",
+            "study.json",
+            "subjects.csv",
+            "summary.csv"
+        ]
+    );
+    for ((na, ba), (nb, bb)) in a.iter().zip(&b) {
+        assert_eq!(na, nb);
+        assert!(
+            ba == bb,
+            "{na} differs between the one-machine run and the merge"
+        );
+    }
+    // One row per subject, subject i in row i, outcome columns with units.
+    let table = std::fs::read_to_string(one.join("subjects.csv")).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 41);
+    assert!(
+        lines[0].starts_with(
+            "subject,age,sex,height [m],f0 [1],vmax [1],twitch.df.contraction_time [s]"
+        ),
+        "{}",
+        lines[0]
+    );
+    assert!(
+        lines[0].ends_with("isokinetic.df.power [W]"),
+        "{}",
+        lines[0]
+    );
+    for (i, l) in lines[1..].iter().enumerate() {
+        assert!(l.starts_with(&format!("{i},")), "{l}");
+    }
+    // No wall time, host or command line in any output.
+    let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+    for (n, bytes) in &a {
+        let t = String::from_utf8_lossy(bytes);
+        assert!(!t.contains(s(&one)), "{n} holds the output path");
+        let host = host.trim();
+        if !host.is_empty() && n != "fig_outcomes.png" {
+            let words = t.split(|c: char| !c.is_ascii_alphanumeric() && c != '-');
+            assert!(
+                !words.into_iter().any(|w| w == host),
+                "{n} holds the host name"
+            );
+        }
+    }
+}
+
+#[test]
+fn subject_i_is_the_same_whatever_the_shard() {
+    let dir = tmp("same");
+    let parts = shards(&dir, 4);
+    let rows = |d: &Path| std::fs::read_to_string(d.join("rows.csv")).unwrap();
+    let whole = dir.join("whole");
+    let o = run(&[
+        "cohort",
+        COHORT,
+        "--out",
+        s(&whole),
+        "--shard",
+        "0/1",
+        "--quiet",
+        "--jobs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let all: Vec<String> = rows(&whole).lines().skip(1).map(str::to_string).collect();
+    let mut joined = Vec::new();
+    for p in &parts {
+        joined.extend(rows(p).lines().skip(1).map(str::to_string));
+    }
+    assert_eq!(all.len(), 40);
+    assert_eq!(all, joined);
+}
+
+#[test]
+fn merge_refuses_missing_duplicate_and_foreign_shards() {
+    let dir = tmp("refuse");
+    let parts = shards(&dir, 3);
+    let out = dir.join("out");
+    let o = run(&["merge", s(&parts[0]), s(&parts[2]), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("shard 1/3 is missing"), "{}", text(&o));
+    let o = run(&[
+        "merge",
+        s(&parts[0]),
+        s(&parts[1]),
+        s(&parts[1]),
+        s(&parts[2]),
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(
+        text(&o).contains("shard 1/3 is given twice"),
+        "{}",
+        text(&o)
+    );
+    // A shard of another seed, another study file and another musclesim version.
+    let info = parts[2].join("shard.json");
+    let json = std::fs::read_to_string(&info).unwrap();
+    let edited = json
+        .replace("\"seed\": 2003", "\"seed\": 2004")
+        .replace("\"musclesim\": \"", "\"musclesim\": \"9.");
+    let sha = json.split("\"study_sha256\": \"").nth(1).unwrap()[..64].to_string();
+    let edited = edited.replace(&sha, &"0".repeat(64));
+    std::fs::write(&info, edited).unwrap();
+    let o = run(&[
+        "merge",
+        s(&parts[0]),
+        s(&parts[1]),
+        s(&parts[2]),
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let t = text(&o);
+    for what in ["seed: 2003 vs 2004", "study sha256", "musclesim version"] {
+        assert!(t.contains(what), "{what}: {t}");
+    }
+    assert!(t.contains(s(&parts[2])), "names the shard: {t}");
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn study_outputs_follow_the_file_set_rule() {
+    let dir = tmp("fileset");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("summary.csv"), "mine\n").unwrap();
+    let o = run(&[
+        "cohort",
+        COHORT,
+        "--out",
+        s(&out),
+        "--shard",
+        "0/40",
+        "--quiet",
+    ]);
+    assert!(
+        o.status.success(),
+        "a shard writes other names: {}",
+        text(&o)
+    );
+    // A merge into a folder holding a file musclesim did not write: refused, file kept.
+    let shard = dir.join("shard");
+    let o = run(&[
+        "cohort",
+        COHORT,
+        "--out",
+        s(&shard),
+        "--shard",
+        "0/1",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let o = run(&["merge", s(&shard), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("musclesim did not write it"),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.csv")).unwrap(),
+        "mine\n"
+    );
+    // Its output is no input.
+    let o = run(&["merge", s(&shard), "--out", s(&shard)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
+
+#[test]
+fn shard_argument_errors_are_usage_errors() {
+    let dir = tmp("shardargs");
+    let out = dir.join("out");
+    for bad in ["3/3", "1", "a/b"] {
+        let o = run(&["cohort", COHORT, "--out", s(&out), "--shard", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", text(&o));
+    }
+    // `--shard slurm` outside an array job.
+    let o = std::process::Command::new(crate::cli::bin())
+        .args(["cohort", COHORT, "--out", s(&out), "--shard", "slurm"])
+        .current_dir(root())
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("not inside a Slurm job array"),
+        "{}",
+        text(&o)
+    );
+    assert!(!out.exists());
+}
