@@ -8,6 +8,7 @@ mod merge;
 mod reproduce;
 mod run;
 mod scale;
+mod sensitivity;
 mod simulate;
 mod validate;
 
@@ -94,6 +95,10 @@ pub enum Command {
     /// maximum isometric moment (table, `--csv`, `--svg`); `--compare` reports the largest
     /// difference from a reference moment-arm CSV per muscle.
     Inspect(inspect::InspectArgs),
+    /// Sensitivity of the study's outcomes: attribution of a group difference to the other
+    /// group's subject rules, local elasticities, Sobol indices (report.md, CSV, figures); with
+    /// `--shard` run one part of the Sobol design, for `merge`.
+    Sensitivity(cohort::StudyArgs),
     /// Draw a virtual cohort from a study file's distributions and run every subject; with
     /// `--shard` run one part of it, for `merge`.
     Cohort(cohort::StudyArgs),
@@ -296,6 +301,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
         Command::Simulate(a) => simulate::run(sources, a),
         Command::Inspect(a) => inspect::run(sources, a),
         Command::Cohort(a) => cohort::run(sources, a),
+        Command::Sensitivity(a) => sensitivity::run(sources, a),
         Command::Merge { shards, out } => merge::run(&shards, &out),
         Command::Scale(a) => scale::run(sources, a.into()),
     }

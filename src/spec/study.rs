@@ -148,6 +148,20 @@ pub struct AttributionSpec {
     pub span: Span,
     pub baseline: Spanned<String>,
     pub other: Spanned<String>,
+    /// A statement to check on the attribution (the paper's, for the shipped study).
+    pub claim: Option<Claim>,
+}
+
+/// `<claim largest="vmax tau_deact" outcomes="..." source="..."/>`: the changes of the named
+/// parameters are the largest shares of each named outcome's difference.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Claim {
+    /// Parameter names (`vmax`, `soleus.f0`) whose changes should be the largest shares.
+    pub largest: Vec<String>,
+    /// Outcome keys it is about.
+    pub outcomes: Vec<String>,
+    /// Where the statement comes from.
+    pub source: String,
 }
 
 /// Local elasticities of every outcome to each parameter (all muscle parameters, as factors).
@@ -818,7 +832,24 @@ fn read_attribution(a: &Element, d: &mut Diagnostics) -> Option<AttributionSpec>
     let baseline = r.required_string("baseline", d);
     let other = r.required_string("other", d);
     r.finish(&["baseline", "other"], d);
-    check_children(a, &[], d);
+    check_children(a, &["claim"], d);
+    let claim = a.child("claim").map(|c| {
+        let mut r = AttrReader::new(c);
+        let list = |v: Option<Spanned<String>>| -> Vec<String> {
+            v.map(|v| v.value.split_whitespace().map(str::to_string).collect())
+                .unwrap_or_default()
+        };
+        let largest = list(r.required_string("largest", d));
+        let outcomes = list(r.required_string("outcomes", d));
+        let source = r.string("source").map(|s| s.value).unwrap_or_default();
+        r.finish(&["largest", "outcomes", "source"], d);
+        check_children(c, &[], d);
+        Claim {
+            largest,
+            outcomes,
+            source,
+        }
+    });
     let (baseline, other) = (baseline?, other?);
     if baseline.value == other.value {
         d.push(
@@ -835,6 +866,7 @@ fn read_attribution(a: &Element, d: &mut Diagnostics) -> Option<AttributionSpec>
         span: a.span.clone(),
         baseline,
         other,
+        claim,
     })
 }
 

@@ -143,6 +143,9 @@ pub fn meta(m: &StudyModel, c: &CohortSpec) -> Meta {
             .collect(),
         model: m.study.model.muscles.value.clone(),
         protocols: m.study.model.protocols.value.clone(),
+        sobol: None,
+        claim: None,
+        attribution: None,
     }
 }
 

@@ -12,4 +12,6 @@ pub mod model;
 pub use model::{Edit, Point, StudyError, StudyModel};
 pub mod cohort;
 pub mod cohort_report;
+pub mod sensitivity;
+pub mod sensitivity_report;
 pub mod shards;

@@ -65,7 +65,8 @@ pub struct Edit {
 pub struct Point {
     pub subject: SubjectRequest,
     pub edits: Vec<Edit>,
-    /// Subject rules of another group, placed after the subject's own (attribution cells).
+    /// Subject rules of another age group, placed after the subject's own age rules (and
+    /// before its sex rules): the cells of an attribution.
     pub extra_rules: Vec<Rule>,
 }
 
@@ -284,8 +285,11 @@ impl StudyModel {
             variant: self.study.model.variant.as_ref().map(|v| v.value.clone()),
             ..Default::default()
         };
-        let mut before = Vec::new();
-        let mut after = point.extra_rules.clone();
+        let mut rules = Placed {
+            before: Vec::new(),
+            age_end: point.extra_rules.clone(),
+            after: Vec::new(),
+        };
         for e in &point.edits {
             match &e.target {
                 Target::Height => opts.subject.height = Some(e.value),
@@ -304,8 +308,8 @@ impl StudyModel {
                 } => {
                     let rule = rule(*param, muscle.as_deref(), *factor, e);
                     match stage {
-                        Stage::Before => before.push(rule),
-                        Stage::After => after.push(rule),
+                        Stage::Before => rules.before.push(rule),
+                        Stage::After => rules.after.push(rule),
                     }
                 }
             }
@@ -313,8 +317,7 @@ impl StudyModel {
         place_rules(
             &mut spec.muscles.file,
             &opts.subject,
-            before,
-            after,
+            rules,
             &mut opts.overrides,
         )?;
         Ok((spec, opts))
@@ -381,20 +384,34 @@ fn rule(param: Param, muscle: Option<&str>, factor: bool, e: &Edit) -> Rule {
     }
 }
 
-/// Put `before` first and `after` last in the chain of rules `subject` gets (module docs). A
+/// Rules to put into a subject's chain.
+struct Placed {
+    /// First of the chain.
+    before: Vec<Rule>,
+    /// After the age group's own rules.
+    age_end: Vec<Rule>,
+    /// Last of the chain.
+    after: Vec<Rule>,
+}
+
+/// Put the rules where [`Placed`] says in the chain of rules `subject` gets (module docs). A
 /// file without subject rules takes plain values as overrides and refuses factors.
 fn place_rules(
     spec: &mut MuscleFile,
     subject: &SubjectRequest,
-    before: Vec<Rule>,
-    after: Vec<Rule>,
+    placed: Placed,
     overrides: &mut Vec<Override>,
 ) -> Result<(), StudyError> {
-    if before.is_empty() && after.is_empty() {
+    let Placed {
+        before,
+        age_end,
+        after,
+    } = placed;
+    if before.is_empty() && after.is_empty() && age_end.is_empty() {
         return Ok(());
     }
     let Some(rules) = spec.subjects.as_mut() else {
-        for r in before.into_iter().chain(after) {
+        for r in before.into_iter().chain(age_end).chain(after) {
             let RuleOp::Set(v) = r.op else {
                 return Err(StudyError::Invalid(Diagnostics(vec![Diagnostic::error(
                     "not-applicable",
@@ -438,6 +455,9 @@ fn place_rules(
     };
     for (k, r) in before.into_iter().enumerate() {
         chain_first.insert(k, r);
+    }
+    if let Some(i) = age {
+        rules.ages[i].rules.extend(age_end);
     }
     let chain_last = match (sex, age) {
         (Some(i), _) => &mut rules.sexes[i].rules,

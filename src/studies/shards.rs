@@ -44,6 +44,15 @@ pub struct Meta {
     /// The muscle and protocol files as the study names them.
     pub model: String,
     pub protocols: String,
+    /// Sensitivity: the Sobol settings the merge needs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sobol: Option<super::sensitivity::SobolSettings>,
+    /// Sensitivity: the study's claim about the attribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub claim: Option<crate::spec::study::Claim>,
+    /// Sensitivity: the (baseline, other) age groups of the attribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attribution: Option<(String, String)>,
 }
 
 /// `shard.json`.
@@ -102,9 +111,19 @@ pub fn write(dir: &Path, files: &[(String, Vec<u8>)], inputs: &[PathBuf]) -> Res
         .map_err(|e| e.to_string())
 }
 
-/// Read and check shard folders: the shards 0..N-1 of one study, each once. Returns the
-/// study's meta, the table header and every row in task order.
-pub fn read_shards(dirs: &[PathBuf]) -> Result<(Meta, String, Vec<String>), MergeError> {
+/// Shard folders read and checked.
+pub struct Merged {
+    pub meta: Meta,
+    /// The rows' header.
+    pub header: String,
+    /// Every row in task order.
+    pub rows: Vec<String>,
+    /// Shard 0's folder (a sensitivity study's attribution and elasticities are there).
+    pub first: PathBuf,
+}
+
+/// Read and check shard folders: the shards 0..N-1 of one study, each once.
+pub fn read_shards(dirs: &[PathBuf]) -> Result<Merged, MergeError> {
     let mut shards: Vec<(ShardInfo, String, &PathBuf)> = Vec::new();
     for d in dirs {
         let read = |name: &str| {
@@ -197,7 +216,7 @@ fn differences(meta: &Meta, count: u64, s: &ShardInfo) -> Vec<(&'static str, Str
 fn concatenate(
     meta: Meta,
     shards: &mut [(ShardInfo, String, &PathBuf)],
-) -> Result<(Meta, String, Vec<String>), MergeError> {
+) -> Result<Merged, MergeError> {
     shards.sort_by_key(|(s, _, _)| s.shard);
     let mut header = None;
     let mut rows = Vec::new();
@@ -228,5 +247,10 @@ fn concatenate(
         }
         rows.extend(part);
     }
-    Ok((meta, header.unwrap_or_default(), rows))
+    Ok(Merged {
+        meta,
+        header: header.unwrap_or_default(),
+        rows,
+        first: shards.first().map(|s| s.2.clone()).unwrap_or_default(),
+    })
 }

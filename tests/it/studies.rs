@@ -273,3 +273,162 @@ fn shard_argument_errors_are_usage_errors() {
     );
     assert!(!out.exists());
 }
+
+const SMALL: &str = "tests/data/studies/sensitivity_small.xml";
+
+#[test]
+fn sensitivity_in_three_shards_merges_to_the_bytes_of_one_run() {
+    let dir = tmp("sens");
+    let one = dir.join("one");
+    let o = run(&["sensitivity", SMALL, "--out", s(&one), "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let parts: Vec<PathBuf> = (0..3)
+        .map(|i| {
+            let d = dir.join(format!("shard{i}"));
+            let o = run(&[
+                "sensitivity",
+                SMALL,
+                "--out",
+                s(&d),
+                "--shard",
+                &format!("{i}/3"),
+                "--quiet",
+            ]);
+            assert!(o.status.success(), "{}", text(&o));
+            d
+        })
+        .collect();
+    let merged = dir.join("merged");
+    let o = run(&[
+        "merge",
+        s(&parts[1]),
+        s(&parts[2]),
+        s(&parts[0]),
+        "--out",
+        s(&merged),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (a, b) = (files(&one), files(&merged));
+    let names: Vec<&str> = a.iter().map(|(n, _)| n.as_str()).collect();
+    for want in [
+        "attribution.csv",
+        "elasticity.csv",
+        "sobol.csv",
+        "sobol_rows.csv",
+        "report.md",
+        "fig_attribution.png",
+        "fig_elasticity.png",
+        "fig_sobol.png",
+    ] {
+        assert!(names.contains(&want), "{want} in {names:?}");
+    }
+    assert_eq!(a.len(), b.len());
+    for ((na, ba), (nb, bb)) in a.iter().zip(&b) {
+        assert_eq!(na, nb);
+        assert!(
+            ba == bb,
+            "{na} differs between the one-machine run and the merge"
+        );
+    }
+    let sobol_rows = std::fs::read_to_string(one.join("sobol_rows.csv")).unwrap();
+    assert_eq!(sobol_rows.lines().count(), 1 + 8 * 4);
+}
+
+/// The attribution shares of the shipped study, pinned to 1e-6 relative in a reviewed golden
+/// file (`MUSCLESIM_BLESS=1` rewrites it).
+#[test]
+fn attribution_shares_of_the_shipped_model_are_pinned() {
+    use musclesim::studies::{sensitivity, sensitivity_report, StudyModel};
+    let path = root().join("examples/studies/attribution.xml");
+    let sources = musclesim::spec::Sources::new();
+    let (mut m, _) = StudyModel::load(&sources, &path).unwrap_or_else(|e| panic!("{e}"));
+    m.study.elasticity = None;
+    let csv = sensitivity::attribution_csv(&m).unwrap().unwrap();
+    let rows = sensitivity_report::share_rows(&csv).unwrap();
+    let mut got = String::from("outcome,change,share_apply,share_remove\n");
+    for r in &rows {
+        got.push_str(&format!(
+            "{},{},{:.9e},{:.9e}\n",
+            r.outcome, r.change, r.share_apply, r.share_remove
+        ));
+    }
+    let golden = root().join("tests/data/golden/attribution_shares.csv");
+    if std::env::var_os("MUSCLESIM_BLESS").is_some() {
+        std::fs::write(&golden, &got).unwrap();
+    }
+    let want = std::fs::read_to_string(&golden)
+        .unwrap_or_else(|e| panic!("{}: {e} (bless with MUSCLESIM_BLESS=1)", golden.display()));
+    let (gl, wl): (Vec<&str>, Vec<&str>) = (got.lines().collect(), want.lines().collect());
+    assert_eq!(gl.len(), wl.len(), "got:\n{got}\nwant:\n{want}");
+    for (g, w) in gl.iter().zip(&wl).skip(1) {
+        let (g, w): (Vec<&str>, Vec<&str>) = (g.split(',').collect(), w.split(',').collect());
+        assert_eq!(g[..2], w[..2], "got:\n{got}\nwant:\n{want}");
+        for k in 2..4 {
+            let (a, b): (f64, f64) = (g[k].parse().unwrap(), w[k].parse().unwrap());
+            assert!(
+                (a - b).abs() <= 1e-6 * b.abs().max(1e-12),
+                "{} {}: {a} vs {b}\ngot:\n{got}",
+                g[0],
+                g[1]
+            );
+        }
+    }
+    // The five Table 1 changes of the muscle file, in file order, and the interaction.
+    let changes: Vec<&str> = rows.iter().take(6).map(|r| r.change.as_str()).collect();
+    assert_eq!(
+        changes,
+        [
+            "tau_deact = 0.06",
+            "vmax = 8",
+            "eps0_muscle = 0.5",
+            "flen = 1.8",
+            "f0 x 0.7",
+            "interaction"
+        ]
+    );
+}
+
+#[test]
+fn stage_before_is_replaced_by_the_subject_rule_and_after_is_not() {
+    use musclesim::spec::params::Param;
+    use musclesim::spec::study::{Stage, Target};
+    use musclesim::studies::{Edit, Point, StudyModel};
+    let path = root().join("tests/data/studies/sensitivity_small.xml");
+    let (m, _) =
+        StudyModel::load(&musclesim::spec::Sources::new(), &path).unwrap_or_else(|e| panic!("{e}"));
+    let at = |age: &str, stage: Stage| {
+        let point = Point {
+            subject: musclesim::subject::SubjectRequest::new(age, "male"),
+            edits: vec![Edit {
+                target: Target::Param {
+                    muscle: None,
+                    param: Param::TauDeact,
+                    stage,
+                    factor: false,
+                },
+                value: 0.06,
+                span: m.study.index.span(0, 0),
+            }],
+            extra_rules: Vec::new(),
+        };
+        m.evaluate(&point).unwrap()[0]
+    };
+    let plain = |age: &str| {
+        m.evaluate(&Point {
+            subject: musclesim::subject::SubjectRequest::new(age, "male"),
+            ..Point::default()
+        })
+        .unwrap()[0]
+    };
+    // Before the rules: the young rule sets tau_deact = 0.05 again.
+    assert_eq!(at("young", Stage::Before), plain("young"));
+    // After the rules: young with the old deactivation, which prolongs the twitch.
+    let after = at("young", Stage::After);
+    assert!(
+        after > plain("young") * 1.01,
+        "{after} vs {}",
+        plain("young")
+    );
+    // The old group already has 0.06: after changes nothing.
+    assert_eq!(at("old", Stage::After), plain("old"));
+}
