@@ -1,6 +1,9 @@
-//! Timing of the studies' numerical core: Sobol index estimation (N = 1024, d = 5, a trivial
-//! model, 1000 bootstrap resamples) and 1000 cohort draws.
-//! Run with `cargo bench --bench study -- --noplot`.
+//! Timing of the studies: the numerical core (Sobol index estimation with N = 1024, d = 5, a
+//! trivial model, 1000 bootstrap resamples; 1000 cohort draws) and the commands' work on the
+//! shipped ankle model (the attribution table of `examples/studies/attribution.xml`, 12 model
+//! runs; 8 subjects of `tests/data/studies/cohort_1000.xml`, every outcome of the five ankle protocols).
+//! Run with `cargo bench --bench study -- --noplot`. The 1000-subject cohort is timed with the
+//! command itself (README, "Performance": `time musclesim cohort ... --jobs 2`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use musclesim::study::sobol_indices::{estimate, Bootstrap, SaltelliDesign};
@@ -87,5 +90,35 @@ fn cohort(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, sobol, cohort);
+fn commands(c: &mut Criterion) {
+    use musclesim::studies::{cohort as study_cohort, sensitivity, StudyModel};
+    let load = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        StudyModel::load(&musclesim::spec::Sources::new(), &path)
+            .map(|(m, _)| m)
+            .ok()
+    };
+    let (Some(attribution), Some(cohort)) = (
+        load("examples/studies/attribution.xml"),
+        load("tests/data/studies/cohort_1000.xml"),
+    ) else {
+        return;
+    };
+    let mut g = c.benchmark_group("study commands");
+    g.sample_size(10);
+    g.bench_function(
+        "attribution table (shipped model, 12 runs of 10 outcomes)",
+        |b| b.iter(|| black_box(sensitivity::attribution_csv(&attribution).ok())),
+    );
+    let Some(spec) = cohort.study.cohort.as_ref() else {
+        return;
+    };
+    g.bench_function(
+        "8 cohort subjects (every outcome of the five ankle protocols)",
+        |b| b.iter(|| black_box(study_cohort::run_range(&cohort, spec, 0..8, &|| {}).ok())),
+    );
+    g.finish();
+}
+
+criterion_group!(benches, sobol, cohort, commands);
 criterion_main!(benches);

@@ -237,18 +237,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<S
     }
     r.finish(&["format"], d);
     check_children(root, &ROOT_CHILDREN, d);
-    for name in ROOT_CHILDREN.iter().filter(|n| **n != "outcome") {
-        for extra in root.children_named(name).skip(1) {
-            d.push(
-                err(
-                    "duplicate-element",
-                    &extra.name_span,
-                    format!("`<{name}>` may appear only once"),
-                )
-                .with_expected(format!("at most one `<{name}>`")),
-            );
-        }
-    }
+    check_once(root, d);
     let model = match root.child("model") {
         Some(m) => read_model(m, d),
         None => {
@@ -292,6 +281,22 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<S
         );
     }
     Some(study)
+}
+
+/// Every child of the root but `<outcome>` at most once.
+fn check_once(root: &Element, d: &mut Diagnostics) {
+    for name in ROOT_CHILDREN.iter().filter(|n| **n != "outcome") {
+        for extra in root.children_named(name).skip(1) {
+            d.push(
+                err(
+                    "duplicate-element",
+                    &extra.name_span,
+                    format!("`<{name}>` may appear only once"),
+                )
+                .with_expected(format!("at most one `<{name}>`")),
+            );
+        }
+    }
 }
 
 fn read_model(m: &Element, d: &mut Diagnostics) -> Option<ModelRef> {
@@ -575,29 +580,7 @@ fn read_target(
         None => match parse_override_name(&name.value) {
             Ok(OverrideTarget::Setting(s)) => Target::Setting(s),
             Ok(OverrideTarget::Param { muscle, param }) => {
-                let Some(stage) = stage else {
-                    d.push(
-                        err(
-                            "missing-stage",
-                            &name.span,
-                            format!("muscle parameter `{}` does not say its stage", name.value),
-                        )
-                        .with_expected("`stage=\"before\"` or `stage=\"after\"`")
-                        .with_hint("`before` edits the file's value before the subject rules, `after` the subject's value"),
-                    );
-                    return None;
-                };
-                let stage = match stage.value.as_str() {
-                    "before" => Stage::Before,
-                    "after" => Stage::After,
-                    other => {
-                        d.push(
-                            err("bad-stage", &stage.span, format!("stage `{other}`"))
-                                .with_expected("`before` or `after`"),
-                        );
-                        return None;
-                    }
-                };
+                let stage = read_stage(name, stage, d)?;
                 return Some(Target::Param {
                     muscle,
                     param,
@@ -642,6 +625,39 @@ fn read_target(
         }
     }
     Some(target)
+}
+
+/// A muscle parameter's stage: required, `before` or `after`.
+fn read_stage(
+    name: &Spanned<String>,
+    stage: Option<&Spanned<String>>,
+    d: &mut Diagnostics,
+) -> Option<Stage> {
+    let Some(stage) = stage else {
+        d.push(
+            err(
+                "missing-stage",
+                &name.span,
+                format!("muscle parameter `{}` does not say its stage", name.value),
+            )
+            .with_expected("`stage=\"before\"` or `stage=\"after\"`")
+            .with_hint(
+                "`before` edits the file's value before the subject rules, `after` the subject's value",
+            ),
+        );
+        return None;
+    };
+    match stage.value.as_str() {
+        "before" => Some(Stage::Before),
+        "after" => Some(Stage::After),
+        other => {
+            d.push(
+                err("bad-stage", &stage.span, format!("stage `{other}`"))
+                    .with_expected("`before` or `after`"),
+            );
+            None
+        }
+    }
 }
 
 fn read_distribution(p: &Element, r: &mut AttrReader, d: &mut Diagnostics) -> Option<Continuous> {

@@ -104,6 +104,28 @@ pub fn elasticities<E, F>(
 where
     F: FnMut(&[f64]) -> Result<f64, E>,
 {
+    check_inputs(names, values, steps)?;
+    let mut x = values.to_vec();
+    let mut out = Vec::with_capacity(values.len());
+    for (k, &name) in names.iter().enumerate() {
+        let probe = Probe {
+            name,
+            k,
+            p: values[k],
+        };
+        let e = one_parameter(&probe, steps, &mut x, &mut model);
+        x[k] = values[k];
+        out.push(e?);
+    }
+    Ok(out)
+}
+
+/// The step settings and the lengths, before any model run.
+fn check_inputs<E>(
+    names: &[&str],
+    values: &[f64],
+    steps: &Steps,
+) -> Result<(), ElasticityError<E>> {
     if !(steps.initial_step > 0.0 && steps.initial_step.is_finite()) {
         return Err(ElasticityError::Steps {
             reason: format!("initial step {} must be > 0", steps.initial_step),
@@ -120,20 +142,39 @@ where
             values: values.len(),
         });
     }
-    let mut x = values.to_vec();
-    let mut out = Vec::with_capacity(values.len());
-    for (k, &name) in names.iter().enumerate() {
-        let p = values[k];
-        if !(p > 0.0 && p.is_finite()) {
-            return Err(ElasticityError::NonPositiveParameter {
-                parameter: name.to_string(),
-                value: p,
-            });
-        }
-        let mut evaluations = 0;
-        let mut ln_y = |at: f64, x: &mut Vec<f64>| -> Result<f64, ElasticityError<E>> {
+    Ok(())
+}
+
+/// Parameter `k`, named `name`, at its value `p`.
+struct Probe<'a> {
+    name: &'a str,
+    k: usize,
+    p: f64,
+}
+
+/// One parameter's elasticity: `E(h)` for the initial step, then halvings until two
+/// successive estimates agree (module docs). `x` holds every parameter; `x[k]` is moved.
+fn one_parameter<E, F>(
+    probe: &Probe,
+    steps: &Steps,
+    x: &mut [f64],
+    model: &mut F,
+) -> Result<Elasticity, ElasticityError<E>>
+where
+    F: FnMut(&[f64]) -> Result<f64, E>,
+{
+    let Probe { name, k, p } = *probe;
+    if !(p > 0.0 && p.is_finite()) {
+        return Err(ElasticityError::NonPositiveParameter {
+            parameter: name.to_string(),
+            value: p,
+        });
+    }
+    let evaluations = std::cell::Cell::new(0u32);
+    let mut estimate = |h: f64, x: &mut [f64]| -> Result<f64, ElasticityError<E>> {
+        let mut ln_y = |at: f64| -> Result<f64, ElasticityError<E>> {
             x[k] = at;
-            evaluations += 1;
+            evaluations.set(evaluations.get() + 1);
             let y = model(x).map_err(|source| ElasticityError::Model {
                 parameter: name.to_string(),
                 at,
@@ -148,54 +189,45 @@ where
             }
             Ok(y.ln())
         };
-        let mut estimate = |h: f64, x: &mut Vec<f64>| -> Result<f64, ElasticityError<E>> {
-            let up = ln_y(p * h.exp(), x)?;
-            let down = ln_y(p * (-h).exp(), x)?;
-            Ok((up - down) / (2.0 * h))
-        };
-        let mut h = steps.initial_step;
-        let mut previous = estimate(h, &mut x)?;
-        let mut found = None;
-        for halving in 1..=steps.max_halvings {
-            h /= 2.0;
-            let e = estimate(h, &mut x)?;
-            let difference = (e - previous).abs();
-            if difference <= steps.tolerance * e.abs().max(1.0) {
-                found = Some((e, h, difference));
-                break;
-            }
-            if halving == steps.max_halvings {
-                x[k] = p;
-                return Err(ElasticityError::NotConverged {
-                    parameter: name.to_string(),
-                    previous,
-                    last: e,
-                    step: h,
-                    halvings: halving,
-                    tolerance: steps.tolerance,
-                });
-            }
-            previous = e;
+        let up = ln_y(p * h.exp())?;
+        let down = ln_y(p * (-h).exp())?;
+        Ok((up - down) / (2.0 * h))
+    };
+    let mut h = steps.initial_step;
+    let mut previous = estimate(h, x)?;
+    for halving in 1..=steps.max_halvings {
+        h /= 2.0;
+        let e = estimate(h, x)?;
+        let difference = (e - previous).abs();
+        if difference <= steps.tolerance * e.abs().max(1.0) {
+            return Ok(Elasticity {
+                value: e,
+                step: h,
+                difference,
+                evaluations: evaluations.get(),
+            });
         }
-        x[k] = p;
-        let Some((value, step, difference)) = found else {
+        if halving == steps.max_halvings {
             return Err(ElasticityError::NotConverged {
                 parameter: name.to_string(),
                 previous,
-                last: previous,
+                last: e,
                 step: h,
-                halvings: 0,
+                halvings: halving,
                 tolerance: steps.tolerance,
             });
-        };
-        out.push(Elasticity {
-            value,
-            step,
-            difference,
-            evaluations,
-        });
+        }
+        previous = e;
     }
-    Ok(out)
+    // No halving allowed: nothing to compare the first estimate with.
+    Err(ElasticityError::NotConverged {
+        parameter: name.to_string(),
+        previous,
+        last: previous,
+        step: h,
+        halvings: 0,
+        tolerance: steps.tolerance,
+    })
 }
 
 #[cfg(test)]
