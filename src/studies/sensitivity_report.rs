@@ -11,6 +11,9 @@ use crate::plot::{self, palette, Chart, Color, Figure, Legend, Series, SeriesSty
 use crate::report::csv as rcsv;
 use crate::study::sobol_indices::{estimate, Bootstrap, SaltelliDesign, SobolIndices};
 
+/// The figures number the outcomes; report.md lists them.
+const INDEX_NOTE: &str = "outcome i as numbered in report.md";
+
 /// One row of `attribution.csv`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShareRow {
@@ -149,14 +152,7 @@ fn attribution_figure(rows: &[ShareRow]) -> Chart {
         "outcome (index, see the note)",
         "share of the difference",
     );
-    c.note = Some(
-        outcomes
-            .iter()
-            .enumerate()
-            .map(|(i, o)| format!("{i}: {o}"))
-            .collect::<Vec<_>>()
-            .join("; "),
-    );
+    c.note = Some(INDEX_NOTE.into());
     let mut pos = vec![0.0; outcomes.len()];
     let mut neg = vec![0.0; outcomes.len()];
     for (ci, ch) in changes.iter().enumerate() {
@@ -222,14 +218,7 @@ fn elasticity_figure(text: &str) -> Result<Chart, String> {
         c.series
             .push(bar(p, pts, palette(pi), (12.0 / np).max(3.0) as u32));
     }
-    c.note = Some(
-        outcomes
-            .iter()
-            .enumerate()
-            .map(|(i, o)| format!("{i}: {o}"))
-            .collect::<Vec<_>>()
-            .join("; "),
-    );
+    c.note = Some(INDEX_NOTE.into());
     c.y_range = Some((-0.7, outcomes.len() as f64 - 0.3));
     c.vlines.push((0.0, String::new()));
     c.legend = Legend::Right;
@@ -391,6 +380,11 @@ pub fn complete(meta: &Meta, t: &Tables) -> Result<Vec<(String, Vec<u8>)>, Strin
         "# Sensitivity study\n\nStudy sha256 `{}`, musclesim {}, on `{}` with `{}`.\n\n",
         meta.study_sha256, meta.musclesim, meta.model, meta.protocols
     );
+    report.push_str("Outcomes, as the figures number them:\n\n");
+    for (i, o) in meta.outcomes.iter().enumerate() {
+        report.push_str(&format!("{i}. `{}` ({})\n", o.key, o.unit));
+    }
+    report.push('\n');
     let mut figures: BTreeMap<&str, Vec<Chart>> = BTreeMap::new();
     if let Some(a) = t.attribution {
         let rows = share_rows(a)?;

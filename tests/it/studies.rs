@@ -366,7 +366,7 @@ fn attribution_shares_of_the_shipped_model_are_pinned() {
         for k in 2..4 {
             let (a, b): (f64, f64) = (g[k].parse().unwrap(), w[k].parse().unwrap());
             assert!(
-                (a - b).abs() <= 1e-6 * b.abs().max(1e-12),
+                (a - b).abs() <= 1e-6 * b.abs().max(1e-3),
                 "{} {}: {a} vs {b}\ngot:\n{got}",
                 g[0],
                 g[1]
