@@ -337,7 +337,8 @@ impl StudyModel {
             };
             let o = protocol::run_study(&model, &prepared, &ropts)
                 .map_err(|e| StudyError::Failed(format!("{}: {e}", model.subject.label())))?;
-            out.extend(o.values);
+            // Keyed as `run --json` prints them (the typed key's Display).
+            out.extend(o.values.into_iter().map(|(k, v)| (k.to_string(), v)));
         }
         Ok(out)
     }
