@@ -1,14 +1,16 @@
 //! A study's model: the files read once, and the evaluation of one point (a subject plus edits
 //! of its parameters) into the outcomes of interest.
 //!
-//! **Stages.** Each edit of a muscle parameter is turned into a subject rule of the parsed
-//! muscle file, placed where its stage says (module docs of [`crate::spec::study`]):
-//! `before` = first rule of the subject's chain (age group rules, then sex rules), so it edits
-//! the file's value and a later rule of the subject that sets the same parameter wins, as with
-//! `--set`; `after` = last rule of the chain, so it edits the subject's value. Height scaling
-//! (of L0 and path points) still follows, as for every rule. A file without subject rules has
-//! one value per parameter, so both stages are the same there (a plain override). Settings,
-//! height and mass are never touched by subject rules and have no stage.
+//! **Stages** (module docs of [`crate::spec::study`]). A value `after` the rules is an override
+//! of the subject API's after stage (`--set-after`: the subject's final value, after height
+//! scaling). A factor needs the value it multiplies, so it becomes a subject rule of the parsed
+//! muscle file: `before` = first rule of the subject's chain (age group rules, then sex rules),
+//! so it scales the file's value and a later rule that sets the same parameter wins, as with
+//! `--set`; `after` = last rule of the chain (height scaling of L0 follows). A value `before`
+//! is the first rule of the chain too. The attribution's cells put the other group's rules
+//! right after the subject's own age rules. A file without subject rules has one value per
+//! parameter, so both stages are the same there (a plain override). Settings, height and mass
+//! are never touched by subject rules and have no stage.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -16,7 +18,9 @@ use std::path::{Path, PathBuf};
 use crate::compile::{self, LoadOptions};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, Span};
 use crate::protocol::{self, RunOptions};
-use crate::spec::muscles::{self as muscle_spec, MuscleFile, Override, Rule, RuleOp};
+use crate::spec::muscles::{
+    self as muscle_spec, MuscleFile, Override, Rule, RuleOp, Stage as OverrideStage,
+};
 use crate::spec::params::{OverrideTarget, Param};
 use crate::spec::protocols::{self, ProtocolFile};
 use crate::spec::reader::{one_of, Spanned};
@@ -299,6 +303,7 @@ impl StudyModel {
                     value: format!("{}", e.value),
                     span: Some(e.span.clone()),
                     origin: format!("study parameter {s}"),
+                    stage: OverrideStage::BeforeRules,
                 }),
                 Target::Param {
                     muscle,
@@ -306,6 +311,21 @@ impl StudyModel {
                     stage,
                     factor,
                 } => {
+                    // A value after the rules is the subject API's own after stage
+                    // (`--set-after`); a factor needs the subject's value, so it is a rule.
+                    if *stage == Stage::After && !*factor {
+                        opts.overrides.push(Override {
+                            target: OverrideTarget::Param {
+                                muscle: muscle.clone(),
+                                param: *param,
+                            },
+                            value: format!("{}", e.value),
+                            span: Some(e.span.clone()),
+                            origin: format!("study parameter {}", param),
+                            stage: OverrideStage::AfterRules,
+                        });
+                        continue;
+                    }
                     let rule = rule(*param, muscle.as_deref(), *factor, e);
                     match stage {
                         Stage::Before => rules.before.push(rule),
@@ -429,6 +449,7 @@ fn place_rules(
                 value: format!("{v}"),
                 span: Some(r.span),
                 origin: "study parameter".into(),
+                stage: OverrideStage::BeforeRules,
             });
         }
         return Ok(());
