@@ -6,6 +6,7 @@ mod fuzz_regressions;
 mod geometry;
 mod golden_cells;
 mod inspect;
+mod layers;
 mod limits;
 mod model_files;
 mod muscle_opensim;
