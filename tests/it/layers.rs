@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[(&str, u32)] = &[
     // 0. What every layer reports with.
     ("diagnostics", 0),
-    // 1. Foundations: no file text, no model.
+    // 1. Foundations: pure numerics and physics, no file text, no model.
     ("names", 1),
     ("limits", 1),
     ("integrate", 1),
@@ -19,26 +19,26 @@ const LAYERS: &[(&str, u32)] = &[
     ("muscle", 1),
     ("dynamics", 1),
     ("study", 1),
-    // 2. Every text reader.
+    // 2. Every text reader (URDF, muscle file, protocols, paper.toml, study, CSV values).
     ("spec", 2),
+    ("values", 2),
     // 3. Subject rules: spec -> spec.
     ("subject", 3),
-    // 4. The compiled model and its stages.
+    // 4. The compiled model, its Data and its stages.
     ("model", 4),
     ("path", 4),
     // 5. Spec -> Model, and the simulator on a Model.
     ("compile", 5),
     ("simulate", 5),
-    ("trajectory", 5),
     // 6. Experiments and checks.
     ("protocol", 6),
     ("check", 6),
-    // 7. Output.
-    ("report", 7),
-    ("plot", 7),
-    // 8. Whole jobs.
-    ("reproduce", 8),
-    ("scale", 8),
+    // 7. Whole jobs that compute: the paper's cells, scaled files.
+    ("reproduce", 7),
+    ("scale", 7),
+    // 8. Output: tables, CSV, JSON, figures.
+    ("report", 8),
+    ("plot", 8),
     // 9. The binary.
     ("cli", 9),
     ("main", 9),
@@ -46,9 +46,7 @@ const LAYERS: &[(&str, u32)] = &[
 
 /// Edges between modules of the same layer, each with its reason.
 const SAME_LAYER: &[(&str, &str, &str)] = &[
-    ("path", "model", "paths are evaluated on the model's tree"),
     ("model", "path", "a muscle unit owns its path"),
-    ("simulate", "trajectory", "the simulator records a dense trajectory"),
     ("report", "plot", "reports draw figures"),
 ];
 
@@ -264,7 +262,7 @@ fn an_upward_import_is_reported() {
         bad,
         [
             "dynamics (layer 1) -> muscle (layer 1)".to_string(),
-            "dynamics (layer 1) -> report (layer 7)".to_string(),
+            "dynamics (layer 1) -> report (layer 8)".to_string(),
             "nowhere: a module with no layer in LAYERS".to_string(),
         ]
     );
