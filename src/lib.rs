@@ -50,11 +50,4 @@ pub mod spec;
 pub mod studies;
 pub mod study;
 pub mod subject;
-/// The dense solution now lives in [`integrate::trajectory`] (it knows nothing of muscles);
-/// this path is kept for the callers that name it.
-pub use integrate::trajectory;
 pub mod values;
-
-// The text readers moved under `spec/`; these aliases keep the old paths working while the
-// callers move over.
-pub use spec::{urdf as urdf_text, xml};

@@ -52,8 +52,8 @@ use crate::muscle::TendonSlack;
 use crate::spec::muscles::{self as muscle_spec, MuscleFile, MuscleSpec, Override};
 use crate::spec::params::{OverrideTarget, Param, Setting};
 use crate::subject::{self, Resolved, Subject};
-use crate::urdf_text::{self, UrdfIndex};
-use crate::xml;
+use crate::spec::urdf::{self as urdf_text, UrdfIndex};
+use crate::spec::xml;
 
 /// The two files written for one subject.
 #[derive(Clone, Debug, PartialEq)]

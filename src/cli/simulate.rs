@@ -13,7 +13,7 @@ use musclesim::report::tables::VERSION;
 use musclesim::report::timeseries::record_outputs;
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
 use musclesim::spec::Sources;
-use musclesim::trajectory::Trajectory;
+use musclesim::integrate::trajectory::Trajectory;
 
 use super::args::{
     load_options, load_urdf_or_model, parse_assignment, parse_value, parse_vector3, CliError,

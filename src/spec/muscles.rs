@@ -14,7 +14,7 @@ use super::reader::{check_children, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::muscle::{ParamSet, TendonSlack, TENDON_SLACK_LENGTH};
 use crate::names::{check_model_name, check_path_name};
-use crate::xml::{self, Element};
+use crate::spec::xml::{self, Element};
 
 /// The muscle file's format versions (see [`crate::spec::format`]). Version 1 is the only one
 /// so far; a change to the format bumps `current` and keeps the older ones read.

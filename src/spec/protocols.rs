@@ -7,7 +7,7 @@ use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, MAX_SWEEP_POINTS};
 use crate::names::check_path_name;
-use crate::xml::{self, Element};
+use crate::spec::xml::{self, Element};
 
 /// The format written by this musclesim: 2 adds `joint_label` on `<direction>`.
 pub const FORMAT_VERSION: u32 = 2;

@@ -3,7 +3,7 @@
 //! reading goes on so that one run reports all of them.
 
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, Span};
-use crate::xml::{Attr, Element};
+use crate::spec::xml::{Attr, Element};
 
 /// A value with the place it came from.
 #[derive(Clone, Debug, PartialEq)]

@@ -108,7 +108,12 @@ fn group_heads(group: &str) -> Vec<String> {
             '{' => depth += 1,
             '}' if depth == 0 => break,
             '}' => depth -= 1,
-            ',' if depth == 0 => at_item_start = true,
+            ',' if depth == 0 => {
+                if !ident.is_empty() {
+                    heads.push(std::mem::take(&mut ident));
+                }
+                at_item_start = true;
+            }
             c if at_item_start && (c.is_ascii_alphanumeric() || c == '_') => ident.push(c),
             _ => {
                 if at_item_start && !ident.is_empty() {

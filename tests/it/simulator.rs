@@ -7,7 +7,7 @@ use musclesim::compile::{compile_urdf, TextSource};
 use musclesim::dynamics::{self, Data};
 use musclesim::integrate::{ObserverAction, StepView};
 use musclesim::simulate::{ExcitationFn, IntegratorMethod, Motion, RunConfig, Shape, Simulator};
-use musclesim::trajectory::Trajectory;
+use musclesim::integrate::trajectory::Trajectory;
 
 use super::model_files::shipped;
 

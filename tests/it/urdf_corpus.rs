@@ -6,8 +6,8 @@
 
 use musclesim::compile::{compile_urdf, TextSource};
 use musclesim::diagnostics::LineIndex;
-use musclesim::urdf_text::scan;
-use musclesim::xml::Limits;
+use musclesim::spec::urdf::scan;
+use musclesim::spec::xml::Limits;
 use std::path::{Path, PathBuf};
 
 fn files(dir: &str) -> Vec<PathBuf> {
