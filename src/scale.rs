@@ -51,9 +51,9 @@ use crate::model::Model;
 use crate::muscle::TendonSlack;
 use crate::spec::muscles::{self as muscle_spec, MuscleFile, MuscleSpec, Override};
 use crate::spec::params::{OverrideTarget, Param, Setting};
-use crate::subject::{self, Resolved, Subject};
 use crate::spec::urdf::{self as urdf_text, UrdfIndex};
 use crate::spec::xml;
+use crate::subject::{self, Resolved, Subject};
 
 /// The two files written for one subject.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use musclesim::compile::LoadOptions;
+use musclesim::integrate::trajectory::Trajectory;
 use musclesim::integrate::{ObserverAction, Stats, StepView};
 use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
@@ -13,7 +14,6 @@ use musclesim::report::tables::VERSION;
 use musclesim::report::timeseries::record_outputs;
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
 use musclesim::spec::Sources;
-use musclesim::integrate::trajectory::Trajectory;
 
 use super::args::{
     load_options, load_urdf_or_model, parse_assignment, parse_value, parse_vector3, CliError,

@@ -19,11 +19,11 @@
 use super::params::{parse_override_name, OverrideTarget, Param, Setting};
 use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::spec::xml::{self, Element};
 use crate::study::distribution::{Bounds, Continuous, Discrete, Shape};
 use crate::study::elasticity::Steps;
 use crate::study::sampling::{Cohort, ContinuousVariable, SamplingError};
 use crate::study::sobol_indices::{Bootstrap, MAX_PARAMETERS};
-use crate::xml::{self, Element};
 
 /// The format version this musclesim reads.
 pub const FORMAT_VERSION: u32 = 1;

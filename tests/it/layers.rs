@@ -39,9 +39,11 @@ const LAYERS: &[(&str, u32)] = &[
     // 8. Output: tables, CSV, JSON, figures.
     ("report", 8),
     ("plot", 8),
-    // 9. The binary.
-    ("cli", 9),
-    ("main", 9),
+    // 9. Study commands: many runs, their reports and shards.
+    ("studies", 9),
+    // 10. The binary.
+    ("cli", 10),
+    ("main", 10),
 ];
 
 /// Edges between modules of the same layer, each with its reason.
@@ -160,7 +162,10 @@ fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for file in files {
         let rel = file.strip_prefix(src).expect("under src/");
-        if rel.file_name().is_some_and(|n| n == "tests.rs" || n == "test_problems.rs") {
+        if rel
+            .file_name()
+            .is_some_and(|n| n == "tests.rs" || n == "test_problems.rs")
+        {
             continue;
         }
         let first = rel.components().next().expect("a component");
@@ -224,7 +229,11 @@ fn the_tables_name_only_real_modules_and_real_edges() {
         );
     }
     for (a, b, why) in SAME_LAYER {
-        assert_eq!(layer(a), layer(b), "SAME_LAYER {a} -> {b} ({why}) crosses layers");
+        assert_eq!(
+            layer(a),
+            layer(b),
+            "SAME_LAYER {a} -> {b} ({why}) crosses layers"
+        );
         assert!(
             edges.get(*a).is_some_and(|t| t.contains(*b)),
             "SAME_LAYER lists {a} -> {b} ({why}), an edge the sources no longer have"

@@ -5,9 +5,9 @@ use std::path::Path;
 
 use musclesim::compile::{compile_urdf, TextSource};
 use musclesim::dynamics::{self, Data};
+use musclesim::integrate::trajectory::Trajectory;
 use musclesim::integrate::{ObserverAction, StepView};
 use musclesim::simulate::{ExcitationFn, IntegratorMethod, Motion, RunConfig, Shape, Simulator};
-use musclesim::integrate::trajectory::Trajectory;
 
 use super::model_files::shipped;
 
