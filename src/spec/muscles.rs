@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 
 use super::format::FormatVersions;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
-use super::reader::{check_children, AttrReader, Spanned};
+use super::reader::{check_children, check_root, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::muscle::{ParamSet, TendonSlack, TENDON_SLACK_LENGTH};
 use crate::names::{check_model_name, check_path_name};
@@ -211,15 +211,7 @@ const ROOT_CHILDREN: &[&str] = &[
 ];
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<MuscleFile> {
-    if root.name != "musclesim-model" {
-        d.push(
-            Diagnostic::error(
-                "wrong-root",
-                Some(root.name_span.clone()),
-                format!("the root element is `<{}>`", root.name),
-            )
-            .with_expected("`<musclesim-model>`"),
-        );
+    if !check_root(root, "musclesim-model", d) {
         return None;
     }
     let mut r = AttrReader::new(root);

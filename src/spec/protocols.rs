@@ -3,7 +3,7 @@
 //! as data. Nothing about the paper's angles, speeds, excitation shapes or measures is in Rust:
 //! it is all here, with source spans for diagnostics.
 
-use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
+use super::reader::{check_children, check_root, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, MAX_SWEEP_POINTS};
 use crate::names::check_path_name;
@@ -488,15 +488,7 @@ fn err(code: &'static str, span: &Span, msg: impl Into<String>) -> Diagnostic {
 }
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<ProtocolFile> {
-    if root.name != "musclesim-protocols" {
-        d.push(
-            err(
-                "wrong-root",
-                &root.name_span,
-                format!("the root element is `<{}>`", root.name),
-            )
-            .with_expected("`<musclesim-protocols>`"),
-        );
+    if !check_root(root, "musclesim-protocols", d) {
         return None;
     }
     let mut r = AttrReader::new(root);

@@ -270,6 +270,23 @@ fn tokens(s: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
+/// Whether `root` is the expected root element of one of musclesim's own files; if not, a
+/// `wrong-root` error at its name (the one check every reader starts with).
+pub fn check_root(root: &Element, expected: &str, diags: &mut Diagnostics) -> bool {
+    if root.name == expected {
+        return true;
+    }
+    diags.push(
+        Diagnostic::error(
+            "wrong-root",
+            Some(root.name_span.clone()),
+            format!("the root element is `<{}>`", root.name),
+        )
+        .with_expected(format!("`<{expected}>`")),
+    );
+    false
+}
+
 /// Report every child element not in `known`, and any text or CDATA directly inside `el`
 /// (no element of musclesim's own files takes text: stray text is a fault, not a comment).
 pub fn check_children(el: &Element, known: &[&str], diags: &mut Diagnostics) {

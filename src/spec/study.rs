@@ -17,7 +17,7 @@
 //! drawn value multiplies the parameter instead of replacing it (a per-muscle strength factor).
 
 use super::params::{parse_override_name, OverrideTarget, Param, Setting};
-use super::reader::{check_children, one_of, token_spans, AttrReader, Spanned};
+use super::reader::{check_children, check_root, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::spec::xml::{self, Element};
 use crate::study::distribution::{Bounds, Continuous, Discrete, Shape};
@@ -211,15 +211,7 @@ const ROOT_CHILDREN: [&str; 7] = [
 ];
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<StudyFile> {
-    if root.name != "musclesim-study" {
-        d.push(
-            err(
-                "wrong-root",
-                &root.name_span,
-                format!("the root element is `<{}>`", root.name),
-            )
-            .with_expected("`<musclesim-study>`"),
-        );
+    if !check_root(root, "musclesim-study", d) {
         return None;
     }
     let mut r = AttrReader::new(root);
