@@ -1,11 +1,13 @@
 //! `musclesim cohort STUDY.xml --out DIR [--shard I/N | --shard slurm] [--jobs N] [--quiet]`.
 
 use std::collections::BTreeMap;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use musclesim::spec::Sources;
 use musclesim::studies::shards::{self, ShardInfo};
 use musclesim::studies::{cohort, cohort_report, StudyError, StudyModel};
@@ -67,27 +69,45 @@ pub fn from_study(e: StudyError) -> CliError {
     }
 }
 
-/// Progress on stderr: a line every tenth of the work (or per task when few) unless quiet.
+/// Progress on stderr unless quiet: a bar with the elapsed time and an ETA when stderr is a
+/// terminal (indicatif), else a line every tenth of the work; and a line when the run or the
+/// shard is written, so a Slurm log has one line per completed shard.
 pub struct Progress {
     total: u64,
     done: AtomicU64,
     start: Instant,
     quiet: bool,
     what: String,
+    bar: Option<ProgressBar>,
 }
 
 impl Progress {
     pub fn new(total: u64, what: &str, quiet: bool) -> Progress {
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            if let Ok(style) = ProgressStyle::with_template(
+                "{bar:24} {pos}/{len} {msg} [{elapsed_precise}, about {eta} left]",
+            ) {
+                bar.set_style(style);
+            }
+            bar.set_message(what.to_string());
+            bar
+        });
         Progress {
             total,
             done: AtomicU64::new(0),
             start: Instant::now(),
             quiet,
             what: what.to_string(),
+            bar,
         }
     }
 
     pub fn tick(&self) {
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+            return;
+        }
         let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         let step = (self.total / 10).max(1);
         if self.quiet || (n % step != 0 && n != self.total) {
@@ -102,6 +122,9 @@ impl Progress {
     }
 
     pub fn finish(&self, what: &str) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
         if !self.quiet {
             eprintln!("{what} in {:.1} s", self.start.elapsed().as_secs_f64());
         }
