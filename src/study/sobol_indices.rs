@@ -9,7 +9,14 @@
 //!   sensitivity analysis of model output. Design and estimator for the total sensitivity index",
 //!   Comput. Phys. Commun. 181:259-270, 2010: the design (matrices A, B and `A_B^(i)`, section
 //!   3) and the estimators, Table 2:
-//!   - first order, Table 2 (b): `V_i = 1/N sum_j f(B)_j (f(A_B^(i))_j - f(A)_j)`;
+//!   - first order, Table 2 (b): `V_i = 1/N sum_j f(B)_j (f(A_B^(i))_j - f(A)_j)`, with the
+//!     outputs centred first: `f(B)_j` is replaced by `f(B)_j - f0`, `f0` the mean of the 2N
+//!     outputs `f(A)`, `f(B)` (Sobol' 1993's `f0` subtraction). Uncentred, an output mean `c`
+//!     adds the term `c (f(A_B^(i)) - f(A))`, of expectation 0 but of variance `c^2` times that
+//!     of the difference: on the ankle's twitch times (mean about 20 times their spread) it
+//!     widened the first-order intervals at N = 1024 to about -0.9 .. 2.6. Centring makes the
+//!     indices invariant to a shift of the output; it moves the estimator's expectation by
+//!     O(1/N), as `f0` is estimated from the same rows;
 //!   - total order, Table 2 (f) (Jansen 1999): `V_Ti = 1/(2N) sum_j (f(A)_j - f(A_B^(i))_j)^2`;
 //!   - `S_i = V_i / V`, `S_Ti = V_Ti / V`, with `V` the variance of the 2N outputs `f(A)`,
 //!     `f(B)` (denominator 2N, as SALib computes it).
@@ -311,7 +318,7 @@ fn sums(outputs: &[f64], d: usize, rows: &[usize]) -> Estimates {
         let (fa, fb) = (row[0], row[d + 1]);
         for i in 0..d {
             let fab = row[1 + i];
-            first[i] += fb * (fab - fa);
+            first[i] += (fb - mean) * (fab - fa);
             total[i] += (fa - fab) * (fa - fab);
         }
     }
@@ -402,6 +409,33 @@ mod tests {
 
     /// y = sum c_i x_i with x_i ~ U(0, 1): V_i = c_i^2 / 12, no interactions, so
     /// S_i = S_Ti = c_i^2 / sum c^2; a parameter with c = 0 gets exactly 0.
+    #[test]
+    fn the_indices_do_not_move_when_the_output_is_shifted() {
+        // A large output mean must not change the first-order estimates or widen their
+        // intervals (it did before the outputs were centred: regression).
+        let design = SaltelliDesign::new(256, 3, 11).unwrap();
+        let plain = evaluate(&design, |x| {
+            let x: Vec<f64> = x.iter().map(|u| -PI + 2.0 * PI * u).collect();
+            x[0].sin() + 7.0 * x[1].sin().powi(2) + 0.1 * x[2].powi(4) * x[0].sin()
+        });
+        let shifted: Vec<f64> = plain.iter().map(|y| y + 1.0e3).collect();
+        let boot = Bootstrap {
+            resamples: 200,
+            ..Bootstrap::default()
+        };
+        let a = estimate(&design, &plain, &boot).unwrap();
+        let b = estimate(&design, &shifted, &boot).unwrap();
+        for i in 0..3 {
+            let (x, y) = (&a.first[i], &b.first[i]);
+            assert!(
+                (x.estimate - y.estimate).abs() < 1e-9,
+                "{i}: {x:?} vs {y:?}"
+            );
+            assert!((x.low - y.low).abs() < 1e-9 && (x.high - y.high).abs() < 1e-9);
+            assert!((a.total[i].estimate - b.total[i].estimate).abs() < 1e-9);
+        }
+    }
+
     #[test]
     fn a_linear_model_has_its_analytic_indices() {
         let c = [1.0, 2.0, 3.0, 0.0];
