@@ -97,6 +97,15 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The value u(t) settles to as t grows.
+    pub fn final_value(&self) -> f64 {
+        match *self {
+            Shape::Constant { value } => value,
+            Shape::Pulse { .. } => 0.0,
+            Shape::FilteredStep { amplitude, .. } => amplitude,
+        }
+    }
+
     /// u(t).
     pub fn value(&self, t: f64) -> f64 {
         match *self {

@@ -85,7 +85,7 @@ impl Context<'_> {
 }
 
 /// The simulator's excitation shape of a protocol file's excitation.
-fn shape(e: &Excitation) -> Shape {
+pub(super) fn shape(e: &Excitation) -> Shape {
     match *e {
         Excitation::Constant { value } => Shape::Constant { value },
         Excitation::Pulse {

@@ -7,7 +7,7 @@ use crate::muscle;
 use crate::simulate::SimError;
 
 use super::key::{Quantity, SeriesKey};
-use super::measure::Context;
+use super::measure::{shape, Context};
 use super::{Outcome, Series};
 
 /// Peak torque and its angle over the range, and the curve (deg, N m).
@@ -86,8 +86,8 @@ fn steady_torque(
     fwd_velocity(model, zeros, data);
     for (m, unit) in model.muscles.iter().enumerate() {
         let u = match roles[m] {
-            1 => p.agonists.final_value(),
-            -1 => p.antagonists.final_value(),
+            1 => shape(&p.agonists).final_value(),
+            -1 => shape(&p.antagonists).final_value(),
             _ => 0.0,
         };
         let a = u.max(unit.muscle.settings().minimum_activation);

@@ -208,17 +208,6 @@ pub enum Excitation {
     },
 }
 
-impl Excitation {
-    /// The value u settles to.
-    pub fn final_value(&self) -> f64 {
-        match *self {
-            Excitation::Constant { value } => value,
-            Excitation::Pulse { .. } => 0.0,
-            Excitation::FilteredStep { amplitude, .. } => amplitude,
-        }
-    }
-}
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
