@@ -3,6 +3,8 @@
 //! - [`source`]: the one door every input file is read through ([`Sources`], bounded and
 //!   counted).
 //! - [`format`]: the format versions of each file kind.
+//! - [`function`]: the function elements (constant, splines, ...) into
+//!   [`crate::geometry::function::Function`], the one reader of them.
 //! - [`muscles`]: the muscle file (Table 2 parameters, paths, subject rules, variants).
 //! - [`params`]: the names of parameters and settings shared by files, rules and `--set`.
 //! - [`protocols`]: the protocol file.
@@ -19,6 +21,7 @@
 //! (`compile`, `check`, `validate`) takes the parsed spec.
 
 pub mod format;
+pub mod function;
 pub mod muscles;
 pub mod params;
 pub mod protocols;
