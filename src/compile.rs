@@ -7,10 +7,10 @@ use std::path::{Path as FsPath, PathBuf};
 use nalgebra::Vector3;
 use sha2::{Digest, Sha256};
 
-use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, Span};
 use crate::dynamics::inertia::InertiaProblem;
 use crate::dynamics::{
-    InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
+    InertiaPolicy, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning, MAX_MASS,
 };
 use crate::model::{Coordinate, Model, MuscleUnit, SourceFile};
 use crate::muscle::{Muscle, MuscleSettings, PennationModel};
@@ -428,41 +428,64 @@ pub fn scale_robot(mut robot: urdf_rs::Robot, k: f64, ms: f64) -> urdf_rs::Robot
     robot
 }
 
+/// A refusal of the tree's rules (`Tree::new`, the one owner of physical validity) at its
+/// place in the URDF text, with the code the text pass once gave it.
 fn tree_diagnostic(e: &TreeError, idx: &UrdfIndex) -> Diagnostic {
-    let span = match &e.element {
-        TreeElement::Link(n) => idx.link(n).map(|l| match e.field {
-            TreeField::Mass => l.mass.clone().unwrap_or(l.element.clone()),
-            TreeField::Inertia => l.inertia.clone().unwrap_or(l.element.clone()),
-            TreeField::InertialOrigin => l.inertial_origin.clone().unwrap_or(l.element.clone()),
-            _ => l.name_attr.clone().unwrap_or(l.element.clone()),
-        }),
-        TreeElement::Joint(n) => idx.joint(n).map(|j| {
-            let f = match e.field {
-                TreeField::Parent => j.parent.clone(),
-                TreeField::Child => j.child.clone(),
-                TreeField::Type => j.joint_type.clone(),
-                TreeField::Axis => j.axis.clone(),
-                TreeField::Limit => j.limit.clone(),
-                TreeField::Origin => j.origin.clone(),
-                _ => j.name_attr.clone(),
-            };
-            f.unwrap_or(j.element.clone())
-        }),
-        TreeElement::Robot => Some(idx.robot.clone()),
-    };
-    let span = span.or(Some(idx.robot.clone()));
+    let span = tree_error_span(e, idx).or(Some(idx.robot.clone()));
+    let message = e.to_string();
     match &e.kind {
         TreeErrorKind::Inertia(
             InertiaProblem::NotPositiveSemiDefinite { .. }
             | InertiaProblem::TriangleInequality { .. },
-        ) => Diagnostic::error("bad-inertia", span, e.to_string())
+        ) => Diagnostic::error("bad-inertia", span, message)
             .with_expected("principal moments >= 0 that satisfy the triangle inequality")
             .with_hint(
                 "`--balance-inertia` (or `balance_inertia=\"true\"` in the muscle file) \
                      projects it onto the nearest physical inertia with the same principal axes, \
                      with a warning giving the change",
             ),
-        _ => Diagnostic::error("bad-tree", span, e.to_string()),
+        TreeErrorKind::InvalidMass { mass } if *mass < 0.0 => {
+            Diagnostic::error("negative-mass", span, message).with_expected("a mass >= 0 kg")
+        }
+        TreeErrorKind::MassAboveMaximum { .. } => {
+            Diagnostic::error("mass-out-of-range", span, message)
+                .with_expected(format!("a mass between 0 and {MAX_MASS:e} kg"))
+        }
+        TreeErrorKind::InvalidAxis { .. } => Diagnostic::error("zero-axis", span, message)
+            .with_expected("a non-zero direction such as `0 0 1`"),
+        TreeErrorKind::LimitOrder { .. } => {
+            Diagnostic::error("limit-order", span, message).with_expected("lower <= upper")
+        }
+        _ => Diagnostic::error("bad-tree", span, message),
+    }
+}
+
+/// Where in the URDF text the field of a tree error is: the attribute value when the text pass
+/// recorded it, else the element.
+fn tree_error_span(e: &TreeError, idx: &UrdfIndex) -> Option<Span> {
+    match &e.element {
+        TreeElement::Link(n) => idx.link(n).map(|l| {
+            let f = match e.field {
+                TreeField::Mass => &l.mass,
+                TreeField::Inertia => &l.inertia,
+                TreeField::InertialOrigin => &l.inertial_origin,
+                _ => &l.name_attr,
+            };
+            f.clone().unwrap_or(l.element.clone())
+        }),
+        TreeElement::Joint(n) => idx.joint(n).map(|j| {
+            let f = match e.field {
+                TreeField::Parent => j.parent.as_ref(),
+                TreeField::Child => j.child.as_ref(),
+                TreeField::Type => j.joint_type.as_ref(),
+                TreeField::Axis => j.axis_xyz.as_ref().or(j.axis.as_ref()),
+                TreeField::Limit => j.limit_upper.as_ref().or(j.limit.as_ref()),
+                TreeField::Origin => j.origin.as_ref(),
+                _ => j.name_attr.as_ref(),
+            };
+            f.unwrap_or(&j.element).clone()
+        }),
+        TreeElement::Robot => Some(idx.robot.clone()),
     }
 }
 

@@ -70,7 +70,7 @@ pub use kinematics::{
 };
 pub use rnea::{gravity_forces, nonlinear_effects, rnea};
 pub use tree::{
-    Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning,
+    Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField, TreeWarning, MAX_MASS,
 };
 // The tree is built from a URDF in `spec::urdf_tree`: `dynamics` knows nothing of files.
-pub(crate) use tree::check_inertia;
+pub(crate) use tree::physical_errors;

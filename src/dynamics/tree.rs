@@ -137,6 +137,11 @@ pub enum TreeErrorKind {
         /// The mass, kg.
         mass: f64,
     },
+    /// A mass above [`MAX_MASS`].
+    MassAboveMaximum {
+        /// The mass, kg.
+        mass: f64,
+    },
     /// A non-finite number in a pose or inertia.
     NonFinite,
     /// The inertia is refused by the rule of [`inertia::admit`] (its one owner): non-finite,
@@ -195,6 +200,10 @@ impl fmt::Display for TreeError {
             TreeErrorKind::InvalidMass { mass } => {
                 write!(f, "mass {mass} kg is negative or not finite")
             }
+            TreeErrorKind::MassAboveMaximum { mass } => write!(
+                f,
+                "mass {mass:e} kg is above the largest mass musclesim simulates ({MAX_MASS:e} kg)"
+            ),
             TreeErrorKind::NonFinite => write!(f, "value is not finite"),
             TreeErrorKind::Inertia(problem) => write_inertia_problem(f, problem),
             TreeErrorKind::Structure { rule } => write!(f, "{rule}"),
@@ -260,6 +269,16 @@ pub enum TreeWarning {
     },
 }
 
+/// The largest body mass accepted, kg: far above any body or machine a URDF describes (a
+/// large ship is about 1e8 kg), and far below where products of masses, lengths and speeds
+/// overflow (a mass of 1e308 kg overflowed the articulated inertias and was reported as an
+/// axis that moves none).
+pub const MAX_MASS: f64 = 1e9;
+
+/// How far from 1 the length of a moving joint's axis may be (a `Unit` built by normalising
+/// is within a few ulps; a zero or tiny axis given as written is not).
+const AXIS_LENGTH_TOLERANCE: f64 = 1e-9;
+
 /// Checks a body's mass and applies the inertia rule ([`inertia::admit`], its one owner) to
 /// its inertia about the centre of mass: the tensor to use and a warning when it was balanced or
 /// kept, or the problems found.
@@ -278,6 +297,11 @@ pub(crate) fn check_inertia(
     };
     if !(mass.is_finite() && mass >= 0.0) {
         errors.push(err(TreeField::Mass, TreeErrorKind::InvalidMass { mass }));
+    } else if mass > MAX_MASS {
+        errors.push(err(
+            TreeField::Mass,
+            TreeErrorKind::MassAboveMaximum { mass },
+        ));
     }
     if !com.iter().all(|c| c.is_finite()) {
         errors.push(err(TreeField::InertialOrigin, TreeErrorKind::NonFinite));
@@ -391,40 +415,66 @@ impl BodyCheck {
         }
     }
 
-    /// Finite axis and placement, ordered limits (the inertia rule is [`check_inertia`]).
+    /// A finite unit axis, a finite placement, ordered limits (the inertia rule is
+    /// [`check_inertia`]).
     fn physical(&mut self, b: &Body) {
-        let joint = || TreeElement::Joint(b.joint_name.clone());
-        if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &b.joint {
-            if !axis.iter().all(|c| c.is_finite()) {
-                self.errors.push(TreeError {
-                    element: joint(),
-                    field: TreeField::Axis,
-                    kind: TreeErrorKind::InvalidAxis {
-                        xyz: [axis.x, axis.y, axis.z],
-                    },
-                });
-            }
-        }
-        let p = &b.placement;
-        if !(p.translation.vector.iter().all(|c| c.is_finite())
-            && p.rotation.coords.iter().all(|c| c.is_finite()))
-        {
-            self.errors.push(TreeError {
+        self.errors.extend(joint_errors(b));
+    }
+}
+
+/// The physical rules of the joint above body `b`: a moving joint's axis is a finite unit
+/// vector (a reader that cannot normalise an axis, zero or below 1e-12 long, hands it over as
+/// written for this rule to refuse), the placement is finite, limits are ordered and not NaN.
+/// With [`check_inertia`] these are the rules of physical validity, and [`Tree::new`] their one
+/// owner; [`physical_errors`] applies them to a body a reader could not place in a tree.
+fn joint_errors(b: &Body) -> Vec<TreeError> {
+    let mut errors = Vec::new();
+    let joint = || TreeElement::Joint(b.joint_name.clone());
+    if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &b.joint {
+        let unit = axis.iter().all(|c| c.is_finite())
+            && (axis.norm() - 1.0).abs() <= AXIS_LENGTH_TOLERANCE;
+        if !unit {
+            errors.push(TreeError {
                 element: joint(),
-                field: TreeField::Origin,
-                kind: TreeErrorKind::NonFinite,
+                field: TreeField::Axis,
+                kind: TreeErrorKind::InvalidAxis {
+                    xyz: [axis.x, axis.y, axis.z],
+                },
             });
         }
-        if let Some((lower, upper)) = b.limits {
-            if lower.is_nan() || upper.is_nan() || lower > upper {
-                self.errors.push(TreeError {
-                    element: joint(),
-                    field: TreeField::Limit,
-                    kind: TreeErrorKind::LimitOrder { lower, upper },
-                });
-            }
+    }
+    let p = &b.placement;
+    if !(p.translation.vector.iter().all(|c| c.is_finite())
+        && p.rotation.coords.iter().all(|c| c.is_finite()))
+    {
+        errors.push(TreeError {
+            element: joint(),
+            field: TreeField::Origin,
+            kind: TreeErrorKind::NonFinite,
+        });
+    }
+    if let Some((lower, upper)) = b.limits {
+        if lower.is_nan() || upper.is_nan() || lower > upper {
+            errors.push(TreeError {
+                element: joint(),
+                field: TreeField::Limit,
+                kind: TreeErrorKind::LimitOrder { lower, upper },
+            });
         }
     }
+    errors
+}
+
+/// The physical errors of one body and the joint above it, by the rules [`Tree::new`] applies
+/// (joint axis, placement and limits; mass, centre of mass and inertia under `policy`), for a
+/// reader whose bodies cannot form a tree (a cycle, a missing link): it still reports every
+/// error, decided by the same code.
+pub(crate) fn physical_errors(b: &Body, policy: InertiaPolicy) -> Vec<TreeError> {
+    let mut errors = joint_errors(b);
+    if let Err(e) = check_inertia(&b.name, b.mass, &b.com, &b.inertia_com, policy) {
+        errors.extend(e);
+    }
+    errors
 }
 
 /// The constants of body `i` the algorithms use.
@@ -837,4 +887,90 @@ fn merge_fixed(constants: &[BodyConstants]) -> Vec<BodyConstants> {
     // The welded inertias changed the segments' rigid parameters.
     segments.iter_mut().for_each(BodyConstants::derive);
     segments
+}
+
+#[cfg(test)]
+mod validity_tests {
+    use super::*;
+
+    fn root() -> Body {
+        Body {
+            name: "root".into(),
+            parent: None,
+            joint_name: String::new(),
+            placement: Isometry3::identity(),
+            joint: JointKind::Fixed,
+            coordinate: None,
+            limits: None,
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::zeros(),
+        }
+    }
+
+    fn child(axis: Vector3<f64>, mass: f64) -> Body {
+        Body {
+            name: "b".into(),
+            parent: Some(0),
+            joint_name: "j".into(),
+            joint: JointKind::Revolute {
+                axis: Unit::new_unchecked(axis),
+            },
+            coordinate: Some(0),
+            mass,
+            inertia_com: Matrix3::identity(),
+            ..root()
+        }
+    }
+
+    fn kinds(bodies: Vec<Body>) -> Vec<(TreeField, TreeErrorKind)> {
+        match Tree::new(bodies) {
+            Ok(_) => Vec::new(),
+            Err(e) => e.into_iter().map(|e| (e.field, e.kind)).collect(),
+        }
+    }
+
+    /// The URDF reader hands over an axis it cannot normalise as written: `Tree::new`, the
+    /// owner of the rule, refuses it (it accepted a zero `Unit` before, being finite).
+    #[test]
+    fn tree_new_refuses_a_zero_or_non_unit_axis() {
+        for xyz in [[0.0; 3], [0.0, 3e-100, 4e-100], [2.0, 0.0, 0.0]] {
+            assert_eq!(
+                kinds(vec![root(), child(Vector3::from(xyz), 1.0)]),
+                [(TreeField::Axis, TreeErrorKind::InvalidAxis { xyz })],
+                "{xyz:?}"
+            );
+        }
+        assert_eq!(kinds(vec![root(), child(Vector3::y(), 1.0)]), []);
+    }
+
+    /// The mass bound was the URDF text pass's alone; a hand-built tree passed 1e308 kg.
+    #[test]
+    fn tree_new_refuses_a_mass_above_the_maximum() {
+        assert_eq!(
+            kinds(vec![root(), child(Vector3::y(), 1e308)]),
+            [(
+                TreeField::Mass,
+                TreeErrorKind::MassAboveMaximum { mass: 1e308 }
+            )]
+        );
+        assert_eq!(kinds(vec![root(), child(Vector3::y(), MAX_MASS)]), []);
+    }
+
+    #[test]
+    fn physical_errors_are_those_of_tree_new() {
+        let mut b = child(Vector3::zeros(), -1.0);
+        b.limits = Some((1.0, -1.0));
+        let got: Vec<_> = physical_errors(&b, InertiaPolicy::Refuse)
+            .into_iter()
+            .map(|e| e.field)
+            .collect();
+        assert_eq!(got, [TreeField::Axis, TreeField::Limit, TreeField::Mass]);
+        let mut from_new: Vec<_> = kinds(vec![root(), b]).into_iter().map(|k| k.0).collect();
+        from_new.sort_by_key(|f| format!("{f:?}"));
+        assert_eq!(
+            from_new,
+            [TreeField::Axis, TreeField::Limit, TreeField::Mass]
+        );
+    }
 }

@@ -18,10 +18,16 @@
 //!
 //! Checks and their codes: `wrong-root`, `missing-attribute`, `missing-element`,
 //! `duplicate-element`, `bad-number`, `wrong-count`, `non-finite`, `unknown-joint-type`,
-//! `unsupported-joint-type`, `limit-order`, `zero-axis`, `negative-mass`, `mass-out-of-range`,
-//! `bad-geometry`, `duplicate-link`, `duplicate-joint`, `unknown-link`, `unknown-joint`,
-//! `multiple-parents`, `cycle`, `multiple-roots`, `no-links` (errors); `no-limit`,
-//! `mimic-joint`, `missing-limit-bound`, `unknown-element`, `unknown-attribute` (warnings).
+//! `unsupported-joint-type`, `bad-geometry`, `duplicate-link`, `duplicate-joint`,
+//! `unknown-link`, `unknown-joint`, `multiple-parents`, `cycle`, `multiple-roots`, `no-links`
+//! (errors); `no-limit`, `mimic-joint`, `missing-limit-bound`, `unknown-element`,
+//! `unknown-attribute` (warnings).
+//!
+//! Physical validity is not decided here: it has one owner, [`crate::dynamics::Tree::new`]
+//! (inertias by [`crate::dynamics::inertia::admit`]), and `compile` reports its refusals at the
+//! spans this pass records: `negative-mass` and `mass-out-of-range` at the `<mass value>`,
+//! `zero-axis` at `<axis xyz>`, `limit-order` at `<limit upper>`, `bad-inertia` at
+//! `<inertia>`. They are reported when the text pass found no error.
 //!
 //! Departures from urdfdom/urdf-rs, each with its reason:
 //! - A revolute or prismatic joint without `<limit>` is a warning (`no-limit`, treated as
@@ -33,9 +39,6 @@
 //!   [`text_for_urdf_rs`] adds an empty one before urdf-rs reads the text).
 //! - `floating`, `planar` and `spherical` joints are errors (`unsupported-joint-type`): the
 //!   dynamics handle one-degree-of-freedom and fixed joints only.
-//! - Whether an inertia is physical is not decided here: the rule has one owner,
-//!   [`crate::dynamics::inertia::admit`], and `compile` reports its refusals as `bad-inertia` at
-//!   the `<inertia>` tag this pass records.
 //! - Elements and attributes with a namespace prefix (`xacro:...`) are ignored silently;
 //!   unknown elements at robot level (`gazebo`, `transmission`, ...) are ignored; unknown
 //!   children of `<link>` and `<joint>` and unknown attributes of the checked elements are
@@ -46,10 +49,8 @@ use super::xml::{self, Attr, Element};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use std::collections::HashMap;
 
-/// The largest link mass accepted, kg: far above any body or machine a URDF describes (a
-/// large ship is about 1e8 kg), and far below where products of masses, lengths and speeds
-/// overflow.
-pub const MAX_MASS: f64 = 1e9;
+/// The largest link mass accepted, kg: the tree's rule ([`crate::dynamics::MAX_MASS`]).
+pub use crate::dynamics::MAX_MASS;
 
 /// Spans of the links and joints of one URDF file, for semantic errors found later.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,8 +104,12 @@ pub struct JointSpans {
     pub origin: Option<Span>,
     /// The `<axis>` start tag.
     pub axis: Option<Span>,
+    /// The value of `<axis xyz>`.
+    pub axis_xyz: Option<Span>,
     /// The `<limit>` start tag.
     pub limit: Option<Span>,
+    /// The value of `<limit upper>`.
+    pub limit_upper: Option<Span>,
     /// Whether the joint has a `<limit>` element.
     pub has_limit: bool,
     /// The `<mimic>` start tag.
@@ -526,22 +531,9 @@ impl Scanner<'_> {
                         .map(|a| a.value_span.clone())
                         .unwrap_or_else(|| m.span.clone()),
                 );
-                if let Some(v) = self.number(m, "value", true) {
-                    let span = spans.mass.clone().unwrap_or_else(|| m.span.clone());
-                    if v < 0.0 {
-                        self.err("negative-mass", &span, format!("mass {v} kg is negative"))
-                            .expected = Some("a mass >= 0 kg".into());
-                    } else if v > MAX_MASS {
-                        // Checked here, at the mass: a mass such as 1e308 kg overflows the
-                        // articulated inertias and was reported as an axis that moves none.
-                        self.err(
-                            "mass-out-of-range",
-                            &span,
-                            format!("mass {v:e} kg is above the largest mass musclesim simulates ({MAX_MASS:e} kg)"),
-                        )
-                        .expected = Some(format!("a mass between 0 and {MAX_MASS:e} kg"));
-                    }
-                }
+                // Its range is the tree's rule (`Tree::new`, reported as `negative-mass` or
+                // `mass-out-of-range` at this value by `compile`).
+                self.number(m, "value", true);
             }
             None => {
                 self.err(
@@ -659,7 +651,9 @@ impl Scanner<'_> {
             child: None,
             origin: None,
             axis: None,
+            axis_xyz: None,
             limit: None,
+            limit_upper: None,
             has_limit: false,
             mimic: None,
         };
@@ -678,11 +672,13 @@ impl Scanner<'_> {
         }
         if let Some(a) = el.child("axis") {
             spans.axis = Some(a.span.clone());
-            self.axis(a, jt, &spans.name);
+            spans.axis_xyz = a.attr("xyz").map(|x| x.value_span.clone());
+            self.axis(a);
         }
         match el.child("limit") {
             Some(l) => {
                 spans.limit = Some(l.span.clone());
+                spans.limit_upper = l.attr("upper").map(|x| x.value_span.clone());
                 spans.has_limit = true;
                 self.limit(l, jt, &spans.name);
             }
@@ -753,24 +749,11 @@ impl Scanner<'_> {
         }
     }
 
-    /// `<axis xyz>`: three numbers, not all zero for a joint that moves.
-    fn axis(&mut self, a: &Element, jt: &str, joint: &str) {
+    /// `<axis xyz>`: three numbers (a zero axis is the tree's rule: `Tree::new`, reported as
+    /// `zero-axis` at the value by `compile`).
+    fn axis(&mut self, a: &Element) {
         self.known_attrs(a, &["xyz"]);
-        let Some(v) = self.numbers(a, "xyz", 3, true) else {
-            return;
-        };
-        if v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && jt != "fixed" {
-            let span = a
-                .attr("xyz")
-                .map(|x| x.value_span.clone())
-                .unwrap_or_else(|| a.span.clone());
-            self.err(
-                "zero-axis",
-                &span,
-                format!("joint `{joint}` has a zero axis"),
-            )
-            .expected = Some("a non-zero direction such as `0 0 1`".into());
-        }
+        self.numbers(a, "xyz", 3, true);
     }
 
     /// The numbers of `<dynamics>`, `<safety_controller>` and `<calibration>` (read by nothing
@@ -834,20 +817,7 @@ impl Scanner<'_> {
         }
         // urdf-rs requires velocity before URDF 1.2 (and fails without a position).
         self.number(el, "velocity", !self.v1_2);
-        if let (Some(lo), Some(up)) = (lower, upper) {
-            if lo > up {
-                let span = el
-                    .attr("upper")
-                    .map(|a| a.value_span.clone())
-                    .unwrap_or_else(|| el.span.clone());
-                self.err(
-                    "limit-order",
-                    &span,
-                    format!("joint `{joint}`: lower limit {lo} is above upper limit {up}"),
-                )
-                .expected = Some("lower <= upper".into());
-            }
-        }
+        // Their order is the tree's rule (`Tree::new`, reported as `limit-order` at `upper`).
         if matches!(jt, "revolute" | "prismatic") && !self.v1_2 {
             for (a, v) in [("lower", &lower), ("upper", &upper)] {
                 if v.is_none() && el.attr(a).is_none() {

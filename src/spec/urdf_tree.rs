@@ -19,7 +19,7 @@
 
 use crate::dynamics::inertia::InertiaPolicy;
 use crate::dynamics::{
-    check_inertia, Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField,
+    physical_errors, Body, JointKind, Tree, TreeElement, TreeError, TreeErrorKind, TreeField,
     TreeWarning,
 };
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -61,10 +61,6 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
-fn finite(p: &urdf_rs::Pose) -> bool {
-    p.xyz.0.iter().chain(p.rpy.0.iter()).all(|c| c.is_finite())
-}
-
 /// Builds the tree of a URDF robot with a fixed base: the single root link is the world frame.
 ///
 /// Bodies are ordered depth first from the root (children in file order), so parents come
@@ -72,21 +68,29 @@ fn finite(p: &urdf_rs::Pose) -> bool {
 /// non-fixed joints as they appear in the file). `continuous` joints are revolute without limits;
 /// mimic joints are independent coordinates (listed in `Tree::warnings`).
 ///
-/// Every problem is collected, each naming its link or joint and field: duplicate link or joint
-/// names, a joint naming a missing link, a link with two parent joints, no root or several roots,
-/// cycles, floating/planar/spherical joints, zero or non-finite axes, non-finite origins,
-/// lower > upper limits, negative mass, inertia not physical beyond round-off (the rule of
-/// [`crate::dynamics::inertia::admit`], applied to each link's inertia about its centre of mass
-/// in the link frame).
+/// Every problem is collected, each naming its link or joint and field. This reader checks
+/// what makes a tree of the file: duplicate link or joint names, a joint naming a missing link,
+/// a link with two parent joints, no root or several roots, cycles, floating/planar/spherical
+/// joints. Whether the bodies are physical (finite unit axes, finite origins, ordered limits,
+/// masses in [0, [`crate::dynamics::MAX_MASS`]], inertias by the rule of
+/// [`crate::dynamics::inertia::admit`]) is decided by [`Tree::new`] alone: this reader hands the
+/// values over as written (an axis it cannot normalise included), and when the structure fails
+/// it still asks the tree's rules about each body so that every error is reported.
 pub fn from_urdf(
     robot: &urdf_rs::Robot,
     options: &UrdfOptions<'_>,
 ) -> Result<Tree, Vec<TreeError>> {
     let mut errors = Vec::new();
-    let links = Links::read(robot, options.inertia, &mut errors);
+    let links = Links::read(robot, &mut errors);
     let joints = Joints::read(robot, &links.index, options, &mut errors);
     let order = depth_first(robot, &joints, &mut errors);
     if !errors.is_empty() {
+        for l in 0..robot.links.len() {
+            errors.extend(physical_errors(
+                &body(robot, &links, &joints, l, None),
+                options.inertia,
+            ));
+        }
         return Err(errors);
     }
     let bodies = bodies_in_order(robot, &links, &joints, &order);
@@ -101,7 +105,7 @@ struct Links<'r> {
 }
 
 impl<'r> Links<'r> {
-    fn read(robot: &'r urdf_rs::Robot, policy: InertiaPolicy, errors: &mut Vec<TreeError>) -> Self {
+    fn read(robot: &'r urdf_rs::Robot, errors: &mut Vec<TreeError>) -> Self {
         let mut index: HashMap<&str, usize> = HashMap::new();
         for (i, link) in robot.links.iter().enumerate() {
             if index.insert(link.name.as_str(), i).is_some() {
@@ -112,46 +116,28 @@ impl<'r> Links<'r> {
                 });
             }
         }
-        let inertia = robot
-            .links
-            .iter()
-            .map(|link| link_inertia(link, policy, errors))
-            .collect();
+        let inertia = robot.links.iter().map(link_inertia).collect();
         Links { index, inertia }
     }
 }
 
 /// A link's mass, centre of mass and inertia about it in link axes (the `<inertial>` origin's
-/// rotation applied: `R I Rᵀ`).
-fn link_inertia(
-    link: &urdf_rs::Link,
-    policy: InertiaPolicy,
-    errors: &mut Vec<TreeError>,
-) -> (f64, Vector3<f64>, Matrix3<f64>) {
+/// rotation applied: `R I Rᵀ`; a non-finite origin leaves the tensor as written, and its
+/// non-finite centre of mass is refused by [`Tree::new`]).
+fn link_inertia(link: &urdf_rs::Link) -> (f64, Vector3<f64>, Matrix3<f64>) {
     let inertial = &link.inertial;
-    let mass = inertial.mass.value;
     let t = &inertial.inertia;
     let inertia_origin = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
     );
-    if !finite(&inertial.origin) {
-        errors.push(TreeError {
-            element: TreeElement::Link(link.name.clone()),
-            field: TreeField::InertialOrigin,
-            kind: TreeErrorKind::NonFinite,
-        });
-        return (0.0, Vector3::zeros(), Matrix3::zeros());
-    }
     let frame = pose(&inertial.origin);
     let r = frame.rotation.to_rotation_matrix();
-    let inertia = r.matrix() * inertia_origin * r.matrix().transpose();
-    let com = frame.translation.vector;
-    // Errors now, with the structural ones; the rule itself (and its warnings) is applied
-    // once, by `Tree::with_warnings`, to the tensor as written.
-    if let Err(e) = check_inertia(&link.name, mass, &com, &inertia, policy) {
-        errors.extend(e);
-    }
-    (mass, com, inertia)
+    let inertia = if r.matrix().iter().all(|c| c.is_finite()) {
+        r.matrix() * inertia_origin * r.matrix().transpose()
+    } else {
+        inertia_origin
+    };
+    (inertial.mass.value, frame.translation.vector, inertia)
 }
 
 /// The joints of a robot, by joint index: the joint above each link (by link index), the
@@ -201,11 +187,8 @@ impl Joints {
                 ));
             }
             j.link(ji, joint, link_index, errors);
-            if !finite(&joint.origin) {
-                errors.push(joint_err(name, TreeField::Origin, TreeErrorKind::NonFinite));
-            }
             let kind = joint_kind(joint, errors);
-            j.limits.push(joint_limit(joint, options, errors));
+            j.limits.push(joint_limit(joint, options));
             if let Some(mimic) = &joint.mimic {
                 if is_moving(&joint.joint_type) {
                     j.warnings.push(TreeWarning::MimicIgnored {
@@ -277,12 +260,12 @@ fn is_moving(t: &JointType) -> bool {
     )
 }
 
-/// The joint's kind with its unit axis (an error for a zero or non-finite axis of a moving
-/// joint and for an unsupported type).
+/// The joint's kind with its unit axis (an error for an unsupported type). An axis this
+/// cannot normalise (not finite, or zero or below 1e-12 long) is handed over as written, for
+/// [`Tree::new`] to refuse.
 fn joint_kind(joint: &urdf_rs::Joint, errors: &mut Vec<TreeError>) -> JointKind {
     let name = joint.name.as_str();
-    let xyz = joint.axis.xyz.0;
-    let axis = Vector3::from(xyz);
+    let axis = Vector3::from(joint.axis.xyz.0);
     // Normalised after scaling by the largest component: `1e200 1e200 0` has an infinite
     // Euclidean norm and normalised directly to (0, 0, 0) (issue 11).
     let largest = axis.amax();
@@ -292,14 +275,7 @@ fn joint_kind(joint: &urdf_rs::Joint, errors: &mut Vec<TreeError>) -> JointKind 
     } else {
         None
     };
-    if is_moving(&joint.joint_type) && unit.is_none() {
-        errors.push(joint_err(
-            name,
-            TreeField::Axis,
-            TreeErrorKind::InvalidAxis { xyz },
-        ));
-    }
-    let unit = unit.unwrap_or_else(Vector3::x_axis);
+    let unit = unit.unwrap_or_else(|| Unit::new_unchecked(axis));
     match joint.joint_type {
         JointType::Fixed => JointKind::Fixed,
         JointType::Revolute | JointType::Continuous => JointKind::Revolute { axis: unit },
@@ -316,27 +292,16 @@ fn joint_kind(joint: &urdf_rs::Joint, errors: &mut Vec<TreeError>) -> JointKind 
     }
 }
 
-/// The joint's limits (`None` = unlimited: continuous, no `<limit>`, or infinite bounds).
-fn joint_limit(
-    joint: &urdf_rs::Joint,
-    options: &UrdfOptions<'_>,
-    errors: &mut Vec<TreeError>,
-) -> Option<(f64, f64)> {
+/// The joint's limits as written (`None` = unlimited: continuous, no `<limit>`, or infinite
+/// bounds); their order is [`Tree::new`]'s rule.
+fn joint_limit(joint: &urdf_rs::Joint, options: &UrdfOptions<'_>) -> Option<(f64, f64)> {
     if !matches!(joint.joint_type, JointType::Revolute | JointType::Prismatic) {
         return None;
     }
-    let name = joint.name.as_str();
-    let present = options.has_limit.is_none_or(|f| f(name));
+    let present = options.has_limit.is_none_or(|f| f(joint.name.as_str()));
     let (lower, upper) = (joint.limit.lower, joint.limit.upper);
     if !present || (lower == f64::NEG_INFINITY && upper == f64::INFINITY) {
         return None;
-    }
-    if lower.is_nan() || upper.is_nan() || lower > upper {
-        errors.push(joint_err(
-            name,
-            TreeField::Limit,
-            TreeErrorKind::LimitOrder { lower, upper },
-        ));
     }
     Some((lower, upper))
 }
@@ -419,41 +384,54 @@ fn bodies_in_order(
     order
         .iter()
         .map(|&l| {
-            let (mass, com, inertia_com) = links.inertia[l];
-            let name = robot.links[l].name.clone();
-            let Some(ji) = joints.parent_joint[l] else {
-                return Body {
-                    name,
-                    parent: None,
-                    joint_name: String::new(),
-                    placement: Isometry3::identity(),
-                    joint: JointKind::Fixed,
-                    coordinate: None,
-                    limits: None,
-                    mass,
-                    com,
-                    inertia_com,
-                };
-            };
-            let joint = &robot.joints[ji];
-            let parent = links
-                .index
-                .get(joint.parent.link.as_str())
-                .map(|&p| body_of_link[p]);
-            Body {
-                name,
-                parent,
-                joint_name: joint.name.clone(),
-                placement: pose(&joint.origin),
-                joint: joints.kinds[ji].clone(),
-                coordinate: joints.coordinate[ji],
-                limits: joints.limits[ji],
-                mass,
-                com,
-                inertia_com,
-            }
+            let parent = joints.parent_joint[l].and_then(|ji| {
+                links
+                    .index
+                    .get(robot.joints[ji].parent.link.as_str())
+                    .map(|&p| body_of_link[p])
+            });
+            body(robot, links, joints, l, parent)
         })
         .collect()
+}
+
+/// The body of link `l` with the joint above it (none for a root), its parent body `parent`.
+fn body(
+    robot: &urdf_rs::Robot,
+    links: &Links<'_>,
+    joints: &Joints,
+    l: usize,
+    parent: Option<usize>,
+) -> Body {
+    let (mass, com, inertia_com) = links.inertia[l];
+    let name = robot.links[l].name.clone();
+    let Some(ji) = joints.parent_joint[l] else {
+        return Body {
+            name,
+            parent: None,
+            joint_name: String::new(),
+            placement: Isometry3::identity(),
+            joint: JointKind::Fixed,
+            coordinate: None,
+            limits: None,
+            mass,
+            com,
+            inertia_com,
+        };
+    };
+    let joint = &robot.joints[ji];
+    Body {
+        name,
+        parent,
+        joint_name: joint.name.clone(),
+        placement: pose(&joint.origin),
+        joint: joints.kinds[ji].clone(),
+        coordinate: joints.coordinate[ji],
+        limits: joints.limits[ji],
+        mass,
+        com,
+        inertia_com,
+    }
 }
 
 #[cfg(test)]
