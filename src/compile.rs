@@ -723,7 +723,6 @@ fn build(
     let coordinates = coordinates_of(tree);
     let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
     let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
-    let settings = resolved.settings.to_settings();
     let k = resolved.subject.length_scale;
 
     let cx = PathContext {
@@ -739,7 +738,7 @@ fn build(
         let Some(path) = muscle_path(ms, &cx, d) else {
             continue;
         };
-        units.extend(muscle_unit(ms, rm, path, &settings, d));
+        units.extend(muscle_unit(ms, rm, path, &rm.settings.to_settings(), d));
     }
     for n in &resolved.notes {
         d.push(Diagnostic::warning("override-replaced", None, n.clone()));

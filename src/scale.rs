@@ -558,6 +558,10 @@ fn muscle_xml(out: &mut String, ms: &MuscleSpec, rm: &subject::ResolvedMuscle, k
     if !ms.acknowledge.is_empty() {
         let _ = write!(out, " acknowledge=\"{}\"", attr(&ms.acknowledge.join(" ")));
     }
+    // The muscle's own settings (format 2), as resolved for this subject.
+    for s in ms.settings.keys() {
+        let _ = write!(out, " {}=\"{}\"", s.name(), rm.settings.get(*s));
+    }
     out.push_str(">\n");
     for p in &ms.points {
         let [x, y, z] = p.xyz.value;

@@ -573,8 +573,8 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
-    /// The state at t = 0: free coordinates from their motions, activations at the minimum
-    /// (or as configured), fibers in static equilibrium at the initial path lengths.
+    /// The state at t = 0: free coordinates from their motions, activations as configured, else
+    /// each muscle's `initial_activation` raised to its minimum, fibers in static equilibrium at the initial path lengths.
     pub fn initial_state(&mut self) -> Result<Vec<f64>, SimError> {
         let mut y = vec![0.0; self.layout.dim];
         let nf = self.layout.free.len();
@@ -588,7 +588,12 @@ impl<'m> Simulator<'m> {
         for (m, unit) in self.model.muscles.iter().enumerate() {
             let a0 = match &self.config.initial_activation {
                 Some(a) => a[m],
-                None => unit.muscle.settings().minimum_activation,
+                // The file's initial activation, raised to the activation floor (the
+                // default 0 gives the floor, as before initial_activation existed).
+                None => {
+                    let s = unit.muscle.settings();
+                    s.initial_activation.max(s.minimum_activation)
+                }
             };
             let off = self.layout.muscle_offset[m];
             y[off] = a0;

@@ -24,7 +24,7 @@
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
 use crate::muscle::{ParamSet, SettingSet, TendonSlack};
 use crate::spec::muscles::{Group, MuscleFile, Override, Rule, RuleOp, Stage, SubjectRules};
-use crate::spec::params::{OverrideTarget, Param};
+use crate::spec::params::{OverrideTarget, Param, Setting};
 use crate::spec::reader::{one_of, Spanned};
 
 /// Which subject to build; `None` fields take the file's defaults.
@@ -88,6 +88,9 @@ pub struct ResolvedMuscle {
     /// Every parameter in the files' units (L0 and an absolute slack already scaled by k;
     /// pennation in degrees; the slack in the form the file gave it).
     pub params: ParamSet,
+    /// The muscle's settings: the model-level ones (after the overrides), except those the
+    /// muscle element gives and no override names.
+    pub settings: SettingSet,
 }
 
 /// Everything the subject rules and overrides decide.
@@ -530,13 +533,30 @@ pub fn resolve(
     if d.has_errors() {
         return Err(d);
     }
+    let overridden_settings: Vec<Setting> = before
+        .iter()
+        .chain(overrides.iter().filter(|o| o.stage == Stage::AfterRules))
+        .filter_map(|o| match o.target {
+            OverrideTarget::Setting(s) => Some(s),
+            OverrideTarget::Param { .. } => None,
+        })
+        .collect();
     let muscles = file
         .muscles
         .iter()
         .zip(params)
-        .map(|(m, params)| ResolvedMuscle {
-            name: m.name.value.clone(),
-            params,
+        .map(|(m, params)| {
+            let mut own = settings.clone();
+            for (s, v) in &m.settings {
+                if !overridden_settings.contains(s) {
+                    own.set(v.value);
+                }
+            }
+            ResolvedMuscle {
+                name: m.name.value.clone(),
+                params,
+                settings: own,
+            }
         })
         .collect();
     Ok(Resolved {

@@ -137,6 +137,11 @@ fn setting_errors(name: &str, p: &MuscleParams, s: &MuscleSettings) -> Vec<Muscl
             "maximum_pennation",
             s.maximum_pennation,
         ),
+        (
+            Setting::InitialActivation,
+            "initial_activation",
+            s.initial_activation,
+        ),
     ];
     let mut errors = Vec::new();
     let mut push = |setting: &'static str, value: f64, requirement: String| {

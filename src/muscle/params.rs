@@ -136,6 +136,10 @@ pub struct MuscleSettings {
     pub maximum_pennation: f64,
     /// Eq. 3 below L0. Default zero (as OpenSim and the independent implementation).
     pub passive_force_below_optimal: PassiveForceBelowOptimal,
+    /// Activation at t = 0 where the caller gives none (dimensionless), in [0, 1]; the state
+    /// starts at max(this, `minimum_activation`). Default 0 (the minimum); OpenSim's
+    /// `default_activation` (0.05) maps onto it.
+    pub initial_activation: f64,
     /// Largest accepted |residual| of [`crate::muscle::equilibrium`] (normalised force, F0
     /// units), > 0. Default 1e-10.
     pub equilibrium_tolerance: f64,

@@ -555,6 +555,7 @@ pub enum Setting {
     MinimumFiberLengthRatio,
     MaximumPennationDeg,
     PassiveForceBelowOptimal,
+    InitialActivation,
 }
 
 /// What a setting holds: a number in a range, or one of named choices.
@@ -588,7 +589,7 @@ const ACOS_TENTH_DEG: f64 = 84.260_829_522_733_22;
 
 /// Every setting, in file order. Defaults: the independent implementation's regularisation
 /// (`tests/data/modelling_choices.md`), so that results compare cell by cell.
-pub const SETTINGS: [SettingInfo; 8] = [
+pub const SETTINGS: [SettingInfo; 9] = [
     SettingInfo {
         setting: Setting::MinimumActivation,
         name: "minimum_activation",
@@ -675,6 +676,19 @@ pub const SETTINGS: [SettingInfo; 8] = [
         },
         doc: "Eq. 3 below L0: zero (as OpenSim) or as printed (slightly negative)",
     },
+    SettingInfo {
+        setting: Setting::InitialActivation,
+        name: "initial_activation",
+        unit: "1",
+        kind: SettingKind::Number {
+            default: 0.0,
+            range: Range {
+                lower: Bound::Closed(0.0),
+                upper: Bound::Closed(1.0),
+            },
+        },
+        doc: "activation at t = 0 where a protocol sets none, at least minimum_activation (OpenSim: default_activation)",
+    },
 ];
 
 /// One setting's value, typed by the setting it belongs to.
@@ -688,10 +702,11 @@ pub enum SettingValue {
     MinimumFiberLengthRatio(f64),
     MaximumPennationDeg(f64),
     PassiveForceBelowOptimal(PassiveForceBelowOptimal),
+    InitialActivation(f64),
 }
 
 impl Setting {
-    pub const ALL: [Setting; 8] = [
+    pub const ALL: [Setting; 9] = [
         Setting::MinimumActivation,
         Setting::PennationModel,
         Setting::TendonModel,
@@ -700,6 +715,7 @@ impl Setting {
         Setting::MinimumFiberLengthRatio,
         Setting::MaximumPennationDeg,
         Setting::PassiveForceBelowOptimal,
+        Setting::InitialActivation,
     ];
 
     /// Its declaration.
@@ -769,6 +785,7 @@ impl Setting {
             Setting::FvActivationFloor => SettingValue::FvActivationFloor(v),
             Setting::MinimumFiberLengthRatio => SettingValue::MinimumFiberLengthRatio(v),
             Setting::MaximumPennationDeg => SettingValue::MaximumPennationDeg(v),
+            Setting::InitialActivation => SettingValue::InitialActivation(v),
             Setting::PennationModel | Setting::TendonModel | Setting::PassiveForceBelowOptimal => {
                 self.default_value()
             }
@@ -805,6 +822,7 @@ impl SettingValue {
             SettingValue::MinimumFiberLengthRatio(_) => Setting::MinimumFiberLengthRatio,
             SettingValue::MaximumPennationDeg(_) => Setting::MaximumPennationDeg,
             SettingValue::PassiveForceBelowOptimal(_) => Setting::PassiveForceBelowOptimal,
+            SettingValue::InitialActivation(_) => Setting::InitialActivation,
         }
     }
 }
@@ -817,7 +835,8 @@ impl fmt::Display for SettingValue {
             | SettingValue::FvExtrapolationThreshold(v)
             | SettingValue::FvActivationFloor(v)
             | SettingValue::MinimumFiberLengthRatio(v)
-            | SettingValue::MaximumPennationDeg(v) => write!(f, "{v:?}"),
+            | SettingValue::MaximumPennationDeg(v)
+            | SettingValue::InitialActivation(v) => write!(f, "{v:?}"),
             SettingValue::PennationModel(PennationModel::FixedAngle) => f.write_str("fixed_angle"),
             SettingValue::PennationModel(PennationModel::ConstantThickness) => {
                 f.write_str("constant_thickness")
@@ -846,6 +865,8 @@ pub struct SettingSet {
     /// Degrees.
     pub maximum_pennation_deg: f64,
     pub passive_force_below_optimal: PassiveForceBelowOptimal,
+    /// Activation at t = 0 where the caller sets none (raised to `minimum_activation`).
+    pub initial_activation: f64,
 }
 
 impl Default for SettingSet {
@@ -860,6 +881,7 @@ impl Default for SettingSet {
             minimum_fiber_length_ratio: 0.0,
             maximum_pennation_deg: 0.0,
             passive_force_below_optimal: PassiveForceBelowOptimal::Zero,
+            initial_activation: 0.0,
         };
         for x in Setting::ALL {
             s.set(x.default_value());
@@ -880,6 +902,7 @@ impl SettingSet {
             SettingValue::MinimumFiberLengthRatio(x) => self.minimum_fiber_length_ratio = x,
             SettingValue::MaximumPennationDeg(x) => self.maximum_pennation_deg = x,
             SettingValue::PassiveForceBelowOptimal(x) => self.passive_force_below_optimal = x,
+            SettingValue::InitialActivation(x) => self.initial_activation = x,
         }
     }
 
@@ -902,6 +925,7 @@ impl SettingSet {
             Setting::PassiveForceBelowOptimal => {
                 SettingValue::PassiveForceBelowOptimal(self.passive_force_below_optimal)
             }
+            Setting::InitialActivation => SettingValue::InitialActivation(self.initial_activation),
         }
     }
 
@@ -917,6 +941,7 @@ impl SettingSet {
             minimum_fiber_length_ratio: self.minimum_fiber_length_ratio,
             maximum_pennation: self.maximum_pennation_deg.to_radians(),
             passive_force_below_optimal: self.passive_force_below_optimal,
+            initial_activation: self.initial_activation,
             equilibrium_tolerance: EQUILIBRIUM_TOLERANCE,
         }
     }

@@ -16,12 +16,14 @@ use crate::muscle::{ParamSet, TendonSlack, TENDON_SLACK_LENGTH};
 use crate::names::{check_model_name, check_path_name};
 use crate::spec::xml::{self, Element};
 
-/// The muscle file's format versions (see [`crate::spec::format`]). Version 1 is the only one
-/// so far; a change to the format bumps `current` and keeps the older ones read.
+/// The muscle file's format versions (see [`crate::spec::format`]). Version 2 (the format
+/// contract of the geometry, coupling and import work) adds per-muscle settings and
+/// `initial_activation`; a format-1 file using them is `format-too-old`
+/// ([`check_format_features`]). Older versions stay read.
 pub const FORMATS: FormatVersions = FormatVersions {
     what: "muscle file",
     oldest: 1,
-    current: 1,
+    current: 2,
 };
 
 /// The format version this musclesim writes.
@@ -59,6 +61,9 @@ pub struct MuscleSpec {
     pub params: BTreeMap<Param, Spanned<f64>>,
     /// The tendon slack as written: `tendon_slack_ratio` (a ratio) or `tendon_slack` (m).
     pub tendon_slack: Option<Spanned<TendonSlack>>,
+    /// Settings given on the muscle element (format 2): they replace the model-level ones for
+    /// this muscle (an override of a setting still applies to every muscle).
+    pub settings: BTreeMap<Setting, Spanned<SettingValue>>,
     pub points: Vec<PointSpec>,
     /// Warning codes the file acknowledges for this muscle.
     pub acknowledge: Vec<String>,
@@ -256,6 +261,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
     check_subject_kind(&file, &root.name_span, d);
     check_variant_muscles(&file, d);
     check_rule_muscles(&file, d);
+    check_format_features(&file, d);
     // Only on an otherwise clean file: a parameter written with a bad value, or a missing
     // required attribute, is reported already.
     if !d.has_errors() {
@@ -331,6 +337,37 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
         variants,
         default_variant,
     }
+}
+
+/// What format 2 added, each at its attribute, is `format-too-old` in a format-1 file: the
+/// per-muscle settings and `initial_activation` (model level or per muscle).
+pub fn check_format_features(file: &MuscleFile, d: &mut Diagnostics) {
+    if file.format >= 2 {
+        return;
+    }
+    let model_level = file
+        .settings
+        .get(&Setting::InitialActivation)
+        .map(|v| (v.span.clone(), Setting::InitialActivation.name()));
+    let per_muscle = file
+        .muscles
+        .iter()
+        .flat_map(|m| m.settings.iter())
+        .map(|(s, v)| (v.span.clone(), s.name()));
+    for (span, what) in model_level.into_iter().chain(per_muscle) {
+        d.push(too_old(span, &format!("`{what}` here")));
+    }
+}
+
+/// `format-too-old` at `span`: `what` needs format 2.
+pub fn too_old(span: Span, what: &str) -> Diagnostic {
+    Diagnostic::error(
+        "format-too-old",
+        Some(span),
+        format!("{what} needs muscle file format 2; the file declares format 1"),
+    )
+    .with_expected("format=\"2\" on `<musclesim-model>`")
+    .with_hint("set format=\"2\"")
 }
 
 /// The default variant is one of the file's (else `unknown-variant`).
@@ -582,6 +619,19 @@ fn read_settings(
     d: &mut Diagnostics,
 ) {
     let mut r = AttrReader::new(c);
+    read_setting_attrs(&mut r, out, d);
+    let known: Vec<&str> = Setting::names().collect();
+    r.finish(&known, d);
+    check_children(c, &[], d);
+}
+
+/// Every setting attribute `r` holds (of `<settings>` or a `<muscle>`), parsed and
+/// range-checked (`bad-setting` at the value).
+fn read_setting_attrs(
+    r: &mut AttrReader,
+    out: &mut BTreeMap<Setting, Spanned<SettingValue>>,
+    d: &mut Diagnostics,
+) {
     for s in Setting::ALL {
         if let Some(v) = r.string(s.name()) {
             match s.parse(&v.value) {
@@ -605,9 +655,6 @@ fn read_settings(
             }
         }
     }
-    let known: Vec<&str> = Setting::names().collect();
-    r.finish(&known, d);
-    check_children(c, &[], d);
 }
 
 const MUSCLE_EXTRA: &[&str] = &["name", "tendon_slack", "acknowledge"];
@@ -695,8 +742,11 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
     }
     let tendon_slack = read_slack(&mut r, &params, d);
     let acknowledge = read_acknowledge(&mut r, d);
+    let mut settings = BTreeMap::new();
+    read_setting_attrs(&mut r, &mut settings, d);
     let mut known: Vec<&str> = Param::names().collect();
     known.extend_from_slice(MUSCLE_EXTRA);
+    known.extend(Setting::names());
     r.finish(&known, d);
     check_children(c, &["point"], d);
 
@@ -752,6 +802,7 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         span: c.span.clone(),
         params,
         tendon_slack,
+        settings,
         points,
         acknowledge,
     })

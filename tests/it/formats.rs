@@ -13,7 +13,7 @@ fn validate_says_which_format_it_read() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(
-        out.contains("read muscle file format 1 (this musclesim reads format 1)"),
+        out.contains("read muscle file format 1 (this musclesim reads format 1 to 2)"),
         "{out}"
     );
     let json = run(&[

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- muscles_bad/wrong_format_version.xml: format version 2 (derived from models/thelen2003/muscles.xml) -->
-<musclesim-model format="2" name="thelen2003" urdf="ankle.urdf">
+<!-- muscles_bad/wrong_format_version.xml: format version 3 (derived from models/thelen2003/muscles.xml) -->
+<musclesim-model format="3" name="thelen2003" urdf="ankle.urdf">
   <gravity xyz="-9.81 0 0"/>
   <settings pennation_model="constant_thickness" tendon_model="compliant"/>
   <defaults tau_act="0.015" tau_deact="0.050" vmax="10" eps0_muscle="0.6" flen="1.4"
