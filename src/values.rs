@@ -46,6 +46,13 @@ pub fn parse_assignment<'a>(item: &'a str, what: &str) -> Result<(&'a str, f64),
     Ok((name.trim(), parse_value(value.trim(), what)?))
 }
 
+/// `name=value[,name=value...]`: the one parser of `--lock` (simulate and import).
+pub fn parse_assignments<'a>(item: &'a str, what: &str) -> Result<Vec<(&'a str, f64)>, String> {
+    item.split(',')
+        .map(|part| parse_assignment(part, what))
+        .collect()
+}
+
 /// A finite number, optionally with a `deg` suffix (converted to radians).
 pub fn parse_value(v: &str, what: &str) -> Result<f64, String> {
     let (num, scale) = match v.strip_suffix("deg") {

@@ -3,6 +3,7 @@
 mod args;
 mod cohort;
 mod dynamics;
+mod import;
 mod inspect;
 mod merge;
 mod reproduce;
@@ -120,6 +121,9 @@ pub enum Command {
     /// is an error) and simulates exactly like the subject built in memory. Protocols are not
     /// copied: a protocols.xml naming `muscles.xml` can be copied next to the written files.
     Scale(ScaleArgs),
+    /// Convert an OpenSim 4 model (.osim) into a URDF, a muscle file and IMPORT.md (every
+    /// source element: exact, approximated or dropped).
+    Import(import::ImportArgs),
 }
 
 /// The arguments of `musclesim validate`.
@@ -304,6 +308,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
         Command::Sensitivity(a) => sensitivity::run(sources, a),
         Command::Merge { shards, out } => merge::run(&shards, &out),
         Command::Scale(a) => scale::run(sources, a.into()),
+        Command::Import(a) => import::run(sources, a),
     }
 }
 

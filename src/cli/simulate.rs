@@ -33,7 +33,8 @@ pub struct SimulateArgs {
     /// Initial speed of a free joint, `joint=value` (rad/s or m/s).
     #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
     pub v0: Vec<String>,
-    /// Lock a joint at a value, `joint=value`.
+    /// Lock a joint at a value, `joint=value` (rad or m; `deg` suffix converts); repeatable
+    /// and comma lists (`a=0,b=10deg`), parsed as `import --lock`.
     #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
     pub lock: Vec<String>,
     /// Prescribe a constant-speed ramp, `joint=start:end:speed` (speed > 0, rad/s or m/s;
@@ -165,10 +166,12 @@ fn locks_and_ramps(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliEr
         Ok(())
     };
     for s in &a.lock {
-        let (j, v) = parse_assignment(s, "--lock")?;
-        let i = joint_index(model, j, "--lock")?;
-        claim(i, format!("--lock {s}"))?;
-        motions[i] = Motion::Locked(v);
+        let list = musclesim::values::parse_assignments(s, "--lock").map_err(CliError::Usage)?;
+        for (j, v) in list {
+            let i = joint_index(model, j, "--lock")?;
+            claim(i, format!("--lock {s}"))?;
+            motions[i] = Motion::Locked(v);
+        }
     }
     for s in &a.prescribe {
         let (j, ramp) = parse_ramp(s)?;

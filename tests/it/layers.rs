@@ -22,6 +22,7 @@ const LAYERS: &[(&str, u32)] = &[
     // 2. Every text reader (URDF, muscle file, protocols, paper.toml, study, CSV values).
     ("spec", 2),
     ("values", 2),
+    ("osim", 2),
     // 3. Subject rules: spec -> spec.
     ("subject", 3),
     // 4. The compiled model, its Data and its stages.
@@ -36,6 +37,7 @@ const LAYERS: &[(&str, u32)] = &[
     // 7. Whole jobs that compute: the paper's cells, scaled files.
     ("reproduce", 7),
     ("scale", 7),
+    ("import", 7),
     // 8. Output: tables, CSV, JSON, figures.
     ("report", 8),
     ("plot", 8),
@@ -50,6 +52,11 @@ const LAYERS: &[(&str, u32)] = &[
 const SAME_LAYER: &[(&str, &str, &str)] = &[
     ("model", "path", "a muscle unit owns its path"),
     ("report", "plot", "reports draw figures"),
+    (
+        "osim",
+        "spec",
+        "the .osim reader reads on the spec layer's positioned XML reader",
+    ),
 ];
 
 /// Edges that exist and break the rule, each waiting for the change that removes it.

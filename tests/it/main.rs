@@ -5,6 +5,7 @@ mod formats;
 mod fuzz_regressions;
 mod geometry;
 mod golden_cells;
+mod import;
 mod inspect;
 mod layers;
 mod limits;
