@@ -164,6 +164,26 @@ impl Shape {
     }
 }
 
+/// A caller's function u(t), for bindings (the Python package's callables). The simulator
+/// evaluates it as it evaluates the other shapes; it has no breakpoints. What it returns is used
+/// as is: a caller that must report a failure (an exception, a NaN) records it itself, returns
+/// NaN, and stops the run from its observer.
+#[derive(Clone)]
+pub struct ExcitationCallback(pub std::sync::Arc<dyn Fn(f64) -> f64 + Send + Sync>);
+
+impl std::fmt::Debug for ExcitationCallback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ExcitationCallback(..)")
+    }
+}
+
+/// Two callbacks are equal when they are the same function object.
+impl PartialEq for ExcitationCallback {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
 /// An excitation u(t) of one muscle.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExcitationFn {
@@ -173,6 +193,8 @@ pub enum ExcitationFn {
         t: Vec<f64>,
         u: Vec<f64>,
     },
+    /// A caller's function (see [`ExcitationCallback`]).
+    Callback(ExcitationCallback),
 }
 
 impl ExcitationFn {
@@ -205,6 +227,7 @@ impl ExcitationFn {
                     u[i + 1]
                 }
             }
+            ExcitationFn::Callback(f) => (f.0)(t),
         }
     }
 
@@ -212,6 +235,7 @@ impl ExcitationFn {
         match self {
             ExcitationFn::Shape(e) => e.breakpoints(),
             ExcitationFn::Table { t, .. } => t.clone(),
+            ExcitationFn::Callback(_) => vec![],
         }
     }
 }
@@ -884,6 +908,18 @@ impl OdeSystem for Simulator<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A caller's function is evaluated as given and adds no breakpoint; a clone is the same
+    /// function (equal), another function with the same values is not.
+    #[test]
+    fn excitation_callback_value() {
+        let f = ExcitationFn::Callback(ExcitationCallback(std::sync::Arc::new(|t| 0.5 * t)));
+        assert_eq!(f.value(0.3), 0.15);
+        assert!(f.breakpoints().is_empty());
+        assert_eq!(f.clone(), f);
+        let g = ExcitationFn::Callback(ExcitationCallback(std::sync::Arc::new(|t| 0.5 * t)));
+        assert_ne!(f, g);
+    }
 
     /// Moved from the protocol reader with the formula (one owner: the simulator's `Shape`).
     #[test]

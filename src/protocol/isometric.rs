@@ -28,7 +28,7 @@ pub struct Held<'a> {
 fn onset(e: &ExcitationFn) -> f64 {
     match e {
         ExcitationFn::Shape(s) => s.onset(),
-        ExcitationFn::Table { .. } => 0.0,
+        ExcitationFn::Table { .. } | ExcitationFn::Callback(_) => 0.0,
     }
 }
 
