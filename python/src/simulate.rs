@@ -1,7 +1,7 @@
 //! `Model.simulate`: the keywords become the library's `RunConfig` (coordinate motions and one
 //! `ExcitationFn` per muscle), the library's `Simulator` runs with the GIL released, and
 //! `report::timeseries::record_outputs` samples the outputs (the table `musclesim simulate`
-//! writes).
+//! writes). An excitation table has the CLI's limit (`limits::MAX_EXCITATION_SAMPLES`).
 //!
 //! A Python callable u(t) is a `simulate::ExcitationCallback` that takes the GIL for the call
 //! only. The first exception it raises, or the first value outside [0, 1] (NaN included) it
@@ -14,7 +14,7 @@ use std::sync::{Arc, Mutex};
 
 use musclesim::integrate::trajectory::Trajectory;
 use musclesim::integrate::{ObserverAction, Stats, StepView};
-use musclesim::limits::{grid_points, round_up_3, MAX_SERIES_ROWS};
+use musclesim::limits::{grid_points, round_up_3, MAX_EXCITATION_SAMPLES, MAX_SERIES_ROWS};
 use musclesim::model::Model;
 use musclesim::report::timeseries::{record_outputs, Table};
 use musclesim::simulate::{
@@ -152,6 +152,12 @@ fn table(pair: &Bound<'_, PyTuple>, muscle: &str) -> PyResult<ExcitationFn> {
     let what = format!("excitation[{muscle:?}]");
     let t = vectors::floats(&pair.get_item(0)?, &format!("{what} times"))?;
     let u = vectors::floats(&pair.get_item(1)?, &format!("{what} values"))?;
+    if t.len() > MAX_EXCITATION_SAMPLES {
+        return Err(PyValueError::new_err(format!(
+            "{what}: {} samples, more than the limit of {MAX_EXCITATION_SAMPLES}",
+            t.len()
+        )));
+    }
     if t.is_empty() || t.len() != u.len() {
         return Err(PyValueError::new_err(format!(
             "{what}: (t, u) must be arrays of the same length, at least 1 (found {} and {})",

@@ -70,6 +70,12 @@ def test_bad_arguments_are_refused(old_female):
         old_female.simulate(0.1, excitation={"soleus": ([0.0, 0.0], [0.1, 0.2])})
     with pytest.raises(ValueError, match="t_end"):
         old_female.simulate(-1.0)
+    # The CLI's limit on excitation tables (limits::MAX_EXCITATION_SAMPLES), before any work.
+    n = 1_000_001
+    with pytest.raises(ValueError, match="more than the limit of 1000000"):
+        old_female.simulate(0.1, excitation={"soleus": (np.arange(n) * 1e-6, np.zeros(n))})
+    with pytest.raises(ValueError, match="output rows"):
+        old_female.simulate(10.0, output_interval=1e-6)
 
 
 def test_free_ankle_falls_under_gravity_from_q0(old_female):
