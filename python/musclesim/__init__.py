@@ -28,6 +28,7 @@ __all__ = [
     "Outcomes",
     "SimulationError",
     "SimulationResult",
+    "import_osim",
     "load",
     "reproduce",
     "run",
@@ -253,3 +254,39 @@ def scale(
         ),
     )
     return [_os.fspath(p) for p in written]
+
+
+def import_osim(
+    model: PathLike,
+    out: Optional[PathLike] = None,
+    *,
+    muscles: Optional[List[str]] = None,
+    side: Optional[str] = None,
+    lock: Optional[Mapping[str, float]] = None,
+    weld_base: bool = False,
+) -> Dict[str, Any]:
+    """Import an OpenSim 4 model (``.osim``) as ``musclesim import`` does: a URDF, a format-2
+    muscle file and the report IMPORT.md.
+
+    Returns a dict with ``urdf_name``, ``urdf`` and ``muscles`` (the texts), ``report`` (the
+    IMPORT.md text), ``rows`` (the report rows, as ``import --json`` prints them) and, when
+    ``out`` is given, ``written``: the three files written into the folder ``out`` (the
+    file-set rule: never over a file musclesim did not write). ``muscles`` keeps only those
+    muscles, ``side`` (``"r"`` or ``"l"``) those of one side, ``lock`` holds coordinates at a
+    value (rad or m), ``weld_base`` fixes a floating base. Raises ``ModelError`` with positioned
+    diagnostics for what the importer refuses.
+    """
+    raw = _musclesim._import_osim(
+        model,
+        None if out is None else _os.fspath(out),
+        **_options(
+            muscles=None if muscles is None else list(muscles),
+            side=side,
+            lock=None if lock is None else dict(lock),
+            weld_base=weld_base,
+        ),
+    )
+    raw["rows"] = _json.loads(raw.pop("rows_json"))
+    if "written" in raw:
+        raw["written"] = [_os.fspath(p) for p in raw["written"]]
+    return raw

@@ -13,12 +13,14 @@
 //! | `model`       | `Model`: names, parameters, sweeps, dynamics, pickling      |
 //! | `simulate`    | `Model.simulate` and `SimulationResult`                     |
 //! | `runs`        | `run`, `reproduce`, `validate`, `scale`                     |
+//! | `convert`     | `import_osim` (the `.osim` reader and importer)             |
 
 // As in the library: `!(x > 0.0)` rejects NaN as well, and its diagnostics-carrying errors are
 // returned on the cold path only.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 #![allow(clippy::result_large_err)]
 
+mod convert;
 mod errors;
 mod kwargs;
 mod load;
@@ -45,5 +47,6 @@ fn _musclesim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::_reproduce_json, m)?)?;
     m.add_function(wrap_pyfunction!(runs::validate, m)?)?;
     m.add_function(wrap_pyfunction!(runs::scale, m)?)?;
+    m.add_function(wrap_pyfunction!(convert::_import_osim, m)?)?;
     Ok(())
 }
