@@ -2,6 +2,8 @@
 //! everything that needs both files (links and joints named by paths, muscles that cross no
 //! joint), collecting every diagnostic with its file, line and column.
 
+mod geometry;
+
 use std::path::{Path as FsPath, PathBuf};
 
 use nalgebra::Vector3;
@@ -498,6 +500,9 @@ struct PathContext<'a> {
     coordinates: &'a [Coordinate],
     topology: &'a TreeTopology,
     k: f64,
+    /// The file's surfaces and each one placed on its link (`None`: unknown link, reported).
+    surfaces: &'a [muscle_spec::SurfaceSpec],
+    placed: Vec<Option<geometry::PlacedSurface>>,
 }
 
 /// One path point on its body, its condition resolved and its distance bounded; `None` (with
@@ -526,6 +531,18 @@ fn path_point(
         d.push(diag);
         return None;
     };
+    if let Some(m) = &p.moving {
+        let moving = geometry::moving_point(m, cx, d);
+        if moving.is_none() {
+            *ok = false;
+        }
+        return Some(PathPoint {
+            body,
+            local: Vector3::zeros(),
+            condition: None,
+            moving: Some(moving?),
+        });
+    }
     let condition = point_condition(p, cx, ok, d);
     let [x, y, z] = p.xyz.value;
     let local = Vector3::new(x, y, z) * cx.k;
@@ -553,6 +570,7 @@ fn path_point(
         body,
         local,
         condition,
+        moving: None,
     })
 }
 
@@ -622,7 +640,8 @@ fn muscle_path(ms: &MuscleSpec, cx: &PathContext, d: &mut Diagnostics) -> Option
         );
         return None;
     }
-    let path = Path::new(points, cx.topology);
+    let wraps = geometry::link_wraps(ms, cx.surfaces, &cx.placed, d)?;
+    let path = Path::with_wraps(points, wraps, cx.topology);
     if path.coordinates.is_empty() {
         d.push(
             Diagnostic::error(
@@ -725,14 +744,17 @@ fn build(
     let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
     let k = resolved.subject.length_scale;
 
-    let cx = PathContext {
+    let mut cx = PathContext {
         urdf_name: &urdf.name,
         link_names,
         joint_names,
         coordinates: &coordinates,
         topology: &topology,
         k,
+        surfaces: &spec.surfaces,
+        placed: Vec::new(),
     };
+    cx.placed = geometry::place_surfaces(&spec.surfaces, &cx, d);
     let mut units = Vec::new();
     for (ms, rm) in spec.muscles.iter().zip(&resolved.muscles) {
         let Some(path) = muscle_path(ms, &cx, d) else {

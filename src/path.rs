@@ -2,9 +2,12 @@
 //! to the bodies it crosses.
 //!
 //! A path is an ordered list of points fixed in link frames; a conditional point is part of the
-//! path only while a coordinate is inside a range (Delp's gastrocnemius has one at the knee).
-//! The musculotendon length is the sum of the straight segments between consecutive active
-//! points (no wrapping surfaces).
+//! path only while a coordinate is inside a range (Delp's gastrocnemius has one at the knee); a
+//! moving point's x, y and z in its link frame are functions of coordinates (OpenSim's
+//! `MovingPathPoint`, [`crate::geometry::function`]). Path wraps (surfaces fixed on links) are
+//! applied in their order by OpenSim's path-level algorithm ([`crate::geometry::path`]). The
+//! musculotendon length is the sum of the straight pieces between consecutive active points
+//! and tangent points, plus the on-surface arcs.
 //!
 //! | symbol      | Rust                 | unit            |
 //! |-------------|----------------------|-----------------|
@@ -18,10 +21,28 @@
 //! tree path between A and B contribute (a joint that moves both points moves them rigidly
 //! together, which leaves the segment's length unchanged). The generalised force of a tendon
 //! force F is r F, the same as applying F u at p_a and -F u at p_b on their bodies (tested).
+//!
+//! **Wrapped and moving paths** (a path with a wrap or a moving point; straight paths keep the
+//! segment table above and pay nothing for this): the geometry stage
+//! ([`crate::geometry::path::wrap_path`], or the straight sum) gives the length and its
+//! gradient with respect to every active point's world position (g_i = dL/dP_i) and every
+//! surface's world pose (g_T, translation; g_R, small rotation about the surface origin c).
+//! Then, by the chain rule,
+//! dL/dq_j = sum_i g_i . dP_i/dq_j + sum_w (g_T,w . dc_w/dq_j + g_R,w . omega_w/dq_j), where for
+//! a joint j above the body (axis a, origin o, world frame): dP/dq_j = a x (P - o) (revolute) or
+//! a (prismatic), dc/dq_j likewise, omega_w/dq_j = a (revolute) or 0, and a moving point adds
+//! R e_k f_k'(q_j) for each axis k whose function takes q_j (R its link's rotation). Only the
+//! joints below the common ancestor of every body the path uses are summed (the ones above move
+//! it rigidly). The tangent points need no derivative: the wrapped length is stationary in
+//! them (envelope theorem, [`crate::geometry::wrap`]); `tests/it/wrapping.rs` holds the arms
+//! to central differences of the length.
 
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::dynamics::{Data, JointKind, Tree};
+use crate::geometry::function::Function;
+use crate::geometry::path::{wrap_path, PathWorkspace, PathWrap, WrappedPath};
+use crate::geometry::wrap::Surface;
 
 /// A point of a path.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,6 +53,94 @@ pub struct PathPoint {
     pub local: Vector3<f64>,
     /// Active only while `min <= q[coordinate] <= max`.
     pub condition: Option<Condition>,
+    /// A moving point: `local` is unused (zero) and the position is these functions.
+    pub moving: Option<MovingPoint>,
+}
+
+/// A point whose x, y, z in its link frame are functions of coordinates (OpenSim's
+/// `MovingPathPoint`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MovingPoint {
+    /// x, y, z.
+    pub axes: [AxisFunction; 3],
+}
+
+/// One axis of a moving point: `scale * function(q[coordinate])`, m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisFunction {
+    /// The coordinate the function takes; `None` for a constant.
+    pub coordinate: Option<usize>,
+    /// Position along the axis (m, before `scale`) as a function of the coordinate.
+    pub function: Function,
+    /// The subject's length scale k (dimensionless).
+    pub scale: f64,
+}
+
+impl MovingPoint {
+    /// The position in the link frame (m) and each axis's derivative d(position_k)/dq (m per
+    /// unit of its coordinate; 0 for a constant).
+    pub fn position(&self, q: &[f64]) -> (Vector3<f64>, [f64; 3]) {
+        let mut p = Vector3::zeros();
+        let mut d = [0.0; 3];
+        for (k, a) in self.axes.iter().enumerate() {
+            let x = a.coordinate.map_or(0.0, |c| q[c]);
+            let v = a.function.eval(x);
+            p[k] = a.scale * v.value;
+            if a.coordinate.is_some() {
+                d[k] = a.scale * v.d1;
+            }
+        }
+        (p, d)
+    }
+}
+
+/// A path wrap with its surface fixed on a link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkWrap {
+    /// The surface's name in the muscle file.
+    pub name: String,
+    /// Body (link) index in the tree.
+    pub body: usize,
+    /// The surface frame in the link frame: x_link = pose * x_surface (m).
+    pub pose: Isometry3<f64>,
+    /// Kind, dimensions (m) and active quadrant.
+    pub surface: Surface,
+    /// OpenSim's `range`: 1-based first and last active path point; `None` for the whole path.
+    pub range: Option<(u32, u32)>,
+}
+
+/// Buffers of one path's wrapped evaluation, sized once by [`Path::scratch`] (so that the
+/// position stage allocates nothing).
+#[derive(Clone, Debug, Default)]
+pub struct PathScratch {
+    /// World positions of the active points, m.
+    world: Vec<Vector3<f64>>,
+    /// Index in `points` of each active point.
+    active: Vec<usize>,
+    /// Each wrap posed in the world frame.
+    wraps: Vec<PathWrap>,
+    ws: PathWorkspace,
+    /// The wrapped path of the last evaluation, world frame.
+    out: WrappedPath,
+}
+
+/// A link's world transform composed with a pose in the link frame, as an isometry.
+fn world_pose(link: &crate::dynamics::spatial::Transform, pose: &Isometry3<f64>) -> Isometry3<f64> {
+    let r = link.rotation * pose.rotation.to_rotation_matrix().into_inner();
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    let translation = link.point(&pose.translation.vector);
+    Isometry3::from_parts(Translation3::from(translation), rotation)
+}
+
+/// One joint above a body (the body's world position moves with it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ChainTerm {
+    /// The body below the joint.
+    body: usize,
+    coordinate: usize,
+    revolute: bool,
+    /// Axis in `body`'s frame (unit).
+    axis: Vector3<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,6 +173,12 @@ pub struct Path {
     segment_terms: Vec<(u32, u32)>,
     /// Joint terms of all segments, in the order the tree walk visits them.
     terms: Vec<JointTerm>,
+    /// The path wraps, in the order they are applied (empty for a straight path).
+    pub wraps: Vec<LinkWrap>,
+    /// For a wrapped or moving path: the range of `chain_terms` of each point, then of each
+    /// wrap (the joints between its body and the path's common ancestor). Empty otherwise.
+    chains: Vec<(u32, u32)>,
+    chain_terms: Vec<ChainTerm>,
 }
 
 /// One joint between the two ends of a segment: the end's point moves with `body`'s joint.
@@ -142,6 +257,21 @@ impl TreeTopology {
         }
     }
 
+    /// Push the chain terms from `body` up to `stop`.
+    fn push_chain(&self, mut body: usize, stop: usize, out: &mut Vec<ChainTerm>) {
+        while body != stop {
+            if let Some((coordinate, revolute, axis)) = self.joint[body] {
+                out.push(ChainTerm {
+                    body,
+                    coordinate,
+                    revolute,
+                    axis,
+                });
+            }
+            body = self.parent[body];
+        }
+    }
+
     fn common_ancestor(&self, mut a: usize, mut b: usize) -> usize {
         while a != b {
             if self.depth[a] >= self.depth[b] {
@@ -188,7 +318,68 @@ impl Path {
             coordinates: coords,
             segment_terms,
             terms,
+            wraps: Vec::new(),
+            chains: Vec::new(),
+            chain_terms: Vec::new(),
         }
+    }
+
+    /// A path over `points` wrapped by `wraps` (in order). A path with neither wraps nor
+    /// moving points is [`Path::new`]'s straight path.
+    pub fn with_wraps(points: Vec<PathPoint>, wraps: Vec<LinkWrap>, topo: &TreeTopology) -> Path {
+        let mut path = Path::new(points, topo);
+        if wraps.is_empty() && path.points.iter().all(|p| p.moving.is_none()) {
+            return path;
+        }
+        path.wraps = wraps;
+        let bodies: Vec<usize> = path
+            .points
+            .iter()
+            .map(|p| p.body)
+            .chain(path.wraps.iter().map(|w| w.body))
+            .collect();
+        let top = bodies
+            .iter()
+            .fold(bodies[0], |a, &b| topo.common_ancestor(a, b));
+        for &b in &bodies {
+            let start = path.chain_terms.len() as u32;
+            topo.push_chain(b, top, &mut path.chain_terms);
+            path.chains.push((start, path.chain_terms.len() as u32));
+        }
+        let mut coords: Vec<usize> = path.chain_terms.iter().map(|t| t.coordinate).collect();
+        for p in &path.points {
+            coords.extend(p.condition.map(|c| c.coordinate));
+            if let Some(m) = &p.moving {
+                coords.extend(m.axes.iter().filter_map(|a| a.coordinate));
+            }
+        }
+        coords.sort_unstable();
+        coords.dedup();
+        path.coordinates = coords;
+        path
+    }
+
+    /// Whether the path is straight (no wrap, no moving point): the segment-table evaluation.
+    pub fn is_straight(&self) -> bool {
+        self.chains.is_empty()
+    }
+
+    /// Buffers for [`Path::length_and_arms_in`], sized for this path.
+    pub fn scratch(&self) -> PathScratch {
+        if self.is_straight() {
+            return PathScratch::default();
+        }
+        let n = self.points.len();
+        let m = self.wraps.len();
+        let mut s = PathScratch {
+            world: Vec::with_capacity(n),
+            active: Vec::with_capacity(n),
+            wraps: Vec::with_capacity(m),
+            ws: PathWorkspace::with_capacity(n, m),
+            out: WrappedPath::default(),
+        };
+        s.out.reserve(n, m);
+        s
     }
 
     /// Length, speed and the moment arms `arms[j] = -dL/dq_j` for every coordinate
@@ -207,6 +398,29 @@ impl Path {
     /// 0). `data` must hold the world poses of `q` (forward kinematics done); the joints between
     /// neighbouring points come from the segment table built by [`Path::new`].
     pub fn length_and_arms(&self, data: &Data, q: &[f64], arms: &mut [f64]) -> f64 {
+        if self.is_straight() {
+            return self.straight_length_and_arms(data, q, arms);
+        }
+        self.wrapped_length_and_arms(data, q, arms, &mut self.scratch())
+    }
+
+    /// [`Path::length_and_arms`] with the buffers `scratch` (from [`Path::scratch`]): no
+    /// allocation. A wrap that cannot be evaluated (a non-finite pose) gives a NaN length.
+    pub fn length_and_arms_in(
+        &self,
+        data: &Data,
+        q: &[f64],
+        arms: &mut [f64],
+        scratch: &mut PathScratch,
+    ) -> f64 {
+        if self.is_straight() {
+            return self.straight_length_and_arms(data, q, arms);
+        }
+        self.wrapped_length_and_arms(data, q, arms, scratch)
+    }
+
+    /// The straight path's length and arms, by the segment table.
+    fn straight_length_and_arms(&self, data: &Data, q: &[f64], arms: &mut [f64]) -> f64 {
         arms.iter_mut().for_each(|a| *a = 0.0);
         let n = self.points.len();
         let mut length = 0.0;
@@ -250,6 +464,128 @@ impl Path {
             arms[*c] = -arms[*c];
         }
         length
+    }
+
+    /// The active points' world positions (into `s.world`, `s.active`) and the geometry
+    /// stage: the wrapped path or the straight sum into `s.out` (length and gradients).
+    fn geometry(&self, data: &Data, q: &[f64], s: &mut PathScratch) -> f64 {
+        s.world.clear();
+        s.active.clear();
+        for (i, p) in self.points.iter().enumerate() {
+            if p.condition.is_some_and(|c| !c.active(q)) {
+                continue;
+            }
+            let local = match &p.moving {
+                Some(m) => m.position(q).0,
+                None => p.local,
+            };
+            s.world.push(data.world[p.body].point(&local));
+            s.active.push(i);
+        }
+        let n = s.world.len();
+        if n < 2 {
+            s.out.set_straight(&s.world);
+            return 0.0;
+        }
+        if self.wraps.is_empty() {
+            s.out.set_straight(&s.world);
+            return s.out.length;
+        }
+        s.wraps.clear();
+        for w in &self.wraps {
+            // OpenSim's range counts the active points; one beyond them wraps nothing.
+            let range = w.range.map(|(a, b)| {
+                let last = (b as usize).min(n);
+                ((a as usize).min(last) as i64, last as i64)
+            });
+            s.wraps.push(PathWrap {
+                surface: w.surface,
+                pose: world_pose(&data.world[w.body], &w.pose),
+                range,
+            });
+        }
+        match wrap_path(&s.world, &s.wraps, &mut s.ws, &mut s.out) {
+            Ok(()) => s.out.length,
+            Err(_) => f64::NAN,
+        }
+    }
+
+    /// A wrapped or moving path's length and arms, by the chain rule of the module docs.
+    fn wrapped_length_and_arms(
+        &self,
+        data: &Data,
+        q: &[f64],
+        arms: &mut [f64],
+        s: &mut PathScratch,
+    ) -> f64 {
+        arms.iter_mut().for_each(|a| *a = 0.0);
+        let length = self.geometry(data, q, s);
+        if !length.is_finite() || s.world.len() < 2 {
+            return length;
+        }
+        for (k, &i) in s.active.iter().enumerate() {
+            let g = s.out.d_points[k];
+            let w = s.world[k];
+            let (t0, t1) = self.chains[i];
+            for t in &self.chain_terms[t0 as usize..t1 as usize] {
+                let f = &data.world[t.body];
+                let a = f.rotation * t.axis;
+                let dp = if t.revolute {
+                    a.cross(&(w - f.translation))
+                } else {
+                    a
+                };
+                arms[t.coordinate] += g.dot(&dp);
+            }
+            let p = &self.points[i];
+            if let Some(m) = &p.moving {
+                let (_, d) = m.position(q);
+                let r = data.world[p.body].rotation;
+                for (axis, a) in m.axes.iter().enumerate() {
+                    if let Some(c) = a.coordinate {
+                        arms[c] += g.dot(&(r * Vector3::ith(axis, d[axis])));
+                    }
+                }
+            }
+        }
+        let np = self.points.len();
+        for (wi, grad) in s.out.d_poses.iter().enumerate() {
+            let c = s.wraps[wi].pose.translation.vector;
+            let (t0, t1) = self.chains[np + wi];
+            for t in &self.chain_terms[t0 as usize..t1 as usize] {
+                let f = &data.world[t.body];
+                let a = f.rotation * t.axis;
+                arms[t.coordinate] += if t.revolute {
+                    grad.translation.dot(&a.cross(&(c - f.translation))) + grad.rotation.dot(&a)
+                } else {
+                    grad.translation.dot(&a)
+                };
+            }
+        }
+        for c in &self.coordinates {
+            arms[*c] = -arms[*c];
+        }
+        length
+    }
+
+    /// The path as drawn at `q` (world frame): every active point and tangent point in order,
+    /// with the wrap each tangent point belongs to, and the length; `None` when the geometry
+    /// cannot be evaluated. Allocates (for figures and listings, not the stage).
+    pub fn drawn(&self, data: &Data, q: &[f64]) -> Option<WrappedPath> {
+        let mut s = self.scratch();
+        let length = if self.is_straight() {
+            s.world.clear();
+            for p in &self.points {
+                if p.condition.is_none_or(|c| c.active(q)) {
+                    s.world.push(data.world[p.body].point(&p.local));
+                }
+            }
+            s.out.set_straight(&s.world);
+            s.out.length
+        } else {
+            self.geometry(data, q, &mut s)
+        };
+        length.is_finite().then_some(s.out)
     }
 
     /// The lengthening speed dL^MT/dt = sum_j (dL/dq_j) v_j = -sum_j r_j v_j (m/s) at the

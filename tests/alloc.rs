@@ -144,3 +144,40 @@ fn grouped_jacobian_allocates_nothing() {
     assert_eq!(allocations() - before, 0);
     assert!(jac.iter().any(|x| *x != 0.0));
 }
+
+/// The synthetic wrap model (`tests/data/wrapping/`): cylinders, spheres, a quadrant, a
+/// moving point and a wrap `range`.
+fn wrap_arm() -> Model {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/wrapping");
+    musclesim::compile::load_files(&dir.join("muscles.xml"), None, &LoadOptions::default())
+        .expect("the wrap model loads")
+        .0
+}
+
+/// The position stage on wrapped and moving paths allocates nothing, from the first call:
+/// `Data::new` sizes every path's buffers, across postures where the wraps engage and let go.
+#[test]
+fn wrapped_position_stage_allocates_nothing_from_the_first_call() {
+    let model = wrap_arm();
+    let mut data = musclesim::model::Data::new(&model);
+    let elbow = model.coordinate("elbow").expect("elbow").0;
+    let mut q = vec![0.0; model.nq()];
+    let before = allocations();
+    let mut wrapped_lengths = 0.0;
+    for i in 0..400 {
+        q[elbow] = -2.4 + 0.012 * i as f64;
+        musclesim::model::fwd_position(&model, &q, &mut data).expect("position stage");
+        wrapped_lengths += data.lengths().iter().sum::<f64>();
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!(wrapped_lengths.is_finite() && wrapped_lengths > 0.0);
+}
+
+#[test]
+fn derivative_allocates_nothing_on_wrapped_paths() {
+    let model = wrap_arm();
+    let mut motions = vec![Motion::Locked(0.2); model.nq()];
+    let elbow = model.coordinate("elbow").expect("elbow").0;
+    motions[elbow] = Motion::Free { q0: 0.3, v0: 0.5 };
+    assert_eq!(derivative_allocations(&model, motions, 1000), 0);
+}

@@ -91,6 +91,52 @@ pub struct PathWorkspace {
     outcome: Vec<Outcome>,
 }
 
+impl PathWorkspace {
+    /// Buffers for a path of `points` points and `wraps` wraps: [`wrap_path`] on such a path
+    /// allocates nothing.
+    pub fn with_capacity(points: usize, wraps: usize) -> Self {
+        PathWorkspace {
+            nodes: Vec::with_capacity(points + 2 * wraps),
+            results: Vec::with_capacity(wraps),
+            order: Vec::with_capacity(wraps),
+            outcome: Vec::with_capacity(wraps),
+        }
+    }
+}
+
+impl WrappedPath {
+    /// Room for a path of `points` points and `wraps` wraps (no allocation afterwards).
+    pub fn reserve(&mut self, points: usize, wraps: usize) {
+        self.points.reserve(points + 2 * wraps);
+        self.wrap_of.reserve(points + 2 * wraps);
+        self.d_points.reserve(points);
+        self.d_poses.reserve(wraps);
+    }
+
+    /// The straight path through `points` (no wraps): its length and gradient, the same
+    /// pulls as [`wrap_path`]'s with no tangent points.
+    pub fn set_straight(&mut self, points: &[Vector3<f64>]) {
+        self.points.clear();
+        self.points.extend_from_slice(points);
+        self.wrap_of.clear();
+        self.wrap_of.resize(points.len(), None);
+        self.d_poses.clear();
+        self.d_points.clear();
+        self.d_points.resize(points.len(), Vector3::zeros());
+        self.length = 0.0;
+        for k in 1..points.len() {
+            let d = points[k] - points[k - 1];
+            let len = d.norm();
+            self.length += len;
+            if len > 0.0 {
+                let u = d / len;
+                self.d_points[k] += u;
+                self.d_points[k - 1] -= u;
+            }
+        }
+    }
+}
+
 fn position(
     points: &[Vector3<f64>],
     wraps: &[PathWrap],

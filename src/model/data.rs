@@ -105,6 +105,9 @@ pub struct Data {
     /// Generalised muscle force per coordinate, sum over muscles of r_mj F_m: N m or N (set by
     /// [`fwd_actuation`]).
     tau: Vec<f64>,
+    /// Per muscle, the buffers of a wrapped or moving path's evaluation (empty for a straight
+    /// path).
+    paths: Vec<crate::path::PathScratch>,
 }
 
 impl Data {
@@ -121,6 +124,7 @@ impl Data {
             muscle: vec![NAN_EVAL; nm],
             tendon_force: vec![f64::NAN; nm],
             tau: vec![f64::NAN; nq],
+            paths: model.muscles.iter().map(|u| u.path.scratch()).collect(),
         }
     }
 
@@ -200,7 +204,9 @@ pub fn fwd_position(model: &Model, q: &[f64], data: &mut Data) -> Result<(), Sta
     let nq = data.nq;
     for (m, unit) in model.muscles.iter().enumerate() {
         let arms = &mut data.arms[m * nq..(m + 1) * nq];
-        let length = unit.path.length_and_arms(&data.tree, q, arms);
+        let length = unit
+            .path
+            .length_and_arms_in(&data.tree, q, arms, &mut data.paths[m]);
         if !length.is_finite() {
             return Err(StageError::Path {
                 muscle: unit.muscle.name.clone(),

@@ -57,13 +57,17 @@ pub fn read_function_child(parent: &Element, d: &mut Diagnostics) -> Option<Span
         .iter()
         .filter(|c| is_function_element(&c.name));
     let Some(first) = funcs.next() else {
+        // A child that is not a function is reported already (`unknown-element`).
+        if !parent.children.is_empty() {
+            return None;
+        }
         d.push(
             Diagnostic::error(
                 "missing-function",
                 Some(parent.span.clone()),
                 format!("`<{}>` holds no function element", parent.name),
             )
-            .with_expected(format!("one of {}", one_of(FUNCTION_ELEMENTS)))
+            .with_expected(one_of(FUNCTION_ELEMENTS))
             .with_hint("for a fixed value write `<constant value=\"...\"/>`"),
         );
         return None;

@@ -8,6 +8,12 @@
 
 use std::collections::BTreeMap;
 
+mod geometry;
+pub use geometry::{
+    AxisSpec, MovingSpec, ShapeSpec, SurfaceSpec, WrapMethod, WrapSpec, OBSTACLE_ELEMENTS,
+    SURFACE_ELEMENTS,
+};
+
 use super::format::FormatVersions;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
 use super::reader::{check_children, check_root, AttrReader, Spanned};
@@ -17,9 +23,10 @@ use crate::names::{check_model_name, check_path_name};
 use crate::spec::xml::{self, Element};
 
 /// The muscle file's format versions (see [`crate::spec::format`]). Version 2 (the format
-/// contract of the geometry, coupling and import work) adds per-muscle settings and
-/// `initial_activation`; a format-1 file using them is `format-too-old`
-/// ([`check_format_features`]). Older versions stay read.
+/// contract of the geometry, coupling and import work) adds per-muscle settings,
+/// `initial_activation` and the geometry elements (wrapping surfaces, moving points, path
+/// wraps; [`geometry`]); a format-1 file using them is `format-too-old`
+/// ([`check_format_features`], `geometry::check_format1`). Older versions stay read.
 pub const FORMATS: FormatVersions = FormatVersions {
     what: "muscle file",
     oldest: 1,
@@ -46,6 +53,8 @@ pub struct MuscleFile {
     pub settings: BTreeMap<Setting, Spanned<SettingValue>>,
     pub defaults: BTreeMap<Param, Spanned<f64>>,
     pub muscles: Vec<MuscleSpec>,
+    /// The wrapping surfaces (format 2), in file order.
+    pub surfaces: Vec<SurfaceSpec>,
     pub subjects: Option<SubjectRules>,
     /// Set in files written by `musclesim scale`: the one subject they describe.
     pub subject: Option<SubjectRecord>,
@@ -64,7 +73,10 @@ pub struct MuscleSpec {
     /// Settings given on the muscle element (format 2): they replace the model-level ones for
     /// this muscle (an override of a setting still applies to every muscle).
     pub settings: BTreeMap<Setting, Spanned<SettingValue>>,
+    /// The path points (`<point>` and `<moving_point>`), in file order.
     pub points: Vec<PointSpec>,
+    /// The path wraps (format 2), in file order (the order they are applied in).
+    pub wraps: Vec<WrapSpec>,
     /// Warning codes the file acknowledges for this muscle.
     pub acknowledge: Vec<String>,
 }
@@ -73,9 +85,12 @@ pub struct MuscleSpec {
 pub struct PointSpec {
     pub span: Span,
     pub link: Spanned<String>,
-    /// Position in the link frame (m).
+    /// Position in the link frame (m); zero for a moving point (at the element), whose
+    /// position is `moving`'s functions.
     pub xyz: Spanned<[f64; 3]>,
     pub condition: Option<ConditionSpec>,
+    /// A `<moving_point>` (format 2): x, y, z as functions of coordinates.
+    pub moving: Option<MovingSpec>,
 }
 
 /// The point is part of the path while `min <= q(joint) <= max` (rad or m).
@@ -212,7 +227,20 @@ pub fn parse(file: &str, text: &str) -> Result<(MuscleFile, Diagnostics), Diagno
 
 const ROOT_ATTRS: &[&str] = &["format", "name", "urdf", "balance_inertia"];
 const ROOT_CHILDREN: &[&str] = &[
-    "gravity", "settings", "defaults", "muscle", "subjects", "subject", "variants",
+    "gravity",
+    "settings",
+    "defaults",
+    "wrap_cylinder",
+    "wrap_sphere",
+    "wrap_ellipsoid",
+    "wrap_torus",
+    "wrap_cylinder_obst",
+    "wrap_sphere_obst",
+    "wrap_double_cylinder_obst",
+    "muscle",
+    "subjects",
+    "subject",
+    "variants",
 ];
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<MuscleFile> {
@@ -226,17 +254,29 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
     let balance_inertia = r.boolean("balance_inertia", d);
     r.finish(ROOT_ATTRS, d);
     check_children(root, ROOT_CHILDREN, d);
+    if format == Some(1) {
+        geometry::check_format1(root, d);
+    }
 
     let Children {
         gravity,
         settings,
         defaults,
         muscles,
+        surfaces,
         subjects,
         subject,
         variants,
         default_variant,
     } = read_children(root, d);
+    geometry::check_wraps(
+        root,
+        &surfaces,
+        muscles
+            .iter()
+            .flat_map(|m| m.wraps.iter().map(|w| (m.name.value.as_str(), w))),
+        d,
+    );
 
     let file = MuscleFile {
         index: index.clone(),
@@ -252,6 +292,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         settings,
         defaults,
         muscles,
+        surfaces,
         subjects,
         subject,
         variants,
@@ -278,6 +319,7 @@ struct Children {
     settings: BTreeMap<Setting, Spanned<SettingValue>>,
     defaults: BTreeMap<Param, Spanned<f64>>,
     muscles: Vec<MuscleSpec>,
+    surfaces: Vec<SurfaceSpec>,
     subjects: Option<SubjectRules>,
     subject: Option<SubjectRecord>,
     variants: Vec<Variant>,
@@ -290,6 +332,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
     let mut settings = BTreeMap::new();
     let mut defaults = BTreeMap::new();
     let mut muscles: Vec<MuscleSpec> = Vec::new();
+    let mut surfaces = Vec::new();
     let mut subjects = None;
     let mut subject = None;
     let mut variants = Vec::new();
@@ -311,6 +354,8 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
                 read_defaults(c, &mut defaults, d);
             }
             "muscle" => push_muscle(&mut muscles, read_muscle(c, d), d),
+            n if SURFACE_ELEMENTS.contains(&n) => surfaces.extend(geometry::read_surface(c, d)),
+            n if OBSTACLE_ELEMENTS.iter().any(|(o, _)| *o == n) => geometry::refuse_obstacle(c, d),
             "subjects" => {
                 once(c, subjects.is_some(), d);
                 subjects = read_subjects(c, d);
@@ -332,6 +377,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
         settings,
         defaults,
         muscles,
+        surfaces,
         subjects,
         subject,
         variants,
@@ -748,7 +794,7 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
     known.extend_from_slice(MUSCLE_EXTRA);
     known.extend(Setting::names());
     r.finish(&known, d);
-    check_children(c, &["point"], d);
+    check_children(c, &["point", "moving_point", "wrap"], d);
 
     for req in [Param::F0, Param::L0] {
         if !params.contains_key(&req) && c.attr(req.name()).is_none() {
@@ -778,21 +824,31 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         );
     }
 
+    let written = c
+        .children
+        .iter()
+        .filter(|p| p.name == "point" || p.name == "moving_point")
+        .count();
     let points = c
-        .children_named("point")
-        .filter_map(|p| read_point(p, d))
+        .children
+        .iter()
+        .filter_map(|p| match p.name.as_str() {
+            "point" => read_point(p, d),
+            "moving_point" => geometry::read_moving_point(p, d),
+            _ => None,
+        })
+        .collect();
+    let wraps = c
+        .children_named("wrap")
+        .filter_map(|w| geometry::read_wrap(w, written, d))
         .collect();
     let name = name?;
-    if c.children_named("point").count() < 2 {
+    if written < 2 {
         d.push(
             Diagnostic::error(
                 "short-path",
                 Some(c.span.clone()),
-                format!(
-                    "muscle `{}` has {} path point(s)",
-                    name.value,
-                    c.children_named("point").count()
-                ),
+                format!("muscle `{}` has {} path point(s)", name.value, written),
             )
             .with_expected("at least two `<point>` elements"),
         );
@@ -804,6 +860,7 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         tendon_slack,
         settings,
         points,
+        wraps,
         acknowledge,
     })
 }
@@ -858,6 +915,7 @@ fn read_point(p: &Element, d: &mut Diagnostics) -> Option<PointSpec> {
         link: link?,
         xyz: xyz?,
         condition,
+        moving: None,
     })
 }
 

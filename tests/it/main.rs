@@ -28,3 +28,4 @@ mod simulator;
 mod stages;
 mod studies;
 mod urdf_corpus;
+mod wrapping;
