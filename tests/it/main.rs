@@ -1,3 +1,4 @@
+mod arm26;
 mod bad_inputs;
 mod cli;
 mod faults;
