@@ -1,4 +1,7 @@
-//! Timing of one wrap: cylinder and sphere (`geometry::wrap`), and one SimmSpline evaluation.
+//! Timing of one wrap: cylinder and sphere (`geometry::wrap`), one SimmSpline evaluation, and
+//! one position stage (`model::fwd_position`) of arm26 in our formats
+//! (tests/data/opensim_models/arm26/muscles_cylinders.xml: 6 muscles, its two cylinders; the
+//! ellipsoid path wraps left out until ellipsoid wrapping exists) at a posture where TRI engages.
 //! Run with `cargo bench --bench geometry -- --noplot`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -35,5 +38,30 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// arm26 with its cylinder wraps (muscles_cylinders.xml: no ellipsoid path wrap).
+fn arm26() -> Option<musclesim::model::Model> {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim_models/arm26");
+    musclesim::compile::load_files(
+        &dir.join("muscles_cylinders.xml"),
+        None,
+        &musclesim::compile::LoadOptions::default(),
+    )
+    .ok()
+    .map(|(m, _)| m)
+}
+
+fn position_stage(c: &mut Criterion) {
+    let Some(model) = arm26() else {
+        return;
+    };
+    let mut data = musclesim::model::Data::new(&model);
+    // Elbow 120 deg, shoulder 30 deg: TRI wraps TRIlong, TRIlat, TRImed (and BRA not).
+    let q = [30f64.to_radians(), 120f64.to_radians()];
+    c.bench_function("arm26 position stage (6 muscles, TRI engaged)", |b| {
+        b.iter(|| musclesim::model::fwd_position(&model, black_box(&q), &mut data))
+    });
+}
+
+criterion_group!(benches, bench, position_stage);
 criterion_main!(benches);

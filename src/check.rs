@@ -441,6 +441,97 @@ fn warn_far_points(model: &Model, unit: &MuscleUnit, spec: Option<&MuscleSpec>, 
     }
 }
 
+/// How deep `p` (world, m) is inside wrap `w`'s surface at the current poses (m, > 0 inside),
+/// `None` when outside or for a surface without a depth rule here (ellipsoid, torus).
+fn depth_inside(data: &Data, w: &crate::path::LinkWrap, p: &nalgebra::Vector3<f64>) -> Option<f64> {
+    use crate::geometry::wrap::Surface;
+    let f = &data.kinematics().world[w.body];
+    let local = f.rotation.transpose() * (p - f.translation);
+    let x = w
+        .pose
+        .inverse_transform_point(&nalgebra::Point3::from(local))
+        .coords;
+    let depth = match w.surface {
+        Surface::Cylinder(c) if x.z.abs() <= c.length / 2.0 => c.radius - x.xy().norm(),
+        Surface::Sphere(s) => s.radius - x.norm(),
+        _ => return None,
+    };
+    (depth > 0.0).then_some(depth)
+}
+
+/// `inside-surface`: the origin or insertion inside a surface the muscle wraps over, at the
+/// rest posture (with the depth); `wrap-never-engages`: a path wrap whose surface the path
+/// never touches over the sampled range of any coordinate it crosses.
+fn warn_wraps(
+    model: &Model,
+    data: &mut Data,
+    m: usize,
+    ranges: &Ranges,
+    spec: Option<&MuscleSpec>,
+    em: &mut Emitter,
+) {
+    let unit = &model.muscles[m];
+    let wraps = &unit.path.wraps;
+    if wraps.is_empty() {
+        return;
+    }
+    let name = &unit.muscle.name;
+    let span_of = |k: usize| spec.and_then(|s| s.wraps.get(k)).map(|w| w.span.clone());
+    let mut engaged = vec![false; wraps.len()];
+    let mut q = ranges.posture.clone();
+    if fwd_position(model, &q, data).is_ok() {
+        if let Some(d) = unit.path.drawn(data.kinematics(), &q, 1) {
+            let ends = [
+                ("origin", d.path.points.first()),
+                ("insertion", d.path.points.last()),
+            ];
+            for (k, w) in wraps.iter().enumerate() {
+                for (which, p) in ends {
+                    if let Some(depth) = p.and_then(|p| depth_inside(data, w, p)) {
+                        em.warn(
+                            "inside-surface",
+                            format!(
+                                "the {which} of muscle `{name}` is {:.1} mm inside surface `{}` at the rest posture: that segment stays straight there",
+                                depth * 1e3,
+                                w.name
+                            ),
+                            "a path point inside a surface is not wrapped (OpenSim does the same): move the point or the surface",
+                            span_of(k),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    for &c in &unit.path.coordinates {
+        for x in ranges.samples(model, c) {
+            q.clone_from(&ranges.posture);
+            q[c] = x;
+            if fwd_position(model, &q, data).is_err() {
+                continue;
+            }
+            if let Some(d) = unit.path.drawn(data.kinematics(), &q, 1) {
+                for w in d.path.wrap_of.iter().flatten() {
+                    engaged[*w] = true;
+                }
+            }
+        }
+    }
+    for (k, w) in wraps.iter().enumerate() {
+        if !engaged[k] {
+            em.warn(
+                "wrap-never-engages",
+                format!(
+                    "muscle `{name}` never touches surface `{}` over the checked range of its coordinates",
+                    w.name
+                ),
+                "check the surface's place, size and quadrant, or remove the `<wrap>`",
+                span_of(k),
+            );
+        }
+    }
+}
+
 /// `tendon-slack`: the samples where the tendon is slack at rest (tendon slack length `ls`, m).
 fn warn_tendon_slack(s: &Sweeping, ls: f64, em: &mut Emitter) {
     let (name, joint, rest) = (s.name, s.joint, &s.sweep.rest);
@@ -612,6 +703,7 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
             span: spec.map(|s| s.span.clone()),
         };
         warn_far_points(model, unit, spec, &mut em);
+        warn_wraps(model, &mut data, m, ranges, spec, &mut em);
         let ls = unit.muscle.params().tendon_slack;
         for &c in &unit.path.coordinates {
             let co = &model.coordinates[c];

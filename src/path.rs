@@ -132,6 +132,15 @@ fn world_pose(link: &crate::dynamics::spatial::Transform, pose: &Isometry3<f64>)
     Isometry3::from_parts(Translation3::from(translation), rotation)
 }
 
+/// A path as drawn by [`Path::drawn`], world frame (m).
+#[derive(Clone, Debug)]
+pub struct DrawnPath {
+    /// Points and tangent points in order, the length and its gradient.
+    pub path: WrappedPath,
+    /// Each engaged wrap (index in [`Path::wraps`]) with its on-surface curve from T1 to T2.
+    pub arcs: Vec<(usize, Vec<Vector3<f64>>)>,
+}
+
 /// One joint above a body (the body's world position moves with it).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct ChainTerm {
@@ -569,9 +578,10 @@ impl Path {
     }
 
     /// The path as drawn at `q` (world frame): every active point and tangent point in order,
-    /// with the wrap each tangent point belongs to, and the length; `None` when the geometry
-    /// cannot be evaluated. Allocates (for figures and listings, not the stage).
-    pub fn drawn(&self, data: &Data, q: &[f64]) -> Option<WrappedPath> {
+    /// with the wrap each tangent point belongs to, the length, and each engaged wrap's
+    /// on-surface curve sampled at `arc_samples + 1` points; `None` when the geometry cannot be
+    /// evaluated. Allocates (for figures and listings, not the stage).
+    pub fn drawn(&self, data: &Data, q: &[f64], arc_samples: usize) -> Option<DrawnPath> {
         let mut s = self.scratch();
         let length = if self.is_straight() {
             s.world.clear();
@@ -585,7 +595,23 @@ impl Path {
         } else {
             self.geometry(data, q, &mut s)
         };
-        length.is_finite().then_some(s.out)
+        if !length.is_finite() {
+            return None;
+        }
+        let mut arcs = Vec::new();
+        for (w, pw) in s.wraps.iter().enumerate() {
+            if let Some(r) = s.ws.result(w) {
+                let n = arc_samples.max(1);
+                let curve = (0..=n)
+                    .map(|k| {
+                        let t = k as f64 / n as f64;
+                        (pw.pose * nalgebra::Point3::from(r.surface_point(t))).coords
+                    })
+                    .collect();
+                arcs.push((w, curve));
+            }
+        }
+        Some(DrawnPath { path: s.out, arcs })
     }
 
     /// The lengthening speed dL^MT/dt = sum_j (dL/dq_j) v_j = -sum_j r_j v_j (m/s) at the

@@ -3,7 +3,9 @@
 tests, until `musclesim import` exists.
 
 Reads tests/data/opensim_models/arm26.osim (CC BY 3.0, credits in that folder's README) with the
-standard library only and writes tests/data/opensim_models/arm26/{arm26.urdf,muscles.xml}:
+standard library only and writes tests/data/opensim_models/arm26/{arm26.urdf,muscles.xml} and
+muscles_cylinders.xml (the same without the path wraps over ellipsoids, which musclesim does
+not wrap over yet):
 
 - Bodies, WeldJoint `offset` and the two CustomJoints, each a single rotation about its
   rotation1 axis (every other rotation and translation of both joints is Constant(0), and
@@ -176,7 +178,7 @@ def surfaces(model):
     return out, kinds
 
 
-def muscles(model, kinds):
+def muscles(model, kinds, ellipsoids):
     out = []
     for m in model.find("ForceSet/objects"):
         assert m.tag == "Thelen2003Muscle", m.tag
@@ -202,15 +204,25 @@ def muscles(model, kinds):
             if a >= 1 or b >= 1:
                 attrs += f' range="{a} {b}"'
             if kinds[obj] == "WrapEllipsoid":
+                if not ellipsoids:
+                    continue
                 attrs += f' method="{text(w, "method")}"'
             out.append(f"    <wrap {attrs}/>")
         out.append("  </muscle>")
     return out
 
 
-def muscle_file(model):
+def muscle_file(model, ellipsoids):
     surf, kinds = surfaces(model)
     g = nums(text(model, "gravity"))
+    note = (
+        []
+        if ellipsoids
+        else [
+            "<!-- This copy leaves out the path wraps over the ellipsoids (TRIlonghh on TRIlong,",
+            "     BIClonghh on BIClong), which musclesim does not wrap over yet. -->",
+        ]
+    )
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         "<!-- arm26.osim (OpenSim 4.6 model, CC BY 3.0: tests/data/opensim_models/README.md) written",
@@ -218,12 +230,14 @@ def muscle_file(model):
         "     until `musclesim import` exists. Wrap frames: OpenSim's body-fixed xyz_body_rotation",
         "     converted to URDF fixed-axis rpy (same rotation). Parameters from the",
         "     Thelen2003Muscle properties; only the geometry is compared with OpenSim. -->",
+        *note,
         '<musclesim-model format="2" name="arm26" urdf="arm26.urdf">',
         f'  <gravity xyz="{vec(g)}"/>',
         '  <settings tendon_model="compliant"/>',
         '  <defaults f_toe="0.33" k_toe="3"/>',
     ]
-    return "\n".join(lines + surf + muscles(model, kinds) + ["</musclesim-model>"]) + "\n"
+    body = muscles(model, kinds, ellipsoids)
+    return "\n".join(lines + surf + body + ["</musclesim-model>"]) + "\n"
 
 
 def main():
@@ -232,7 +246,9 @@ def main():
     with open(os.path.join(OUT, "arm26.urdf"), "w") as f:
         f.write(urdf(model))
     with open(os.path.join(OUT, "muscles.xml"), "w") as f:
-        f.write(muscle_file(model))
+        f.write(muscle_file(model, True))
+    with open(os.path.join(OUT, "muscles_cylinders.xml"), "w") as f:
+        f.write(muscle_file(model, False))
 
 
 if __name__ == "__main__":

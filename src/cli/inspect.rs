@@ -1,7 +1,8 @@
 //! `musclesim inspect URDF MUSCLES`: the model as a person wants to see it (the body tree, each
 //! muscle's resolved parameters, and per muscle over a joint's range: musculotendon length,
 //! moment arm, fiber length at rest and at full activation, maximum isometric moment), as a
-//! table, CSV and SVG; `--compare` checks the moment arms against a reference table.
+//! table, CSV and SVG; `--compare` checks the moment arms against a reference table;
+//! `--path-svg` draws the paths at one posture (points, tangent points, surfaces).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -12,7 +13,7 @@ use clap::Args;
 use musclesim::check::{self, MuscleSample};
 use musclesim::dynamics::JointKind;
 use musclesim::limits::{grid_points, MAX_SWEEP_POINTS};
-use musclesim::model::{Data, Model};
+use musclesim::model::{fwd_position, Data, Model};
 use musclesim::plot::{palette, render_svg, Chart, Figure, Series};
 use musclesim::report::csv as rcsv;
 use musclesim::report::output::write_file;
@@ -57,6 +58,13 @@ pub struct InspectArgs {
     /// Reference names of our muscles, `ours=theirs,...` (default: the same name).
     #[arg(long, value_name = "LIST")]
     pub map: Option<String>,
+    /// Write an SVG of the muscles' paths at `--posture` in two projections of the world frame
+    /// (x-y and z-y): path points, tangent points, on-surface curves and wrapping surfaces.
+    #[arg(long, value_name = "FILE")]
+    pub path_svg: Option<PathBuf>,
+    /// The muscles `--path-svg` draws, `a,b,...` (default: every muscle).
+    #[arg(long, value_name = "LIST")]
+    pub path_muscles: Option<String>,
 }
 
 fn deg(v: f64) -> String {
@@ -254,6 +262,11 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
                 model.muscle_names().join(", ")
             )));
         }
+    }
+    if let Some(path) = &a.path_svg {
+        let svg = path_svg(&model, &posture, a.path_muscles.as_deref())?;
+        write(path, svg.as_bytes(), &inputs)?;
+        eprintln!("wrote {}", path.display());
     }
     let joint = swept_joint(&model, a.joint.as_deref(), &names)?;
 
@@ -582,4 +595,187 @@ impl<'m> Plan<'m> {
         render_svg(&Figure::row(vec![arms, moments], 900, 600))
             .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
     }
+}
+
+/// `--path-svg`: the paths of the chosen muscles at the posture, drawn in two projections of
+/// the world frame (x-y and z-y): path points as dots, tangent points as rings, the on-surface
+/// curves, and every surface the drawn muscles wrap over as a grey outline. Equal axes, so a
+/// circle looks round.
+fn path_svg(model: &Model, q: &[f64], which: Option<&str>) -> Result<String, CliError> {
+    let chosen = chosen_muscles(model, which)?;
+    let mut data = Data::new(model);
+    fwd_position(model, q, &mut data).map_err(|e| CliError::Failed(e.to_string()))?;
+    let views = [("front", 0, 1, "x (m)"), ("side", 2, 1, "z (m)")];
+    let mut charts = Vec::new();
+    for (title, h, v, x_label) in views {
+        let mut chart = Chart::new(format!("{title} (world frame)"), x_label, "y (m)");
+        surface_outlines(model, &data, &chosen, (h, v), &mut chart);
+        for (i, &m) in chosen.iter().enumerate() {
+            muscle_series(model, &data, q, m, (h, v), palette(i), &mut chart)?;
+        }
+        equal_axes(&mut chart);
+        charts.push(chart);
+    }
+    render_svg(&Figure::row(charts, 560, 560)).map_err(|e| CliError::Failed(e.to_string()))
+}
+
+/// `--path-muscles a,b` resolved (default: every muscle).
+fn chosen_muscles(model: &Model, which: Option<&str>) -> Result<Vec<usize>, CliError> {
+    let Some(list) = which else {
+        return Ok((0..model.muscles.len()).collect());
+    };
+    list.split(',')
+        .map(|n| {
+            model.muscle(n.trim()).map(|m| m.0).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "--path-muscles: the model has no muscle `{}`; its muscles are {}",
+                    n.trim(),
+                    model.muscle_names().join(", ")
+                ))
+            })
+        })
+        .collect()
+}
+
+/// One muscle's path (with its on-surface curves) as a line, its points and tangent points as
+/// markers.
+fn muscle_series(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    m: usize,
+    (h, v): (usize, usize),
+    color: musclesim::plot::Color,
+    chart: &mut Chart,
+) -> Result<(), CliError> {
+    let unit = &model.muscles[m];
+    let drawn = unit.path.drawn(data.kinematics(), q, 24).ok_or_else(|| {
+        CliError::Failed(format!(
+            "the path of `{}` cannot be evaluated",
+            unit.muscle.name
+        ))
+    })?;
+    let (pts, wrap_of) = (&drawn.path.points, &drawn.path.wrap_of);
+    let mut line = Vec::new();
+    for k in 0..pts.len() {
+        line.push((pts[k][h], pts[k][v]));
+        let arc = match (wrap_of[k], wrap_of.get(k + 1)) {
+            (Some(a), Some(Some(b))) if a == *b => drawn.arcs.iter().find(|(w, _)| *w == a),
+            _ => None,
+        };
+        if let Some((_, curve)) = arc {
+            line.extend(curve.iter().map(|p| (p[h], p[v])));
+        }
+    }
+    let name = &unit.muscle.name;
+    let points = |tangent: bool| {
+        pts.iter()
+            .zip(wrap_of)
+            .filter(|(_, w)| w.is_some() == tangent)
+            .map(|(p, _)| (p[h], p[v]))
+            .collect::<Vec<_>>()
+    };
+    chart.series.push(Series::line(name.clone(), line, color));
+    chart
+        .series
+        .push(Series::markers("", points(false), color, None));
+    let tangents = points(true);
+    if !tangents.is_empty() {
+        chart.series.push(Series::markers(
+            format!("{name} tangent points"),
+            tangents,
+            musclesim::plot::Color(0, 0, 0),
+            None,
+        ));
+    }
+    Ok(())
+}
+
+/// Grey outlines of the surfaces the chosen muscles wrap over (each once): a cylinder's two end
+/// circles and four generators, a sphere's three great circles.
+fn surface_outlines(
+    model: &Model,
+    data: &Data,
+    chosen: &[usize],
+    (h, v): (usize, usize),
+    chart: &mut Chart,
+) {
+    use musclesim::geometry::wrap::Surface;
+    use nalgebra::{Point3, Vector3};
+    let mut seen: Vec<&str> = Vec::new();
+    let mut outline = Vec::new();
+    for w in chosen.iter().flat_map(|&m| &model.muscles[m].path.wraps) {
+        if seen.contains(&w.name.as_str()) {
+            continue;
+        }
+        seen.push(&w.name);
+        let f = &data.kinematics().world[w.body];
+        let to_world = |p: Vector3<f64>| f.point(&(w.pose * Point3::from(p)).coords);
+        let circle = |r: f64, z: f64, axes: (usize, usize)| {
+            (0..=48).map(move |k| {
+                let a = std::f64::consts::TAU * k as f64 / 48.0;
+                let mut p = Vector3::new(0.0, 0.0, z);
+                p[axes.0] = r * a.cos();
+                p[axes.1] = r * a.sin();
+                p
+            })
+        };
+        let mut curves: Vec<Vec<Vector3<f64>>> = Vec::new();
+        match w.surface {
+            Surface::Cylinder(c) => {
+                let z = c.length / 2.0;
+                curves.push(circle(c.radius, -z, (0, 1)).collect());
+                curves.push(circle(c.radius, z, (0, 1)).collect());
+                for k in 0..4 {
+                    let a = std::f64::consts::FRAC_PI_2 * k as f64;
+                    let (x, y) = (c.radius * a.cos(), c.radius * a.sin());
+                    curves.push(vec![Vector3::new(x, y, -z), Vector3::new(x, y, z)]);
+                }
+            }
+            Surface::Sphere(s) => {
+                curves.push(circle(s.radius, 0.0, (0, 1)).collect());
+                curves.push(circle(s.radius, 0.0, (1, 2)).collect());
+                curves.push(circle(s.radius, 0.0, (0, 2)).collect());
+            }
+            Surface::Ellipsoid { .. } | Surface::Torus { .. } => {}
+        }
+        for c in curves {
+            outline.extend(c.into_iter().map(|p| {
+                let p = to_world(p);
+                (p[h], p[v])
+            }));
+            outline.push((f64::NAN, f64::NAN));
+        }
+    }
+    if !outline.is_empty() {
+        chart.series.push(Series::line(
+            format!("surfaces ({})", seen.join(", ")),
+            outline,
+            musclesim::plot::Color(150, 150, 150),
+        ));
+    }
+}
+
+/// The same span on both axes, centred on the drawn points, with a margin.
+fn equal_axes(chart: &mut Chart) {
+    let pts = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for p in pts {
+        lo = (lo.0.min(p.0), lo.1.min(p.1));
+        hi = (hi.0.max(p.0), hi.1.max(p.1));
+    }
+    if !(lo.0.is_finite() && hi.0.is_finite()) {
+        return;
+    }
+    let span = (hi.0 - lo.0).max(hi.1 - lo.1).max(1e-3) * 1.1;
+    let (cx, cy) = ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0);
+    chart.x_range = Some((cx - span / 2.0, cx + span / 2.0));
+    chart.y_range = Some((cy - span / 2.0, cy + span / 2.0));
 }

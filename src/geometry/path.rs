@@ -104,6 +104,13 @@ impl PathWorkspace {
     }
 }
 
+impl PathWorkspace {
+    /// Wrap `w`'s result of the last [`wrap_path`] (surface frame), if it engaged.
+    pub fn result(&self, w: usize) -> Option<&WrapResult> {
+        self.results.get(w).and_then(|r| r.as_ref())
+    }
+}
+
 impl WrappedPath {
     /// Room for a path of `points` points and `wraps` wraps (no allocation afterwards).
     pub fn reserve(&mut self, points: usize, wraps: usize) {

@@ -714,6 +714,8 @@ pub const ACKNOWLEDGEABLE: &[&str] = &[
     "moment-arm-sign",
     "large-moment-arm",
     "no-equilibrium",
+    "inside-surface",
+    "wrap-never-engages",
 ];
 
 /// The muscle's tendon slack: its `tendon_slack_ratio` (in `params`) or its `tendon_slack`

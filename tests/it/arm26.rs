@@ -2,8 +2,8 @@
 //! tools/arm26_to_musclesim.py until `musclesim import` exists) against OpenSim 4.6's own
 //! values (tests/data/opensim/models/arm26_*.csv, tools/opensim_model_fixtures.py).
 //!
-//! Until ellipsoid wrapping exists, the agreement tests load the file with the two ellipsoid
-//! path wraps (TRIlonghh on TRIlong, BIClonghh on BIClong) taken out and compare only the
+//! Until ellipsoid wrapping exists, the agreement tests load muscles_cylinders.xml, the file
+//! without the two ellipsoid path wraps (TRIlonghh on TRIlong, BIClonghh on BIClong), and compare only the
 //! muscles whose every wrap is a cylinder (TRIlat, TRImed, BRA over TRI) or who have none
 //! (BICshort). Moment arms are compared with -dL/dq of OpenSim's own lengths (`fd_m`, central
 //! differences at h = 1e-5 rad), which is what ours are; OpenSim's `computeMomentArm` departs
@@ -12,7 +12,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use musclesim::compile::{compile, LoadOptions, TextSource};
+use musclesim::compile::{load_files, LoadOptions};
 use musclesim::model::{fwd_position, Data, Model};
 use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 
@@ -43,27 +43,12 @@ fn num(r: &HashMap<String, String>, k: &str) -> f64 {
     r[k].parse().unwrap_or_else(|_| panic!("{k} = {:?}", r[k]))
 }
 
-/// The muscle file's text without the path wraps over ellipsoids (not implemented yet).
-fn without_ellipsoid_wraps(text: &str) -> String {
-    text.lines()
-        .filter(|l| !(l.contains("<wrap surface=") && l.contains("method=")))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// arm26 with its cylinders (TRI, TRIlongglen) and no ellipsoid wrap.
+/// arm26 with its cylinder wraps and no ellipsoid wrap (muscles_cylinders.xml, written by the
+/// same tool).
 pub fn arm26_cylinders() -> Model {
-    let urdf = std::fs::read_to_string(dir().join("arm26.urdf")).unwrap();
-    let muscles = std::fs::read_to_string(dir().join("muscles.xml")).unwrap();
-    compile(
-        &TextSource {
-            name: "arm26.urdf".into(),
-            text: urdf,
-        },
-        &TextSource {
-            name: "muscles.xml".into(),
-            text: without_ellipsoid_wraps(&muscles),
-        },
+    load_files(
+        &dir().join("muscles_cylinders.xml"),
+        None,
         &LoadOptions::default(),
     )
     .expect("arm26 without ellipsoid wraps loads")
@@ -240,12 +225,13 @@ fn arm26_tri_tangent_points_are_opensims() {
         fwd_position(&m, &q, &mut data).unwrap();
         let drawn = m.muscles[bra]
             .path
-            .drawn(data.kinematics(), &q)
+            .drawn(data.kinematics(), &q, 1)
             .expect("BRA evaluates");
         let t: Vec<Vector3<f64>> = drawn
+            .path
             .points
             .iter()
-            .zip(&drawn.wrap_of)
+            .zip(&drawn.path.wrap_of)
             .filter(|(_, w)| w.is_some())
             .map(|(p, _)| {
                 let f = &data.kinematics().world[humerus];

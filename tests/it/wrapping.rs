@@ -27,9 +27,9 @@ fn tangent_points(model: &Model, data: &mut Data, m: usize, q: &[f64]) -> usize 
     fwd_position(model, q, data).unwrap();
     let drawn = model.muscles[m]
         .path
-        .drawn(data.kinematics(), q)
+        .drawn(data.kinematics(), q, 1)
         .expect("the path evaluates");
-    drawn.wrap_of.iter().filter(|w| w.is_some()).count()
+    drawn.path.wrap_of.iter().filter(|w| w.is_some()).count()
 }
 
 /// The postures of the sweep: shoulder x elbow x slide.
@@ -189,4 +189,110 @@ fn straight_paths_in_format_2_are_format_1_paths() {
     }
     let shipped = super::model_files::shipped("young", "male", None);
     assert!(shipped.muscles.iter().all(|u| u.path.is_straight()));
+}
+
+/// `validate`'s surface checks: an origin inside a surface it wraps over is `inside-surface`
+/// with the depth, at that `<wrap>`; a surface the path never reaches over the range is
+/// `wrap-never-engages`, at its `<wrap>` (as is one whose segment starts inside it).
+#[test]
+fn validate_warns_of_an_end_inside_a_surface_and_a_wrap_that_never_engages() {
+    let urdf = std::fs::read_to_string(dir().join("arm.urdf")).unwrap();
+    let text = r#"<musclesim-model format="2" urdf="arm.urdf">
+  <defaults tau_act="0.015" tau_deact="0.050" vmax="10" eps0_muscle="0.6" flen="1.4"
+            k_pe="5" gamma="0.45" a_f="0.25" eps0_tendon="0.04" f_toe="0.33" k_toe="3"
+            pennation_deg="5"/>
+  <wrap_sphere name="around_origin" link="upper" xyz="-0.025 0 -0.1" radius="0.01"/>
+  <wrap_sphere name="far_away" link="upper" xyz="0.5 0 0" radius="0.01"/>
+  <muscle name="m" f0="100" l0="0.1" tendon_slack_ratio="1">
+    <point link="upper" xyz="-0.021 0 -0.1"/>
+    <point link="lower" xyz="-0.03 0.0 -0.05"/>
+    <wrap surface="around_origin"/>
+    <wrap surface="far_away"/>
+  </muscle>
+</musclesim-model>"#;
+    let (model, _) = compile(
+        &TextSource {
+            name: "arm.urdf".into(),
+            text: urdf,
+        },
+        &TextSource {
+            name: "w.xml".into(),
+            text: text.into(),
+        },
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let (file, _) = musclesim::spec::muscles::parse("w.xml", text).unwrap();
+    let d = musclesim::check::semantic_warnings(
+        &model,
+        &file,
+        &musclesim::check::Ranges::from_limits(&model),
+    );
+    let found: Vec<(&str, u32, String)> = d
+        .iter()
+        .filter(|x| x.code == "inside-surface" || x.code == "wrap-never-engages")
+        .map(|x| {
+            (
+                x.code,
+                x.span.as_ref().map_or(0, |s| s.line),
+                x.message.clone(),
+            )
+        })
+        .collect();
+    // The origin is 4 mm from the centre of a 10 mm sphere: 6.0 mm inside, so that segment
+    // stays straight and that wrap never engages either.
+    let codes: Vec<(&str, u32)> = found.iter().map(|f| (f.0, f.1)).collect();
+    assert_eq!(
+        codes,
+        [
+            ("inside-surface", 10),
+            ("wrap-never-engages", 10),
+            ("wrap-never-engages", 11)
+        ],
+        "{found:?}"
+    );
+    assert!(
+        found[0].2.contains("6.0 mm inside surface `around_origin`"),
+        "{found:?}"
+    );
+    assert!(found[2].2.contains("`far_away`"), "{found:?}");
+}
+
+/// `inspect --path-svg` draws the chosen muscle's path with its tangent points and the
+/// surface outline, in two projections.
+#[test]
+fn inspect_path_svg_draws_points_tangent_points_and_surfaces() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("wrap-arm-path.svg");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_musclesim"))
+        .arg("inspect")
+        .arg(dir().join("arm.urdf"))
+        .arg(dir().join("muscles.xml"))
+        .args(["--posture", "elbow=-1.2", "--path-muscles", "extensor"])
+        .arg("--path-svg")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        svg.starts_with("<svg") || svg.contains("<svg"),
+        "not an SVG"
+    );
+    for text in [
+        "extensor",
+        "extensor tangent points",
+        "surfaces (elbow_cyl)",
+        "front",
+        "side",
+    ] {
+        assert!(svg.contains(text), "the figure has no `{text}`");
+    }
+    assert!(
+        !svg.contains("flexor tangent"),
+        "only the chosen muscle is drawn"
+    );
 }
