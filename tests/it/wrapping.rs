@@ -267,7 +267,7 @@ fn inspect_path_svg_draws_points_tangent_points_and_surfaces() {
         .arg("inspect")
         .arg(dir().join("arm.urdf"))
         .arg(dir().join("muscles.xml"))
-        .args(["--posture", "elbow=-1.2", "--path-muscles", "extensor"])
+        .args(["--posture", "elbow=-2.4", "--path-muscles", "extensor"])
         .arg("--path-svg")
         .arg(&out)
         .output()
