@@ -240,6 +240,7 @@ fn grid(fig: &Figure) -> (u32, u32) {
     )
 }
 
+/// One panel's error bars checked and its axes computed.
 fn prepare_panel(index: usize, chart: &Chart) -> Result<Prepared, PlotError> {
     let range_err = |axis: &'static str, (lo, hi): (f64, f64)| PlotError::InvalidRange {
         panel: index,
@@ -248,85 +249,104 @@ fn prepare_panel(index: usize, chart: &Chart) -> Result<Prepared, PlotError> {
         lo,
         hi,
     };
-    for s in &chart.series {
-        if let SeriesStyle::Markers {
-            error_bars: Some(e),
-            ..
-        } = &s.style
-        {
-            let problem = if e.len() != s.points.len() {
-                Some(format!(
-                    "{} error bars for {} points",
-                    e.len(),
-                    s.points.len()
-                ))
-            } else {
-                e.iter()
-                    .position(|&v| v < 0.0)
-                    .map(|k| format!("error bar {k} is negative ({})", e[k]))
-            };
-            if let Some(problem) = problem {
-                return Err(PlotError::InvalidErrorBars {
-                    panel: index,
-                    series: s.label.clone(),
-                    problem,
-                });
-            }
-        }
-    }
-    let in_range = |v: f64, r: Option<(f64, f64)>| r.is_none_or(|(lo, hi)| v >= lo && v <= hi);
-
+    check_error_bars(index, chart)?;
+    let auto = |axis, e: Extent| {
+        Axis::auto(e).ok_or_else(|| range_err(axis, e.bounds().unwrap_or((f64::NAN, f64::NAN))))
+    };
     let x = match chart.x_range {
         Some(r) => Axis::fixed(r.0, r.1).ok_or_else(|| range_err("x", r))?,
-        None => {
-            let mut e = Extent::default();
-            for s in &chart.series {
-                for &(px, py) in &s.points {
-                    if py.is_finite() && in_range(py, chart.y_range) {
-                        e.add(px);
-                    }
-                }
-            }
-            for (v, _) in &chart.vlines {
-                e.add(*v);
-            }
-            Axis::auto(e)
-                .ok_or_else(|| range_err("x", e.bounds().unwrap_or((f64::NAN, f64::NAN))))?
-        }
+        None => auto("x", x_extent(chart))?,
     };
     let y = match chart.y_range {
         Some(r) => Axis::fixed(r.0, r.1).ok_or_else(|| range_err("y", r))?,
-        None => {
-            let mut e = Extent::default();
-            for s in &chart.series {
-                let bars = match &s.style {
-                    SeriesStyle::Markers {
-                        error_bars: Some(b),
-                        ..
-                    } => Some(b),
-                    _ => None,
-                };
-                for (k, &(px, py)) in s.points.iter().enumerate() {
-                    if !(px.is_finite() && in_range(px, chart.x_range)) {
-                        continue;
-                    }
-                    e.add(py);
-                    if let Some(b) = bars.and_then(|b| b.get(k)).filter(|b| b.is_finite()) {
-                        if py.is_finite() {
-                            e.add(py - b);
-                            e.add(py + b);
-                        }
-                    }
-                }
-            }
-            for (v, _) in &chart.hlines {
-                e.add(*v);
-            }
-            Axis::auto(e)
-                .ok_or_else(|| range_err("y", e.bounds().unwrap_or((f64::NAN, f64::NAN))))?
-        }
+        None => auto("y", y_extent(chart))?,
     };
     Ok(Prepared { x, y })
+}
+
+/// Error bars, where a series has them: one per point, none negative.
+fn check_error_bars(index: usize, chart: &Chart) -> Result<(), PlotError> {
+    for s in &chart.series {
+        let SeriesStyle::Markers {
+            error_bars: Some(e),
+            ..
+        } = &s.style
+        else {
+            continue;
+        };
+        let problem = if e.len() != s.points.len() {
+            Some(format!(
+                "{} error bars for {} points",
+                e.len(),
+                s.points.len()
+            ))
+        } else {
+            e.iter()
+                .position(|&v| v < 0.0)
+                .map(|k| format!("error bar {k} is negative ({})", e[k]))
+        };
+        if let Some(problem) = problem {
+            return Err(PlotError::InvalidErrorBars {
+                panel: index,
+                series: s.label.clone(),
+                problem,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Whether `v` lies in the given range (any `v` when there is none).
+fn in_range(v: f64, r: Option<(f64, f64)>) -> bool {
+    r.is_none_or(|(lo, hi)| v >= lo && v <= hi)
+}
+
+/// The x values to cover: every point whose y is finite and inside a given y range, and the
+/// vertical reference lines.
+fn x_extent(chart: &Chart) -> Extent {
+    let mut e = Extent::default();
+    for s in &chart.series {
+        for &(px, py) in &s.points {
+            if py.is_finite() && in_range(py, chart.y_range) {
+                e.add(px);
+            }
+        }
+    }
+    for (v, _) in &chart.vlines {
+        e.add(*v);
+    }
+    e
+}
+
+/// The y values to cover: every point whose x is finite and inside a given x range, with its
+/// error bar, and the horizontal reference lines.
+fn y_extent(chart: &Chart) -> Extent {
+    let mut e = Extent::default();
+    for s in &chart.series {
+        let bars = match &s.style {
+            SeriesStyle::Markers {
+                error_bars: Some(b),
+                ..
+            } => Some(b),
+            _ => None,
+        };
+        for (k, &(px, py)) in s.points.iter().enumerate() {
+            if !(px.is_finite() && in_range(px, chart.x_range)) {
+                continue;
+            }
+            e.add(py);
+            if let Some(b) = bars.and_then(|b| b.get(k)).filter(|b| b.is_finite()) {
+                if py.is_finite() {
+                    e.add(py - b);
+                    e.add(py + b);
+                }
+            }
+        }
+    }
+    for (v, _) in &chart.hlines {
+        e.add(*v);
+    }
+    e
 }
 
 fn draw_figure<DB: DrawingBackend>(
@@ -419,11 +439,109 @@ struct LegendBox {
     row: f64,
 }
 
+/// A panel's legend: its entries (series with a label), their text style and the box size.
+struct LegendParts<'a> {
+    entries: Vec<Entry<'a>>,
+    style: TextStyle<'static>,
+    lb: LegendBox,
+}
+
+impl<'a> LegendParts<'a> {
+    /// The entries of `chart` and the size of the box that holds them.
+    fn measure<DB: DrawingBackend>(
+        body: &DrawingArea<DB, Shift>,
+        chart: &'a Chart,
+        z: &Sizes,
+    ) -> Result<LegendParts<'a>, PlotError> {
+        let s = z.s;
+        let entries: Vec<Entry> = chart
+            .series
+            .iter()
+            .filter(|se| !se.label.is_empty())
+            .map(|se: &Series| Entry {
+                label: one_line(&se.label),
+                style: &se.style,
+            })
+            .collect();
+        let style = text(z.legend, INK, Pos::new(HPos::Left, VPos::Center));
+        let mut text_w = 0u32;
+        for e in &entries {
+            let (tw, _) = body
+                .estimate_text_size(&e.label, &style)
+                .map_err(backend_err)?;
+            text_w = text_w.max(tw);
+        }
+        let pad = 9.0 * s;
+        let sample = 38.0 * s;
+        let gap = 9.0 * s;
+        let row = z.legend * 1.55;
+        let lb = LegendBox {
+            width: pad + sample + gap + f64::from(text_w) + pad,
+            height: 2.0 * pad + row * entries.len() as f64 - 0.25 * z.legend,
+            pad,
+            sample,
+            gap,
+            row,
+        };
+        Ok(LegendParts { entries, style, lb })
+    }
+}
+
 enum Place {
     None,
     Inside(LegendCorner),
     Right,
 }
+
+/// Margins and label areas around a panel's plotting area, px.
+struct Margins {
+    top: f64,
+    bottom: f64,
+    left: f64,
+    right: f64,
+    /// Height of the x tick labels and description under the plot.
+    x_area: f64,
+    /// Width of the y tick labels and description left of the plot.
+    y_area: f64,
+}
+
+impl Margins {
+    /// The label areas from the widest y tick label; the right margin without a legend.
+    fn measure<DB: DrawingBackend>(
+        body: &DrawingArea<DB, Shift>,
+        prep: &Prepared,
+        z: &Sizes,
+    ) -> Result<Margins, PlotError> {
+        let s = z.s;
+        let tick_style = text(z.tick, INK, Pos::new(HPos::Left, VPos::Top));
+        let mut widest = 0u32;
+        for &t in &prep.y.ticks {
+            let (tw, _) = body
+                .estimate_text_size(&prep.y.format(t), &tick_style)
+                .map_err(backend_err)?;
+            widest = widest.max(tw);
+        }
+        Ok(Margins {
+            top: 10.0 * s,
+            bottom: 8.0 * s,
+            left: 10.0 * s,
+            right: 28.0 * s,
+            x_area: z.tick + z.desc + 22.0 * s,
+            y_area: f64::from(widest) + z.desc + 26.0 * s,
+        })
+    }
+
+    /// Width and height of the plotting area in a body of `bw` × `bh` px.
+    fn plot_size(&self, (bw, bh): (u32, u32)) -> (f64, f64) {
+        (
+            f64::from(bw) - self.left - self.right - self.y_area,
+            f64::from(bh) - self.top - self.bottom - self.x_area,
+        )
+    }
+}
+
+/// The plotters chart of one panel, on our ticks.
+type PanelChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Ticked, Ticked>>;
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -433,9 +551,68 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let z = Sizes::for_cell(w, h, k);
-    let s = z.s;
+    let header = draw_header(area, chart, &z)?;
+    let (_, body) = area.split_vertically(header);
+    let mut margins = Margins::measure(&body, prep, &z)?;
+    let legend = LegendParts::measure(&body, chart, &z)?;
+    let xr = Rect {
+        x0: prep.x.lo,
+        x1: prep.x.hi,
+        y0: prep.y.lo,
+        y1: prep.y.hi,
+    };
+    // Clipped geometry of every series, shared by the collision test and the drawing.
+    let runs: Vec<Vec<Vec<(f64, f64)>>> = chart
+        .series
+        .iter()
+        .map(|se| match se.style {
+            SeriesStyle::Line { .. } => clip_polyline(&se.points, &xr),
+            SeriesStyle::Markers { .. } => Vec::new(),
+        })
+        .collect();
+    let sketch = Sketch {
+        body: &body,
+        chart,
+        prep,
+        z: &z,
+        k,
+    };
+    let place = sketch.place_legend(&mut margins, &legend, &runs, &xr)?;
+    // Tick labels so long that no plot is left: refuse rather than draw garbage.
+    let (plot_w, plot_h) = margins.plot_size(body.dim_in_pixel());
+    if plot_w < MIN_PLOT.0 * k || plot_h < MIN_PLOT.1 * k {
+        return Err(PlotError::PanelTooSmall {
+            width: (f64::from(w) / k) as u32,
+            height: (f64::from(h) / k) as u32,
+            min_width: MIN_CELL.0,
+            min_height: MIN_CELL.1,
+        });
+    }
+    let mut cc = draw_axes(&body, chart, prep, &margins, &z)?;
+    draw_reference_lines(&mut cc, chart, prep, &z)?;
+    for (se, se_runs) in chart.series.iter().zip(&runs) {
+        match &se.style {
+            SeriesStyle::Line { .. } => draw_line_series(&mut cc, &se.style, se_runs, z.s)?,
+            SeriesStyle::Markers { .. } => draw_marker_series(&mut cc, se, &xr, z.s)?,
+        }
+    }
+    // Frame on top of the data edges.
+    cc.draw_series(std::iter::once(Rectangle::new(
+        [(prep.x.lo, prep.y.lo), (prep.x.hi, prep.y.hi)],
+        INK.stroke_width(px(z.s)),
+    )))
+    .map_err(backend_err)?;
+    draw_placed_legend(&body, &cc, prep, place, &legend, z.s)
+}
 
-    // Header: title, then the note under it.
+/// The title, then the note under it; the header's height, px.
+fn draw_header<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    z: &Sizes,
+) -> Result<u32, PlotError> {
+    let (w, h) = area.dim_in_pixel();
+    let s = z.s;
     let mut y = 12.0 * s;
     let centre_top = Pos::new(HPos::Center, VPos::Top);
     let cx = i32::try_from(w / 2).unwrap_or(0);
@@ -458,159 +635,128 @@ fn draw_panel<DB: DrawingBackend>(
         y += z.note * 1.35;
     }
     y += 4.0 * s;
-    let header = px(y).min(h / 3);
-    let (_, body) = area.split_vertically(header);
-    let (bw, bh) = body.dim_in_pixel();
+    Ok(px(y).min(h / 3))
+}
 
-    // Label areas from the widest tick label.
-    let tick_style = text(z.tick, INK, Pos::new(HPos::Left, VPos::Top));
-    let mut widest = 0u32;
-    for &t in &prep.y.ticks {
-        let (tw, _) = body
-            .estimate_text_size(&prep.y.format(t), &tick_style)
-            .map_err(backend_err)?;
-        widest = widest.max(tw);
-    }
-    let x_area = z.tick + z.desc + 22.0 * s;
-    let y_area = f64::from(widest) + z.desc + 26.0 * s;
-    let (m_top, m_bottom, m_left) = (10.0 * s, 8.0 * s, 10.0 * s);
-    let mut m_right = 28.0 * s;
+/// What choosing a legend's place needs to know of its panel.
+struct Sketch<'a, DB: DrawingBackend> {
+    body: &'a DrawingArea<DB, Shift>,
+    chart: &'a Chart,
+    prep: &'a Prepared,
+    z: &'a Sizes,
+    k: f64,
+}
 
-    // Legend entries and size.
-    let entries: Vec<Entry> = chart
-        .series
-        .iter()
-        .filter(|se| !se.label.is_empty())
-        .map(|se: &Series| Entry {
-            label: one_line(&se.label),
-            style: &se.style,
-        })
-        .collect();
-    let legend_style = text(z.legend, INK, Pos::new(HPos::Left, VPos::Center));
-    let mut text_w = 0u32;
-    for e in &entries {
-        let (tw, _) = body
-            .estimate_text_size(&e.label, &legend_style)
-            .map_err(backend_err)?;
-        text_w = text_w.max(tw);
-    }
-    let lb = {
-        let pad = 9.0 * s;
-        let sample = 38.0 * s;
-        let gap = 9.0 * s;
-        let row = z.legend * 1.55;
-        LegendBox {
-            width: pad + sample + gap + f64::from(text_w) + pad,
-            height: 2.0 * pad + row * entries.len() as f64 - 0.25 * z.legend,
-            pad,
-            sample,
-            gap,
-            row,
-        }
-    };
-
-    let xr = Rect {
-        x0: prep.x.lo,
-        x1: prep.x.hi,
-        y0: prep.y.lo,
-        y1: prep.y.hi,
-    };
-    // Clipped geometry of every series, shared by the collision test and the drawing.
-    let runs: Vec<Vec<Vec<(f64, f64)>>> = chart
-        .series
-        .iter()
-        .map(|se| match se.style {
-            SeriesStyle::Line { .. } => clip_polyline(&se.points, &xr),
-            SeriesStyle::Markers { .. } => Vec::new(),
-        })
-        .collect();
-
-    let inset = 10.0 * s;
-    let place = match chart.legend {
-        _ if entries.is_empty() => Place::None,
-        Legend::Hidden => Place::None,
-        Legend::Right => Place::Right,
-        Legend::Inside(c) => Place::Inside(c),
-        Legend::Auto => {
-            let map = PixelMap::new(
-                m_left + y_area,
-                m_top,
-                f64::from(bw) - m_left - m_right - y_area,
-                f64::from(bh) - m_top - m_bottom - x_area,
-                &prep.x,
-                &prep.y,
-            );
-            let mut obstacles = obstacles(chart, &runs, &map, &xr, s);
-            let label_style = text(z.note, REF_INK, Pos::new(HPos::Left, VPos::Top));
-            for (v, label) in &chart.vlines {
-                if label.is_empty() || !(*v >= prep.x.lo && *v <= prep.x.hi) {
-                    continue;
+impl<DB: DrawingBackend> Sketch<'_, DB> {
+    /// Where the legend goes ([`Legend::Auto`]: the first free corner, else right of the
+    /// plot); a legend on the right widens the right margin, unless it is too wide to leave a
+    /// usable plot beside it, when it goes inside after all.
+    fn place_legend(
+        &self,
+        margins: &mut Margins,
+        legend: &LegendParts<'_>,
+        runs: &[Vec<Vec<(f64, f64)>>],
+        xr: &Rect,
+    ) -> Result<Place, PlotError> {
+        let (s, lb) = (self.z.s, &legend.lb);
+        let inset = 10.0 * s;
+        let mut place = match self.chart.legend {
+            _ if legend.entries.is_empty() => Place::None,
+            Legend::Hidden => Place::None,
+            Legend::Right => Place::Right,
+            Legend::Inside(c) => Place::Inside(c),
+            Legend::Auto => {
+                let (plot_w, plot_h) = margins.plot_size(self.body.dim_in_pixel());
+                let map = PixelMap::new(
+                    margins.left + margins.y_area,
+                    margins.top,
+                    plot_w,
+                    plot_h,
+                    &self.prep.x,
+                    &self.prep.y,
+                );
+                let mut obstacles = obstacles(self.chart, runs, &map, xr, s);
+                self.reference_label_obstacles(&map, &mut obstacles)?;
+                match free_corner(&map, &obstacles, (lb.width, lb.height), inset, 6.0 * s) {
+                    Some(c) => Place::Inside(c),
+                    None => Place::Right,
                 }
-                let (tw, th) = body
-                    .estimate_text_size(&one_line(label), &label_style)
-                    .map_err(backend_err)?;
-                let (x, y) = map.pixel((*v, prep.y.hi));
-                obstacles.add_box(PxBox {
-                    left: x + 5.0 * s,
-                    top: y + 5.0 * s,
-                    width: f64::from(tw),
-                    height: f64::from(th),
-                });
             }
-            for (v, label) in &chart.hlines {
-                if label.is_empty() || !(*v >= prep.y.lo && *v <= prep.y.hi) {
-                    continue;
-                }
-                let (tw, th) = body
-                    .estimate_text_size(&one_line(label), &label_style)
-                    .map_err(backend_err)?;
-                let (x, y) = map.pixel((prep.x.hi, *v));
-                obstacles.add_box(PxBox {
-                    left: x - 6.0 * s - f64::from(tw),
-                    top: y - 4.0 * s - f64::from(th),
-                    width: f64::from(tw),
-                    height: f64::from(th),
-                });
-            }
-            match free_corner(&map, &obstacles, (lb.width, lb.height), inset, 6.0 * s) {
-                Some(c) => Place::Inside(c),
-                None => Place::Right,
+        };
+        if matches!(place, Place::Right) {
+            let bw = f64::from(self.body.dim_in_pixel().0);
+            let beside = bw - margins.left - margins.right - lb.width - 4.0 * s - margins.y_area;
+            if beside < MIN_PLOT.0 * self.k {
+                place = Place::Inside(LegendCorner::UpperRight);
+            } else {
+                margins.right += lb.width + 4.0 * s;
             }
         }
-    };
-    let mut place = place;
-    if matches!(place, Place::Right) {
-        // A legend too wide to sit beside a usable plot goes inside after all.
-        if f64::from(bw) - m_left - m_right - lb.width - 4.0 * s - y_area < MIN_PLOT.0 * k {
-            place = Place::Inside(LegendCorner::UpperRight);
-        } else {
-            m_right += lb.width + 4.0 * s;
-        }
-    }
-    // Tick labels so long that no plot is left: refuse rather than draw garbage.
-    let plot_w = f64::from(bw) - m_left - m_right - y_area;
-    let plot_h = f64::from(bh) - m_top - m_bottom - x_area;
-    if plot_w < MIN_PLOT.0 * k || plot_h < MIN_PLOT.1 * k {
-        return Err(PlotError::PanelTooSmall {
-            width: (f64::from(w) / k) as u32,
-            height: (f64::from(h) / k) as u32,
-            min_width: MIN_CELL.0,
-            min_height: MIN_CELL.1,
-        });
+        Ok(place)
     }
 
-    let x_spec = Ticked::new(&prep.x);
-    let y_spec = Ticked::new(&prep.y);
-    let mut cc = ChartBuilder::on(&body)
-        .margin_top(px(m_top))
-        .margin_bottom(px(m_bottom))
-        .margin_left(px(m_left))
-        .margin_right(px(m_right))
-        .x_label_area_size(px(x_area))
-        .y_label_area_size(px(y_area))
-        .build_cartesian_2d(x_spec, y_spec)
+    /// The boxes of the reference lines' labels, which the legend must not cover.
+    fn reference_label_obstacles(
+        &self,
+        map: &PixelMap,
+        obstacles: &mut Obstacles,
+    ) -> Result<(), PlotError> {
+        let (chart, prep, s) = (self.chart, self.prep, self.z.s);
+        let label_style = text(self.z.note, REF_INK, Pos::new(HPos::Left, VPos::Top));
+        let size = |label: &str| {
+            self.body
+                .estimate_text_size(&one_line(label), &label_style)
+                .map(|(tw, th)| (f64::from(tw), f64::from(th)))
+                .map_err(backend_err)
+        };
+        for (v, label) in &chart.vlines {
+            if label.is_empty() || !(*v >= prep.x.lo && *v <= prep.x.hi) {
+                continue;
+            }
+            let (tw, th) = size(label)?;
+            let (x, y) = map.pixel((*v, prep.y.hi));
+            obstacles.add_box(PxBox {
+                left: x + 5.0 * s,
+                top: y + 5.0 * s,
+                width: tw,
+                height: th,
+            });
+        }
+        for (v, label) in &chart.hlines {
+            if label.is_empty() || !(*v >= prep.y.lo && *v <= prep.y.hi) {
+                continue;
+            }
+            let (tw, th) = size(label)?;
+            let (x, y) = map.pixel((prep.x.hi, *v));
+            obstacles.add_box(PxBox {
+                left: x - 6.0 * s - tw,
+                top: y - 4.0 * s - th,
+                width: tw,
+                height: th,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The chart inside its margins, with its grid, tick labels and axis descriptions drawn.
+fn draw_axes<'a, DB: DrawingBackend>(
+    body: &'a DrawingArea<DB, Shift>,
+    chart: &Chart,
+    prep: &Prepared,
+    m: &Margins,
+    z: &Sizes,
+) -> Result<PanelChart<'a, DB>, PlotError> {
+    let s = z.s;
+    let mut cc = ChartBuilder::on(body)
+        .margin_top(px(m.top))
+        .margin_bottom(px(m.bottom))
+        .margin_left(px(m.left))
+        .margin_right(px(m.right))
+        .x_label_area_size(px(m.x_area))
+        .y_label_area_size(px(m.y_area))
+        .build_cartesian_2d(Ticked::new(&prep.x), Ticked::new(&prep.y))
         .map_err(backend_err)?;
-
     let fx = |v: &f64| prep.x.format(*v);
     let fy = |v: &f64| prep.y.format(*v);
     cc.configure_mesh()
@@ -626,133 +772,158 @@ fn draw_panel<DB: DrawingBackend>(
         .set_all_tick_mark_size(px(6.0 * s))
         .draw()
         .map_err(backend_err)?;
+    Ok(cc)
+}
 
-    // Reference lines under the data.
+/// The horizontal and vertical reference lines (dashed, grey) with their labels, under the
+/// data; lines outside the range are left out.
+fn draw_reference_lines<DB: DrawingBackend>(
+    cc: &mut PanelChart<'_, DB>,
+    chart: &Chart,
+    prep: &Prepared,
+    z: &Sizes,
+) -> Result<(), PlotError> {
+    let s = z.s;
     let ref_style = REF_INK.stroke_width(px(1.2 * s));
     let (dash, gap) = (px(7.0 * s), px(5.0 * s));
-    for (v, label) in &chart.hlines {
-        if !(v.is_finite() && *v >= prep.y.lo && *v <= prep.y.hi) {
-            continue;
-        }
-        cc.draw_series(DashedLineSeries::new(
-            [(prep.x.lo, *v), (prep.x.hi, *v)],
-            dash,
-            gap,
-            ref_style,
-        ))
-        .map_err(backend_err)?;
+    let mut line = |ends: [(f64, f64); 2], label: &str, offset: (f64, f64), pos: Pos| {
+        cc.draw_series(DashedLineSeries::new(ends, dash, gap, ref_style))
+            .map_err(backend_err)?;
         if !label.is_empty() {
-            let t = EmptyElement::at((prep.x.hi, *v))
+            let t = EmptyElement::at(ends[1])
                 + Text::new(
                     one_line(label),
-                    (-(6.0 * s) as i32, -(4.0 * s) as i32),
-                    text(z.note, REF_INK, Pos::new(HPos::Right, VPos::Bottom)),
+                    (offset.0 as i32, offset.1 as i32),
+                    text(z.note, REF_INK, pos),
                 );
             cc.draw_series(std::iter::once(t)).map_err(backend_err)?;
+        }
+        Ok::<(), PlotError>(())
+    };
+    for (v, label) in &chart.hlines {
+        if v.is_finite() && *v >= prep.y.lo && *v <= prep.y.hi {
+            line(
+                [(prep.x.lo, *v), (prep.x.hi, *v)],
+                label,
+                (-(6.0 * s), -(4.0 * s)),
+                Pos::new(HPos::Right, VPos::Bottom),
+            )?;
         }
     }
     for (v, label) in &chart.vlines {
-        if !(v.is_finite() && *v >= prep.x.lo && *v <= prep.x.hi) {
+        if v.is_finite() && *v >= prep.x.lo && *v <= prep.x.hi {
+            line(
+                [(*v, prep.y.lo), (*v, prep.y.hi)],
+                label,
+                (5.0 * s, 5.0 * s),
+                Pos::new(HPos::Left, VPos::Top),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The pen of a line series, and its dash and gap lengths when dashed, px.
+fn line_pen(color: RgbColor, width: u32, s: f64) -> (ShapeStyle, u32, u32) {
+    let style = rgb(color).stroke_width(px(f64::from(width.clamp(1, MAX_STROKE)) * s));
+    let lw = f64::from(style.stroke_width);
+    (style, px(lw * 4.0 + 6.0 * s), px(lw * 2.5 + 3.0 * s))
+}
+
+/// A line series, run by clipped run (a non-finite point or the frame breaks the line).
+fn draw_line_series<DB: DrawingBackend>(
+    cc: &mut PanelChart<'_, DB>,
+    style: &SeriesStyle,
+    runs: &[Vec<(f64, f64)>],
+    s: f64,
+) -> Result<(), PlotError> {
+    let SeriesStyle::Line {
+        color,
+        width,
+        dashed,
+    } = style
+    else {
+        return Ok(());
+    };
+    let (pen, dash, gap) = line_pen(*color, *width, s);
+    for run in runs {
+        if *dashed {
+            cc.draw_series(DashedLineSeries::new(run.iter().copied(), dash, gap, pen))
+                .map_err(backend_err)?;
+        } else {
+            cc.draw_series(LineSeries::new(run.iter().copied(), pen))
+                .map_err(backend_err)?;
+        }
+    }
+    Ok(())
+}
+
+/// A marker series: each marker inside the range, with its error bar cut at the frame (a cap
+/// only at a true end) and a white ring around the marker.
+fn draw_marker_series<DB: DrawingBackend>(
+    cc: &mut PanelChart<'_, DB>,
+    se: &Series,
+    xr: &Rect,
+    s: f64,
+) -> Result<(), PlotError> {
+    let SeriesStyle::Markers {
+        color,
+        size,
+        error_bars,
+    } = &se.style
+    else {
+        return Ok(());
+    };
+    let c = rgb(*color);
+    let r = px(f64::from((*size).clamp(1, MAX_MARKER)) * s);
+    let bar = c.stroke_width(px(1.5 * s));
+    let cap = (f64::from(r) + 3.0 * s).round() as i32;
+    for (k, &(x, y)) in se.points.iter().enumerate() {
+        if !xr.contains((x, y)) {
             continue;
         }
-        cc.draw_series(DashedLineSeries::new(
-            [(*v, prep.y.lo), (*v, prep.y.hi)],
-            dash,
-            gap,
-            ref_style,
-        ))
+        let e = error_bars
+            .as_ref()
+            .and_then(|b| b.get(k).copied())
+            .filter(|e| e.is_finite() && *e > 0.0);
+        if let Some(e) = e {
+            let (lo, hi) = (y - e, y + e);
+            let (clo, chi) = (lo.max(xr.y0), hi.min(xr.y1));
+            cc.draw_series(std::iter::once(PathElement::new(
+                vec![(x, clo), (x, chi)],
+                bar,
+            )))
+            .map_err(backend_err)?;
+            for end in [lo, hi] {
+                if end >= xr.y0 && end <= xr.y1 {
+                    let capel = EmptyElement::at((x, end))
+                        + PathElement::new(vec![(-cap, 0), (cap, 0)], bar);
+                    cc.draw_series(std::iter::once(capel))
+                        .map_err(backend_err)?;
+                }
+            }
+        }
+        // A white ring keeps markers apart from lines of the same colour.
+        let ring = i32::try_from(r).unwrap_or(1) + px(1.5 * s) as i32;
+        cc.draw_series([
+            Circle::new((x, y), ring, WHITE.filled()),
+            Circle::new((x, y), i32::try_from(r).unwrap_or(1), c.filled()),
+        ])
         .map_err(backend_err)?;
-        if !label.is_empty() {
-            let t = EmptyElement::at((*v, prep.y.hi))
-                + Text::new(
-                    one_line(label),
-                    ((5.0 * s) as i32, (5.0 * s) as i32),
-                    text(z.note, REF_INK, Pos::new(HPos::Left, VPos::Top)),
-                );
-            cc.draw_series(std::iter::once(t)).map_err(backend_err)?;
-        }
     }
+    Ok(())
+}
 
-    // Series in order.
-    for (se, se_runs) in chart.series.iter().zip(&runs) {
-        match &se.style {
-            SeriesStyle::Line {
-                color,
-                width,
-                dashed,
-            } => {
-                let style =
-                    rgb(*color).stroke_width(px(f64::from((*width).clamp(1, MAX_STROKE)) * s));
-                let lw = f64::from(style.stroke_width);
-                for run in se_runs {
-                    if *dashed {
-                        cc.draw_series(DashedLineSeries::new(
-                            run.iter().copied(),
-                            px(lw * 4.0 + 6.0 * s),
-                            px(lw * 2.5 + 3.0 * s),
-                            style,
-                        ))
-                        .map_err(backend_err)?;
-                    } else {
-                        cc.draw_series(LineSeries::new(run.iter().copied(), style))
-                            .map_err(backend_err)?;
-                    }
-                }
-            }
-            SeriesStyle::Markers {
-                color,
-                size,
-                error_bars,
-            } => {
-                let c = rgb(*color);
-                let r = px(f64::from((*size).clamp(1, MAX_MARKER)) * s);
-                let bar = c.stroke_width(px(1.5 * s));
-                let cap = (f64::from(r) + 3.0 * s).round() as i32;
-                for (k, &(x, y)) in se.points.iter().enumerate() {
-                    if !xr.contains((x, y)) {
-                        continue;
-                    }
-                    let e = error_bars
-                        .as_ref()
-                        .and_then(|b| b.get(k).copied())
-                        .filter(|e| e.is_finite() && *e > 0.0);
-                    if let Some(e) = e {
-                        let (lo, hi) = (y - e, y + e);
-                        let (clo, chi) = (lo.max(xr.y0), hi.min(xr.y1));
-                        cc.draw_series(std::iter::once(PathElement::new(
-                            vec![(x, clo), (x, chi)],
-                            bar,
-                        )))
-                        .map_err(backend_err)?;
-                        for end in [lo, hi] {
-                            if end >= xr.y0 && end <= xr.y1 {
-                                let capel = EmptyElement::at((x, end))
-                                    + PathElement::new(vec![(-cap, 0), (cap, 0)], bar);
-                                cc.draw_series(std::iter::once(capel))
-                                    .map_err(backend_err)?;
-                            }
-                        }
-                    }
-                    // A white ring keeps markers apart from lines of the same colour.
-                    let ring = i32::try_from(r).unwrap_or(1) + px(1.5 * s) as i32;
-                    cc.draw_series([
-                        Circle::new((x, y), ring, WHITE.filled()),
-                        Circle::new((x, y), i32::try_from(r).unwrap_or(1), c.filled()),
-                    ])
-                    .map_err(backend_err)?;
-                }
-            }
-        }
-    }
-
-    // Frame on top of the data edges.
-    cc.draw_series(std::iter::once(Rectangle::new(
-        [(prep.x.lo, prep.y.lo), (prep.x.hi, prep.y.hi)],
-        INK.stroke_width(px(s)),
-    )))
-    .map_err(backend_err)?;
-
-    // Legend, in pixels relative to the body area.
+/// The legend at its place, in pixels relative to the body area (the plotting area as
+/// plotters laid it out).
+fn draw_placed_legend<DB: DrawingBackend>(
+    body: &DrawingArea<DB, Shift>,
+    cc: &PanelChart<'_, DB>,
+    prep: &Prepared,
+    place: Place,
+    legend: &LegendParts<'_>,
+    s: f64,
+) -> Result<(), PlotError> {
     let (prx, pry) = cc.plotting_area().get_pixel_range();
     let (bx, by) = body.get_base_pixel();
     let real = PixelMap::new(
@@ -763,9 +934,10 @@ fn draw_panel<DB: DrawingBackend>(
         &prep.x,
         &prep.y,
     );
+    let lb = &legend.lb;
     let boxed = match place {
         Place::None => None,
-        Place::Inside(c) => Some(corner_box(&real, c, lb.width, lb.height, inset)),
+        Place::Inside(c) => Some(corner_box(&real, c, lb.width, lb.height, 10.0 * s)),
         Place::Right => Some(PxBox {
             left: real.left + real.width + 14.0 * s,
             top: real.top,
@@ -773,10 +945,10 @@ fn draw_panel<DB: DrawingBackend>(
             height: lb.height,
         }),
     };
-    if let Some(b) = boxed {
-        draw_legend(&body, &b, &lb, &entries, &legend_style, s)?;
+    match boxed {
+        Some(b) => draw_legend(body, &b, legend, s),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Pixel samples of all series of a chart (lines, markers with their bars).
@@ -822,14 +994,14 @@ fn obstacles(
     o
 }
 
+/// The legend in box `b`: a white, framed box with one row per entry (sample, label).
 fn draw_legend<DB: DrawingBackend>(
     body: &DrawingArea<DB, Shift>,
     b: &PxBox,
-    lb: &LegendBox,
-    entries: &[Entry],
-    style: &TextStyle,
+    legend: &LegendParts<'_>,
     s: f64,
 ) -> Result<(), PlotError> {
+    let lb = &legend.lb;
     let l = b.left.round() as i32;
     let t = b.top.round() as i32;
     let r = (b.left + b.width).round() as i32;
@@ -844,70 +1016,109 @@ fn draw_legend<DB: DrawingBackend>(
         RGBColor(170, 170, 170).stroke_width(px(s)),
     ))
     .map_err(backend_err)?;
-    for (i, e) in entries.iter().enumerate() {
+    for (i, e) in legend.entries.iter().enumerate() {
         let cy = b.top + lb.pad + lb.row * (i as f64 + 0.5) - 0.125 * lb.row;
         let x0 = b.left + lb.pad;
         let x1 = x0 + lb.sample;
         let cyi = cy.round() as i32;
+        let sample = Sample {
+            x0,
+            x1,
+            y: cyi,
+            row: lb.row,
+            s,
+        };
         match e.style {
-            SeriesStyle::Line {
-                color,
-                width,
-                dashed,
-            } => {
-                let st = rgb(*color).stroke_width(px(f64::from((*width).clamp(1, MAX_STROKE)) * s));
-                let lw = f64::from(st.stroke_width);
-                let pts = vec![(x0.round() as i32, cyi), (x1.round() as i32, cyi)];
-                if *dashed {
-                    body.draw(&DashedPathElement::new(
-                        pts,
-                        px(lw * 4.0 + 6.0 * s),
-                        px(lw * 2.5 + 3.0 * s),
-                        st,
-                    ))
-                    .map_err(backend_err)?;
-                } else {
-                    body.draw(&PathElement::new(pts, st)).map_err(backend_err)?;
-                }
-            }
-            SeriesStyle::Markers {
-                color,
-                size,
-                error_bars,
-            } => {
-                let c = rgb(*color);
-                let rad = px(f64::from((*size).clamp(1, MAX_MARKER)) * s);
-                let mx = (0.5 * (x0 + x1)).round() as i32;
-                if error_bars.is_some() {
-                    let half = (0.42 * lb.row).round() as i32;
-                    let cap = i32::try_from(rad).unwrap_or(1) + (3.0 * s) as i32;
-                    let bar = c.stroke_width(px(1.5 * s));
-                    body.draw(&PathElement::new(
-                        vec![(mx, cyi - half), (mx, cyi + half)],
-                        bar,
-                    ))
-                    .map_err(backend_err)?;
-                    for yy in [cyi - half, cyi + half] {
-                        body.draw(&PathElement::new(vec![(mx - cap, yy), (mx + cap, yy)], bar))
-                            .map_err(backend_err)?;
-                    }
-                }
-                body.draw(&Circle::new(
-                    (mx, cyi),
-                    i32::try_from(rad).unwrap_or(1),
-                    c.filled(),
-                ))
-                .map_err(backend_err)?;
-            }
+            SeriesStyle::Line { .. } => sample.line(body, e.style)?,
+            SeriesStyle::Markers { .. } => sample.marker(body, e.style)?,
         }
         body.draw(&Text::new(
             e.label.as_str(),
             ((x1 + lb.gap).round() as i32, cyi),
-            style.clone(),
+            legend.style.clone(),
         ))
         .map_err(backend_err)?;
     }
     Ok(())
+}
+
+/// Where a legend row's sample goes: from `x0` to `x1` at height `y`, px; `row` is the row
+/// height and `s` the panel's scale.
+struct Sample {
+    x0: f64,
+    x1: f64,
+    y: i32,
+    row: f64,
+    s: f64,
+}
+
+impl Sample {
+    /// A line sample, dashed like its series.
+    fn line<DB: DrawingBackend>(
+        &self,
+        body: &DrawingArea<DB, Shift>,
+        style: &SeriesStyle,
+    ) -> Result<(), PlotError> {
+        let SeriesStyle::Line {
+            color,
+            width,
+            dashed,
+        } = style
+        else {
+            return Ok(());
+        };
+        let (pen, dash, gap) = line_pen(*color, *width, self.s);
+        let pts = vec![
+            (self.x0.round() as i32, self.y),
+            (self.x1.round() as i32, self.y),
+        ];
+        if *dashed {
+            body.draw(&DashedPathElement::new(pts, dash, gap, pen))
+                .map_err(backend_err)
+        } else {
+            body.draw(&PathElement::new(pts, pen)).map_err(backend_err)
+        }
+    }
+
+    /// A marker sample, with a capped error bar when its series has error bars.
+    fn marker<DB: DrawingBackend>(
+        &self,
+        body: &DrawingArea<DB, Shift>,
+        style: &SeriesStyle,
+    ) -> Result<(), PlotError> {
+        let SeriesStyle::Markers {
+            color,
+            size,
+            error_bars,
+        } = style
+        else {
+            return Ok(());
+        };
+        let (s, cyi) = (self.s, self.y);
+        let c = rgb(*color);
+        let rad = px(f64::from((*size).clamp(1, MAX_MARKER)) * s);
+        let mx = (0.5 * (self.x0 + self.x1)).round() as i32;
+        if error_bars.is_some() {
+            let half = (0.42 * self.row).round() as i32;
+            let cap = i32::try_from(rad).unwrap_or(1) + (3.0 * s) as i32;
+            let bar = c.stroke_width(px(1.5 * s));
+            body.draw(&PathElement::new(
+                vec![(mx, cyi - half), (mx, cyi + half)],
+                bar,
+            ))
+            .map_err(backend_err)?;
+            for yy in [cyi - half, cyi + half] {
+                body.draw(&PathElement::new(vec![(mx - cap, yy), (mx + cap, yy)], bar))
+                    .map_err(backend_err)?;
+            }
+        }
+        body.draw(&Circle::new(
+            (mx, cyi),
+            i32::try_from(rad).unwrap_or(1),
+            c.filled(),
+        ))
+        .map_err(backend_err)
+    }
 }
 
 #[cfg(test)]
