@@ -6,7 +6,7 @@
 //! [`crate::compile::scale_robot`] do not already compute for an in-memory model: this module
 //! only prints their results, with every number in Rust's shortest round-trip form (`{:?}`),
 //! so the written files load into a model that is bit-for-bit the in-memory one. That is
-//! checked before anything is returned (see [`scale_files`]).
+//! checked before anything is returned (see [`scale_spec`]).
 //!
 //! | Paper / file symbol        | Rust name                         | Unit          |
 //! |----------------------------|-----------------------------------|---------------|
@@ -46,13 +46,13 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use crate::compile::{self, scale_robot, sha256_hex, LoadOptions, TextSource};
-use crate::diagnostics::{Diagnostic, Diagnostics, LineIndex};
+use crate::diagnostics::{Diagnostic, Diagnostics};
 use crate::model::Model;
 use crate::muscle::TendonSlack;
 use crate::spec::muscles::{self as muscle_spec, MuscleFile, MuscleSpec, Override};
 use crate::spec::params::{OverrideTarget, Param, Setting};
-use crate::spec::urdf::{self as urdf_text, UrdfIndex};
-use crate::spec::xml;
+use crate::spec::urdf::UrdfIndex;
+use crate::spec::{ModelSpec, UrdfSpec};
 use crate::subject::{self, Resolved, Subject};
 
 /// The two files written for one subject.
@@ -68,7 +68,24 @@ pub struct ScaledFiles {
     pub variants: Vec<String>,
 }
 
-/// Write the URDF and the muscle file of the subject `opts` asks for.
+/// Write the URDF and the muscle file of the subject `opts` asks for, from the two texts:
+/// [`scale_spec`] on them parsed once.
+pub fn scale_files(
+    urdf: &TextSource,
+    muscles: &TextSource,
+    opts: &LoadOptions,
+    out_urdf_name: &str,
+) -> Result<ScaledFiles, Diagnostics> {
+    scale_spec(
+        &ModelSpec::parse(urdf.clone(), muscles.clone())?,
+        opts,
+        out_urdf_name,
+    )
+}
+
+/// Write the URDF and the muscle file of the subject `opts` asks for, from the files parsed
+/// once (`spec`): every compilation (the sources, each kept variant) and the written URDF take
+/// this one parse; only the written files are parsed, once, to check them.
 ///
 /// `opts.subject` picks the subject (the file's defaults where `None`); `opts.overrides`
 /// (`--set`) are applied to the written values; `opts.variant`: `None` keeps every variant of
@@ -76,70 +93,54 @@ pub struct ScaledFiles {
 /// as the base, `Some(v)` applies variant `v` (or `none`) to the written values and keeps no
 /// variants. `out_urdf_name` is the `urdf` attribute of the written muscle file.
 ///
-/// Errors: every diagnostic of loading the sources (as [`compile::compile`] reports them);
-/// `no-subject-rules` when the muscle file has no subject rules (it already describes one
-/// subject); `scale-mismatch` if the written files would not load into the same model as the
-/// sources (a bug, never expected).
-pub fn scale_files(
-    urdf: &TextSource,
-    muscles: &TextSource,
+/// Errors: every diagnostic of compiling the sources (as [`compile::compile_spec`] reports
+/// them); `no-subject-rules` when the muscle file has no subject rules (it already describes
+/// one subject); `scale-mismatch` if the written files would not load into the same model as
+/// the sources (a bug, never expected).
+pub fn scale_spec(
+    spec: &ModelSpec,
     opts: &LoadOptions,
     out_urdf_name: &str,
 ) -> Result<ScaledFiles, Diagnostics> {
     // The sources as the simulator sees them; every problem of theirs is reported from here.
-    let (original, _) = compile::compile(urdf, muscles, opts)?;
-    let (spec, _) = muscle_spec::parse(&muscles.name, &muscles.text)?;
-    let Some(rules) = &spec.subjects else {
-        return Err(no_subject_rules(muscles));
+    let (original, _) = compile::compile_spec(spec, opts)?;
+    let file = &spec.muscles.file;
+    let Some(rules) = &file.subjects else {
+        return Err(no_subject_rules(&spec.muscles.source));
     };
     let reference_height = rules.reference_height.value;
     let base_variant = opts.variant.clone().unwrap_or_else(|| "none".into());
-    let base = subject::resolve(&spec, &opts.subject, Some(&base_variant), &opts.overrides)?;
-    let kept = kept_variants(&spec, opts)?;
+    let base = subject::resolve(file, &opts.subject, Some(&base_variant), &opts.overrides)?;
+    let kept = kept_variants(file, opts)?;
 
     let header = Header {
-        urdf,
-        muscles,
+        urdf: &spec.urdf.source,
+        muscles: &spec.muscles.source,
         subject: &base.subject,
         reference_height,
         overrides: &opts.overrides,
         variant: opts.variant.as_deref(),
         kept: kept
             .iter()
-            .map(|(i, _)| spec.variants[*i].name.value.as_str())
+            .map(|(i, _)| file.variants[*i].name.value.as_str())
             .collect(),
     };
-    let urdf_text = write_urdf(urdf, &base.subject, &header)?;
+    let urdf_text = write_urdf(&spec.urdf, &base.subject, &header)?;
     // The URDF keeps its inertias as written (scaled); a balancing the sources asked for is
     // recorded in the written muscle file, which then loads into the same model.
-    let balance = opts.balance_inertia || spec.balance_inertia.as_ref().is_some_and(|b| b.value);
-    let muscles_text = write_muscles(&spec, &base, &kept, out_urdf_name, &header, balance);
-
-    // The written files must load, without subject options, into the same model.
-    let scaled_urdf = TextSource {
-        name: out_urdf_name.to_string(),
-        text: urdf_text.clone(),
-    };
-    let scaled_muscles = TextSource {
-        name: format!("{} (scaled)", muscles.name),
-        text: muscles_text.clone(),
-    };
-    let (scaled, _) = compile::compile(&scaled_urdf, &scaled_muscles, &LoadOptions::default())?;
-    same_model(&original, &scaled, "the default variant")?;
-    for (i, _) in &kept {
-        let name = &spec.variants[*i].name.value;
-        let with = |o: &LoadOptions| LoadOptions {
-            variant: Some(name.clone()),
-            ..o.clone()
-        };
-        let (a, _) = compile::compile(urdf, muscles, &with(opts))?;
-        let (b, _) = compile::compile(
-            &scaled_urdf,
-            &scaled_muscles,
-            &with(&LoadOptions::default()),
-        )?;
-        same_model(&a, &b, &format!("variant `{name}`"))?;
-    }
+    let balance = opts.balance_inertia || file.balance_inertia.as_ref().is_some_and(|b| b.value);
+    let muscles_text = write_muscles(file, &base, &kept, out_urdf_name, &header, balance);
+    let written = ModelSpec::parse(
+        TextSource {
+            name: out_urdf_name.to_string(),
+            text: urdf_text.clone(),
+        },
+        TextSource {
+            name: format!("{} (scaled)", spec.muscles.source.name),
+            text: muscles_text.clone(),
+        },
+    )?;
+    same_models(spec, &written, opts, &original, &kept)?;
     let variants = header.kept.iter().map(|s| s.to_string()).collect();
     Ok(ScaledFiles {
         urdf_text,
@@ -147,6 +148,30 @@ pub fn scale_files(
         subject: base.subject.clone(),
         variants,
     })
+}
+
+/// The written files (`written`, without subject options) must load into the model of the
+/// sources (`original`, with `opts`), for the default variant and for each kept one.
+fn same_models(
+    spec: &ModelSpec,
+    written: &ModelSpec,
+    opts: &LoadOptions,
+    original: &Model,
+    kept: &[(usize, Resolved)],
+) -> Result<(), Diagnostics> {
+    let (scaled, _) = compile::compile_spec(written, &LoadOptions::default())?;
+    same_model(original, &scaled, "the default variant")?;
+    for (i, _) in kept {
+        let name = &spec.muscles.file.variants[*i].name.value;
+        let with = |o: &LoadOptions| LoadOptions {
+            variant: Some(name.clone()),
+            ..o.clone()
+        };
+        let (a, _) = compile::compile_spec(spec, &with(opts))?;
+        let (b, _) = compile::compile_spec(written, &with(&LoadOptions::default()))?;
+        same_model(&a, &b, &format!("variant `{name}`"))?;
+    }
+    Ok(())
 }
 
 /// `no-subject-rules`: a file that describes one subject has nothing to scale.
@@ -350,32 +375,24 @@ fn comment(lines: &[String], indent: &str) -> String {
     out
 }
 
-fn write_urdf(
-    urdf: &TextSource,
-    subject: &Subject,
-    header: &Header,
-) -> Result<String, Diagnostics> {
-    let uindex = LineIndex::new(urdf.name.as_str(), urdf.text.as_str());
-    let (spans, d) = urdf_text::scan(&uindex, &xml::Limits::default());
-    let Some(spans) = spans else {
-        return Err(d);
-    };
-    let robot = urdf_rs::read_from_string(&urdf_text::text_for_urdf_rs(&urdf.text, &spans))
-        .map_err(|e| {
-            let mut d = Diagnostics::new();
-            d.push(Diagnostic::error(
-                "urdf-error",
-                Some(spans.robot.clone()),
-                format!("the URDF reader failed: {e}"),
-            ));
-            d
-        })?;
+/// The scaled URDF, from the parse of the source (`urdf.robot`, with the spans of its links
+/// and joints).
+fn write_urdf(urdf: &UrdfSpec, subject: &Subject, header: &Header) -> Result<String, Diagnostics> {
+    let robot = urdf.robot.clone().map_err(|e| {
+        let mut d = Diagnostics::new();
+        d.push(Diagnostic::error(
+            "urdf-error",
+            Some(urdf.index.robot.clone()),
+            format!("the URDF reader failed: {e}"),
+        ));
+        d
+    })?;
     let dropped = Dropped::of(&robot);
     // The same scaling, in the same arithmetic, as the in-memory model.
     let robot = scale_robot(robot, subject.length_scale, subject.mass_scale);
     Ok(urdf_xml(
         &robot,
-        &spans,
+        &urdf.index,
         subject.length_scale,
         header,
         &dropped,
@@ -788,6 +805,39 @@ mod tests {
             .contains("<set name=\"gastrocnemius.tendon_slack_ratio\" value=\"8.051\"/>"));
         // Joints keep their limits; the fixed joints have none in the source.
         assert_eq!(a.urdf_text.matches("<limit ").count(), 2);
+    }
+
+    /// Issue 12: `scale` parsed its sources again and again (to compile, for the muscle file's
+    /// rules, for the URDF it writes, twice per kept variant). It now takes the one parse: with
+    /// the source texts replaced after parsing, it writes the same files (a parse of a source
+    /// text would fail), and only the texts' hashes in the headers change.
+    #[test]
+    fn scale_takes_the_one_parse_of_its_sources() {
+        let (u, m) = sources();
+        let opts = LoadOptions {
+            subject: SubjectRequest::new("old", "female"),
+            ..Default::default()
+        };
+        let want = scale_files(&u, &m, &opts, "ankle.urdf").unwrap();
+        let mut spec = ModelSpec::parse(u, m).unwrap();
+        spec.urdf.source.text = "not a URDF".into();
+        spec.muscles.source.text = "not a muscle file".into();
+        let got = scale_spec(&spec, &opts, "ankle.urdf").unwrap_or_else(|d| panic!("{d}"));
+        assert_eq!(got.variants, ["literal", "best-fit", "opensim"]);
+        let unhashed = |t: &str| -> Vec<String> {
+            t.lines()
+                .filter(|l| !l.contains("sha256"))
+                .map(str::to_string)
+                .collect()
+        };
+        for (a, b) in [
+            (&got.urdf_text, &want.urdf_text),
+            (&got.muscles_text, &want.muscles_text),
+        ] {
+            assert_eq!(unhashed(a), unhashed(b));
+            assert_ne!(a, b, "the headers hash the texts given");
+            assert!(a.contains(&sha256_hex("not a URDF")));
+        }
     }
 
     #[test]

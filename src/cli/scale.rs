@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use musclesim::report::output::write_file_set;
-use musclesim::scale::scale_files;
-use musclesim::spec::Sources;
+use musclesim::scale::scale_spec;
+use musclesim::spec::{ModelSpec, Sources};
 
 use super::args::{load_options, CliError};
 use super::{ModelArgs, SubjectArgs, UrdfArgs};
@@ -53,9 +53,9 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
             "the URDF is called `{MUSCLES_FILE}`, the name of the written muscle file: rename it"
         )));
     }
-    let urdf = sources.read(&o.urdf).map_err(CliError::from_read)?;
-    let muscles = sources.read(&o.muscles).map_err(CliError::from_read)?;
-    let files = scale_files(&urdf, &muscles, &opts, &urdf_name).map_err(CliError::Invalid)?;
+    // Each file read and parsed once; every compilation of the sources takes this parse.
+    let spec = ModelSpec::read(sources, &o.muscles, Some(&o.urdf))?;
+    let files = scale_spec(&spec, &opts, &urdf_name).map_err(CliError::Invalid)?;
 
     let inputs = [o.urdf.clone(), o.muscles.clone()];
     let io = |e: musclesim::report::output::OutputError| CliError::Io(e.to_string());
