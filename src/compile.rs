@@ -4,7 +4,7 @@
 
 mod geometry;
 
-use std::path::{Path as FsPath, PathBuf};
+use std::path::Path as FsPath;
 
 use nalgebra::Vector3;
 use sha2::{Digest, Sha256};
@@ -114,13 +114,6 @@ pub fn parse_override(s: &str, stage: Stage) -> Result<Override, Diagnostic> {
         origin: format!("{flag} {name}"),
         stage,
     })
-}
-
-/// The URDF a muscle file names, relative to the muscle file's folder.
-pub fn urdf_path_of(muscles_path: &FsPath, muscles_text: &str) -> Result<PathBuf, LoadError> {
-    let (spec, _) = muscle_spec::parse(&muscles_path.display().to_string(), muscles_text)?;
-    let dir = muscles_path.parent().unwrap_or(FsPath::new("."));
-    Ok(dir.join(&spec.urdf.value))
 }
 
 /// Load a model from files. `urdf` = `None` takes the URDF the muscle file names.
@@ -357,7 +350,6 @@ pub fn compile_urdf_spec(
             path: urdf.source.name.clone(),
             sha256: sha256_hex(&urdf.source.text),
         }],
-        notes: Vec::new(),
         tree,
     };
     Ok((model, d))
@@ -790,6 +782,5 @@ fn build(
                 sha256: sha256_hex(&muscles.text),
             },
         ],
-        notes: resolved.notes,
     })
 }

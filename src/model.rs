@@ -89,8 +89,6 @@ pub struct Model {
     pub subject: Subject,
     pub variant: Option<String>,
     pub sources: Vec<SourceFile>,
-    /// Notes from resolving overrides against subject rules.
-    pub notes: Vec<String>,
 }
 
 impl Model {
