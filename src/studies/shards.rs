@@ -12,6 +12,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::report::output;
+use crate::study::shard::MAX_SHARDS;
 
 /// One column of a table: its key and unit.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -142,6 +143,13 @@ pub fn read_shards(dirs: &[PathBuf]) -> Result<Merged, MergeError> {
         return Err(MergeError::Refused("no shard folders given".into()));
     };
     let (meta, count) = (first.meta.clone(), first.count);
+    // Refused up front: `--shard` never writes such a count, and a slot per shard is kept below.
+    if count == 0 || count > MAX_SHARDS {
+        return Err(MergeError::Refused(format!(
+            "{}: shard count {count} is outside 1..={MAX_SHARDS}",
+            first_dir.display()
+        )));
+    }
     let mut problems = Vec::new();
     for (s, _, d) in &shards[1..] {
         for (what, a, b) in differences(&meta, count, s) {
@@ -152,7 +160,7 @@ pub fn read_shards(dirs: &[PathBuf]) -> Result<Merged, MergeError> {
             ));
         }
     }
-    let mut by_index: Vec<Vec<&PathBuf>> = vec![Vec::new(); count.min(1 << 20) as usize];
+    let mut by_index: Vec<Vec<&PathBuf>> = vec![Vec::new(); count as usize];
     for (s, _, d) in &shards {
         match by_index.get_mut(s.shard as usize) {
             Some(v) if s.count == count => v.push(d),

@@ -40,6 +40,10 @@ pub const SLURM_TASK_STEP: &str = "SLURM_ARRAY_TASK_STEP";
 /// The number of tasks in the array.
 pub const SLURM_TASK_COUNT: &str = "SLURM_ARRAY_TASK_COUNT";
 
+/// The most shards a study is split into (`merge` keeps one slot per shard): far more than any
+/// cluster runs at once, small enough that a merge's bookkeeping stays small.
+pub const MAX_SHARDS: u64 = 1 << 20;
+
 /// Why a shard could not be named.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ShardError {
@@ -49,6 +53,9 @@ pub enum ShardError {
     /// `N` is zero.
     #[error("shard count is 0: a study needs at least one shard")]
     ZeroCount,
+    /// `N` is above [`MAX_SHARDS`].
+    #[error("shard count {count} is above the {MAX_SHARDS} shards a study can be split into")]
+    TooManyShards { count: u64 },
     /// `I` is not below `N`.
     #[error("shard index {index} is out of range: shards of {count} are numbered 0 to {}", count - 1)]
     IndexOutOfRange { index: u64, count: u64 },
@@ -90,10 +97,13 @@ impl Shard {
     /// The whole study as one shard (`0/1`).
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
-    /// Shard `index` of `count`; an error unless `0 <= index < count`.
+    /// Shard `index` of `count`; an error unless `0 <= index < count <= MAX_SHARDS`.
     pub fn new(index: u64, count: u64) -> Result<Shard, ShardError> {
         if count == 0 {
             return Err(ShardError::ZeroCount);
+        }
+        if count > MAX_SHARDS {
+            return Err(ShardError::TooManyShards { count });
         }
         if index >= count {
             return Err(ShardError::IndexOutOfRange { index, count });
@@ -189,6 +199,35 @@ fn parse_count(text: &str) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `merge` keeps a slot per shard up to 2^20; `--shard I/N` accepted any N, so a study run
+    /// as 0/2000000 wrote a shard no merge could place.
+    #[test]
+    fn a_count_above_the_maximum_is_refused() {
+        assert_eq!(
+            Shard::parse("0/1048577"),
+            Err(ShardError::TooManyShards { count: 1_048_577 })
+        );
+        assert_eq!(
+            Shard::parse("1048575/1048576").map(|s| s.count()),
+            Ok(MAX_SHARDS)
+        );
+        let e = Shard::parse("3/18446744073709551615")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("above the 1048576 shards"), "{e}");
+        let vars = slurm(&[
+            (SLURM_TASK_ID, "0"),
+            (SLURM_TASK_MIN, "0"),
+            (SLURM_TASK_MAX, "2000000"),
+            (SLURM_TASK_STEP, "1"),
+            (SLURM_TASK_COUNT, "2000001"),
+        ]);
+        assert_eq!(
+            Shard::from_slurm(&vars),
+            Err(ShardError::TooManyShards { count: 2_000_001 })
+        );
+    }
 
     fn slurm(pairs: &[(&str, &str)]) -> BTreeMap<String, String> {
         pairs
