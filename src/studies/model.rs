@@ -478,8 +478,25 @@ fn place_rules(
     for (k, r) in before.into_iter().enumerate() {
         chain_first.insert(k, r);
     }
-    if let Some(i) = age {
-        rules.ages[i].rules.extend(age_end);
+    match age {
+        Some(i) => rules.ages[i].rules.extend(age_end),
+        None if !age_end.is_empty() => {
+            // They were dropped without a word: a cell of the attribution would then have run
+            // without the rules it names.
+            return Err(StudyError::Invalid(Diagnostics(vec![Diagnostic::error(
+                "not-applicable",
+                age_end.first().map(|r| r.span.clone()),
+                "rules placed after the subject's age rules, but the subject has no age group",
+            )
+            .with_expected(one_of(
+                &rules
+                    .ages
+                    .iter()
+                    .map(|g| g.name.value.as_str())
+                    .collect::<Vec<_>>(),
+            ))])));
+        }
+        None => {}
     }
     let chain_last = match (sex, age) {
         (Some(i), _) => &mut rules.sexes[i].rules,

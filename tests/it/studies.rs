@@ -254,10 +254,17 @@ fn study_outputs_follow_the_file_set_rule() {
 fn shard_argument_errors_are_usage_errors() {
     let dir = tmp("shardargs");
     let out = dir.join("out");
-    for bad in ["3/3", "1", "a/b"] {
+    for bad in ["3/3", "1", "a/b", "0/1048577"] {
         let o = run(&["cohort", COHORT, "--out", s(&out), "--shard", bad]);
         assert_eq!(o.status.code(), Some(2), "{bad}: {}", text(&o));
     }
+    // A count merge could not place is refused before anything runs (issue 12).
+    let o = run(&["cohort", COHORT, "--out", s(&out), "--shard", "5/2000000"]);
+    assert!(
+        text(&o).contains("shard count 2000000 is above the 1048576 shards"),
+        "{}",
+        text(&o)
+    );
     // `--shard slurm` outside an array job.
     let o = std::process::Command::new(crate::cli::bin())
         .args(["cohort", COHORT, "--out", s(&out), "--shard", "slurm"])
@@ -386,6 +393,67 @@ fn attribution_shares_of_the_shipped_model_are_pinned() {
             "interaction"
         ]
     );
+}
+
+/// `place_rules` dropped the rules placed after a subject's age rules (an attribution's cells)
+/// without a word when the subject had no age group: the cell then ran without the rules it
+/// names. Now an error at the first such rule; with an age group they follow its own rules.
+#[test]
+fn rules_after_the_age_rules_need_an_age_group() {
+    use musclesim::studies::{Point, StudyError, StudyModel};
+    use musclesim::subject::SubjectRequest;
+    let path = root().join("tests/data/studies/sensitivity_small.xml");
+    let (mut m, _) =
+        StudyModel::load(&musclesim::spec::Sources::new(), &path).unwrap_or_else(|e| panic!("{e}"));
+    let ages = |m: &StudyModel, name: &str| {
+        let rules = m.spec.muscles.file.subjects.as_ref().unwrap();
+        let group = rules.ages.iter().find(|g| g.name.value == name).unwrap();
+        group.rules.clone()
+    };
+    let old = ages(&m, "old");
+    let young = ages(&m, "young");
+    assert!(!old.is_empty());
+    let point = |age: Option<&str>| Point {
+        subject: SubjectRequest {
+            age: age.map(str::to_string),
+            sex: Some("male".into()),
+            ..SubjectRequest::default()
+        },
+        edits: Vec::new(),
+        extra_rules: old.clone(),
+    };
+    let (spec, _) = m
+        .edited(&point(Some("young")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let edited = spec.muscles.file.subjects.unwrap();
+    let chain = &edited
+        .ages
+        .iter()
+        .find(|g| g.name.value == "young")
+        .unwrap()
+        .rules;
+    assert_eq!(chain.len(), young.len() + old.len());
+    let spans = |r: &[musclesim::spec::muscles::Rule]| -> Vec<_> {
+        r.iter().map(|r| r.span.clone()).collect()
+    };
+    assert_eq!(spans(&chain[young.len()..]), spans(&old));
+    // A file whose subject gets no age group (no default, none asked for): refused.
+    m.spec.muscles.file.subjects.as_mut().unwrap().default_age = None;
+    match m.edited(&point(None)) {
+        Err(StudyError::Invalid(d)) => {
+            assert_eq!(d.0.len(), 1, "{d}");
+            assert_eq!(d.0[0].code, "not-applicable");
+            assert_eq!(d.0[0].span, Some(old[0].span.clone()));
+            assert!(d.0[0].message.contains("no age group"), "{d}");
+        }
+        other => panic!("expected not-applicable, got {:?}", other.map(|_| ())),
+    }
+    // Without extra rules the same subject is fine (its sex rules only).
+    let plain = Point {
+        extra_rules: Vec::new(),
+        ..point(None)
+    };
+    assert!(m.edited(&plain).is_ok());
 }
 
 #[test]
