@@ -260,8 +260,9 @@ mod tests {
 
     #[test]
     fn a_split_of_huge_counts_does_not_overflow() {
-        let s = Shard::new(u64::MAX - 1, u64::MAX).unwrap();
-        assert_eq!(s.range(u64::MAX), u64::MAX - 1..u64::MAX);
+        // The last of the most shards, of the most tasks: (2^20 - 1) (2^64 - 1) overflows u64.
+        let s = Shard::new(MAX_SHARDS - 1, MAX_SHARDS).unwrap();
+        assert_eq!(s.range(u64::MAX), 18_446_726_481_523_507_199..u64::MAX);
     }
 
     #[test]
