@@ -415,62 +415,52 @@ struct Placed {
     after: Vec<Rule>,
 }
 
+impl Placed {
+    fn is_empty(&self) -> bool {
+        self.before.is_empty() && self.age_end.is_empty() && self.after.is_empty()
+    }
+}
+
+/// `not-applicable` at `span`.
+fn not_applicable(span: Option<Span>, message: &str) -> Diagnostic {
+    Diagnostic::error("not-applicable", span, message.to_string())
+}
+
 /// Put the rules where [`Placed`] says in the chain of rules `subject` gets (module docs). A
-/// file without subject rules takes plain values as overrides and refuses factors.
+/// file without subject rules takes plain values as overrides and refuses factors. Rules to
+/// place after the age rules need the subject to have an age group (an error otherwise: they
+/// used to be dropped without a word, and an attribution cell then ran without them).
 fn place_rules(
     spec: &mut MuscleFile,
     subject: &SubjectRequest,
     placed: Placed,
     overrides: &mut Vec<Override>,
 ) -> Result<(), StudyError> {
+    if placed.is_empty() {
+        return Ok(());
+    }
+    let Some(rules) = spec.subjects.as_mut() else {
+        return rules_as_overrides(placed, overrides);
+    };
     let Placed {
         before,
         age_end,
         after,
     } = placed;
-    if before.is_empty() && after.is_empty() && age_end.is_empty() {
-        return Ok(());
-    }
-    let Some(rules) = spec.subjects.as_mut() else {
-        for r in before.into_iter().chain(age_end).chain(after) {
-            let RuleOp::Set(v) = r.op else {
-                return Err(StudyError::Invalid(Diagnostics(vec![Diagnostic::error(
-                    "not-applicable",
-                    Some(r.span.clone()),
-                    "a factor needs subject rules to act on, and the muscle file has none",
-                )
-                .with_expected("a plain value (no `factor`)")])));
-            };
-            overrides.push(Override {
-                target: OverrideTarget::Param {
-                    muscle: r.muscle.map(|m| m.value),
-                    param: r.param.value,
-                },
-                value: format!("{v}"),
-                span: Some(r.span),
-                origin: "study parameter".into(),
-                stage: OverrideStage::BeforeRules,
-            });
-        }
-        return Ok(());
+    let age = group_index(&subject.age, &rules.default_age, &rules.ages);
+    let sex = group_index(&subject.sex, &rules.default_sex, &rules.sexes);
+    let first_span = |rs: &[&Vec<Rule>]| {
+        rs.iter()
+            .flat_map(|r| r.iter())
+            .map(|r| r.span.clone())
+            .next()
     };
-    let pick =
-        |want: &Option<String>, def: &Option<Spanned<String>>, groups: &[muscle_spec::Group]| {
-            let name = want
-                .clone()
-                .or_else(|| def.as_ref().map(|d| d.value.clone()))?;
-            groups.iter().position(|g| g.name.value == name)
-        };
-    let age = pick(&subject.age, &rules.default_age, &rules.ages);
-    let sex = pick(&subject.sex, &rules.default_sex, &rules.sexes);
     let chain_first = match (age, sex) {
         (Some(i), _) => &mut rules.ages[i].rules,
         (None, Some(i)) => &mut rules.sexes[i].rules,
         (None, None) => {
-            let span = before.iter().chain(&after).map(|r| r.span.clone()).next();
-            return Err(StudyError::Invalid(Diagnostics(vec![Diagnostic::error(
-                "not-applicable",
-                span,
+            return Err(StudyError::Invalid(Diagnostics(vec![not_applicable(
+                first_span(&[&before, &after, &age_end]),
                 "the subject has neither an age group nor a sex, so no rule chain to edit",
             )])));
         }
@@ -481,20 +471,12 @@ fn place_rules(
     match age {
         Some(i) => rules.ages[i].rules.extend(age_end),
         None if !age_end.is_empty() => {
-            // They were dropped without a word: a cell of the attribution would then have run
-            // without the rules it names.
-            return Err(StudyError::Invalid(Diagnostics(vec![Diagnostic::error(
-                "not-applicable",
-                age_end.first().map(|r| r.span.clone()),
+            let groups: Vec<&str> = rules.ages.iter().map(|g| g.name.value.as_str()).collect();
+            return Err(StudyError::Invalid(Diagnostics(vec![not_applicable(
+                first_span(&[&age_end]),
                 "rules placed after the subject's age rules, but the subject has no age group",
             )
-            .with_expected(one_of(
-                &rules
-                    .ages
-                    .iter()
-                    .map(|g| g.name.value.as_str())
-                    .collect::<Vec<_>>(),
-            ))])));
+            .with_expected(one_of(&groups))])));
         }
         None => {}
     }
@@ -504,5 +486,47 @@ fn place_rules(
         (None, None) => return Ok(()),
     };
     chain_last.extend(after);
+    Ok(())
+}
+
+/// The group the subject asks for (`want`), else the file's default, by index in `groups`.
+fn group_index(
+    want: &Option<String>,
+    default: &Option<Spanned<String>>,
+    groups: &[muscle_spec::Group],
+) -> Option<usize> {
+    let name = want
+        .clone()
+        .or_else(|| default.as_ref().map(|d| d.value.clone()))?;
+    groups.iter().position(|g| g.name.value == name)
+}
+
+/// A file without subject rules has one value per parameter: plain values become overrides
+/// (before the rules), and a factor, with nothing to act on, is `not-applicable`.
+fn rules_as_overrides(placed: Placed, overrides: &mut Vec<Override>) -> Result<(), StudyError> {
+    let Placed {
+        before,
+        age_end,
+        after,
+    } = placed;
+    for r in before.into_iter().chain(age_end).chain(after) {
+        let RuleOp::Set(v) = r.op else {
+            return Err(StudyError::Invalid(Diagnostics(vec![not_applicable(
+                Some(r.span.clone()),
+                "a factor needs subject rules to act on, and the muscle file has none",
+            )
+            .with_expected("a plain value (no `factor`)")])));
+        };
+        overrides.push(Override {
+            target: OverrideTarget::Param {
+                muscle: r.muscle.map(|m| m.value),
+                param: r.param.value,
+            },
+            value: format!("{v}"),
+            span: Some(r.span),
+            origin: "study parameter".into(),
+            stage: OverrideStage::BeforeRules,
+        });
+    }
     Ok(())
 }
