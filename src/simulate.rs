@@ -260,12 +260,13 @@ pub struct IntegratorSettings {
 }
 
 impl Default for IntegratorSettings {
-    /// DOPRI5 at rtol 1e-7, atol 1e-9, no step limit (the protocol file's defaults).
+    /// DOPRI5 at musclesim's default tolerances ([`crate::integrate::DEFAULT_RTOL`],
+    /// [`crate::integrate::DEFAULT_ATOL`]), no step limit.
     fn default() -> Self {
         IntegratorSettings {
             method: IntegratorMethod::Dopri5,
-            rtol: 1e-7,
-            atol: 1e-9,
+            rtol: crate::integrate::DEFAULT_RTOL,
+            atol: crate::integrate::DEFAULT_ATOL,
             max_step: f64::INFINITY,
         }
     }

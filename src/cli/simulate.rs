@@ -6,7 +6,7 @@ use clap::Args;
 
 use musclesim::compile::LoadOptions;
 use musclesim::integrate::trajectory::Trajectory;
-use musclesim::integrate::{ObserverAction, Stats, StepView};
+use musclesim::integrate::{self, ObserverAction, Stats, StepView};
 use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
 use musclesim::report::output::write_file;
@@ -46,13 +46,13 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "MUSCLE=VALUE|CSV")]
     pub excitation: Vec<String>,
     /// Relative tolerance (on normalised states).
-    #[arg(long, default_value_t = 1e-7)]
+    #[arg(long, default_value_t = integrate::DEFAULT_RTOL)]
     pub rtol: f64,
     /// Absolute tolerance.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = integrate::DEFAULT_ATOL)]
     pub atol: f64,
     /// Output sampling interval, s.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = integrate::DEFAULT_OUTPUT_INTERVAL)]
     pub output_interval: f64,
     /// Gravity `x,y,z` in m/s^2 (default: the muscle file's, else 0,0,-9.81).
     #[arg(long, allow_hyphen_values = true)]

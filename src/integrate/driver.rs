@@ -243,20 +243,30 @@ fn validate<S: OdeSystem>(
     Ok(())
 }
 
+/// The stretch between breakpoints (or the final time) a step loop runs through without a
+/// restart: the right-hand side is smooth inside it.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    /// Where the segment starts (the current time).
+    start: f64,
+    /// Where it ends: the next breakpoint or the final time.
+    end: f64,
+}
+
 /// Initial step estimate (Hairer's `HINIT`, Solving ODEs I, II.4): a first guess from
 /// `||y|| / ||f||`, one explicit Euler probe for the second derivative, then
 /// `h = (0.01 / max(||f'||, ||f||))^(1/p)`. Returns `None` when both derivative norms vanish
-/// (no information: the caller picks a fallback).
-#[allow(clippy::too_many_arguments)]
+/// (no information: the caller picks a fallback). `order` is the method's
+/// [`Scheme::ESTIMATOR_ORDER`]; the estimate stays inside `segment` and below `settings.h_max`.
 fn estimate_initial_step<S: OdeSystem>(
     ws: &mut Workspace,
     system: &mut S,
-    t: f64,
-    t_limit: f64,
+    segment: Segment,
     order: i32,
-    rtol: f64,
-    h_max: f64,
+    settings: &Settings,
 ) -> Result<Option<f64>, IntegrateError<S::Error>> {
+    let (t, t_limit) = (segment.start, segment.end);
+    let (rtol, h_max) = (settings.rtol, settings.h_max);
     let n = ws.dim();
     if n == 0 {
         return Ok(None);
@@ -362,15 +372,11 @@ where
         }
         start_segment(ws, system, t)?;
         method.reset();
-        let estimate = estimate_initial_step(
-            ws,
-            system,
-            t,
-            seg_end,
-            M::ESTIMATOR_ORDER,
-            settings.rtol,
-            settings.h_max,
-        )?;
+        let segment = Segment {
+            start: t,
+            end: seg_end,
+        };
+        let estimate = estimate_initial_step(ws, system, segment, M::ESTIMATOR_ORDER, settings)?;
         let mut h = match (first_segment, carried, estimate) {
             (true, Some(h0), _) => h0,
             (_, Some(hc), Some(he)) => hc.min(he),

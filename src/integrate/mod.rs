@@ -65,7 +65,10 @@ pub mod system;
 pub use dense::StepView;
 pub use dopri5::Dopri5;
 pub use error::{IntegrateError, NonFiniteQuantity};
-pub use settings::{AbsoluteTolerance, ErrorNorm, ObserverAction, Outcome, Settings, Span, Stats};
+pub use settings::{
+    AbsoluteTolerance, ErrorNorm, ObserverAction, Outcome, Settings, Span, Stats, DEFAULT_ATOL,
+    DEFAULT_OUTPUT_INTERVAL, DEFAULT_RTOL,
+};
 pub use system::{finite_difference_jacobian, FiniteDifferenceScratch, OdeSystem};
 pub mod trajectory;
 pub use trajectory::Trajectory;

@@ -20,6 +20,17 @@ pub enum ErrorNorm {
     Max,
 }
 
+/// musclesim's relative tolerance when neither a file nor the command line gives one (on the
+/// simulator's normalised states, each of order 1). The one place the number is written: the
+/// protocol file's `<integrator>` ([`crate::spec::protocols::IntegratorSpec`]), the simulator's
+/// settings and `musclesim simulate` take it from here. (The integrator's own
+/// [`Settings::default`] is a generic starting point of this library module, not musclesim's.)
+pub const DEFAULT_RTOL: f64 = 1e-7;
+/// musclesim's absolute tolerance when none is given (see [`DEFAULT_RTOL`]).
+pub const DEFAULT_ATOL: f64 = 1e-9;
+/// musclesim's output sampling interval (s) when none is given (see [`DEFAULT_RTOL`]).
+pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
+
 /// Settings shared by both integration methods.
 ///
 /// The local error estimate `err_i` of each step must satisfy

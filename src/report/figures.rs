@@ -13,6 +13,16 @@ use crate::reproduce::{
 };
 use crate::spec::protocols::Mode;
 
+/// A figure of the paper file that cannot be built, and why (never skipped silently: the
+/// results folder is not written without it).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("figure `{file}` cannot be drawn: {reason}")]
+pub struct FigureError {
+    /// The figure's `file` in `paper.toml`.
+    pub file: String,
+    pub reason: String,
+}
+
 /// A figure and the CSV of its curves.
 pub struct Drawn {
     pub file: String,
@@ -61,19 +71,25 @@ fn curves_csv(header: &[String], x: &str, y: &str, charts: &[Chart]) -> String {
     out
 }
 
-/// Build every figure of the paper spec.
-pub fn figures(rep: &Reproduction, header: &[String]) -> Vec<Drawn> {
+/// Build every figure of the paper spec; the first that cannot be built is the error.
+pub fn figures(rep: &Reproduction, header: &[String]) -> Result<Vec<Drawn>, FigureError> {
     rep.paper
         .figure
         .iter()
-        .filter_map(|f| figure(rep, f, header))
+        .map(|f| {
+            figure(rep, f, header).map_err(|reason| FigureError {
+                file: f.file().to_string(),
+                reason,
+            })
+        })
         .collect()
 }
 
 /// The charts of a figure and the names of its CSV's x and y columns.
 type Charts = (Vec<Chart>, &'static str, &'static str);
 
-fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn> {
+/// One figure, or why it cannot be built.
+fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Result<Drawn, String> {
     let mut header = header.to_vec();
     header.push(format!(
         "{} (variant {})",
@@ -97,7 +113,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Option<Drawn
             first.title = format!("{} | {}", f.title(), first.title);
         }
     }
-    Some(Drawn {
+    Ok(Drawn {
         file: f.file().to_string(),
         figure: fig,
         csv,
@@ -277,11 +293,30 @@ fn series_xy_chart(rep: &Reproduction, f: &SeriesXyFigure) -> Charts {
 }
 
 /// Every muscle's moment arm about the joint over the range, on the model of the paper file's
-/// first group (the reference subject), at the protocols' held posture.
-fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Option<Charts> {
-    let first = rep.paper.group.first()?;
-    let model = rep.default_result().models.get(&first.key)?;
-    let joint = model.coordinate(&f.joint)?.0;
+/// first group (the reference subject), at the protocols' held posture. Errors: no group, a
+/// joint the model does not have, or a posture of the range the position stage refuses.
+fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Result<Charts, String> {
+    let first = rep
+        .paper
+        .group
+        .first()
+        .ok_or("the paper file has no group, whose model it would draw")?;
+    let model = rep
+        .default_result()
+        .models
+        .get(&first.key)
+        .ok_or_else(|| format!("no model was built for group `{}`", first.key))?;
+    let joint = model
+        .coordinate(&f.joint)
+        .ok_or_else(|| {
+            let names = model.coordinate_names();
+            format!(
+                "the model has no moving joint `{}` (it has {})",
+                f.joint,
+                names.join(", ")
+            )
+        })?
+        .0;
     let name = &model.coordinates[joint].name;
     let y_title = f
         .y_title
@@ -301,8 +336,13 @@ fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Option<Charts> 
             q[c.0] = *v;
         }
     }
-    let curves =
-        crate::report::moment_arm_curves(model, &q, joint, f.from_deg, f.to_deg, 1.0).ok()?;
+    let curves = crate::report::moment_arm_curves(model, &q, joint, f.from_deg, f.to_deg, 1.0)
+        .map_err(|e| {
+            format!(
+                "the moment arms about `{name}` from {} to {} deg: {e}",
+                f.from_deg, f.to_deg
+            )
+        })?;
     for (k, (name, pts)) in curves.into_iter().enumerate() {
         c.series.push(Series::line(
             name,
@@ -310,5 +350,55 @@ fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Option<Charts> 
             palette(k),
         ));
     }
-    Some((vec![c], "angle_deg", "moment_arm_mm"))
+    Ok((vec![c], "angle_deg", "moment_arm_mm"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduce::{reproduce, ModelFiles, ReproduceOptions};
+
+    /// The shipped model's cells only (no series, one variant): the moment-arm figure needs
+    /// only the models.
+    fn shipped() -> Reproduction {
+        let opts = ReproduceOptions {
+            only_variant: Some("best-fit".into()),
+            skip_choices: true,
+            skip_series: true,
+            parallel: true,
+            ..Default::default()
+        };
+        reproduce(&ModelFiles::embedded(), &opts).expect("the shipped model reproduces")
+    }
+
+    /// Regression: a moment-arm figure whose joint the model lacks was dropped with `.ok()?`,
+    /// and the results folder was written without it and without a word.
+    #[test]
+    fn a_figure_that_cannot_be_drawn_is_an_error_not_a_missing_file() {
+        let mut rep = shipped();
+        let all = figures(&rep, &[]).expect("the shipped figures draw");
+        assert_eq!(all.len(), rep.paper.figure.len());
+        assert!(all.iter().any(|d| d.file == "fig_moment_arms"));
+        for f in &mut rep.paper.figure {
+            if let FigureSpec::MomentArms(m) = f {
+                m.joint = "ankle_x".into();
+            }
+        }
+        let e = figures(&rep, &[])
+            .err()
+            .expect("an unknown joint is an error");
+        assert_eq!(e.file, "fig_moment_arms");
+        assert_eq!(
+            e.reason,
+            "the model has no moving joint `ankle_x` (it has knee_r, ankle_r)"
+        );
+        // Nothing is written: the folder would lack the figure the paper file asks for.
+        let dir =
+            std::env::temp_dir().join(format!("musclesim-figure-error-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let w = crate::report::write_results(&rep, &dir, &[]).expect_err("no results folder");
+        assert_eq!(w.path, "fig_moment_arms.svg");
+        assert!(w.message.contains("`ankle_x`"), "{}", w.message);
+        assert!(!dir.exists());
+    }
 }

@@ -56,7 +56,10 @@ pub fn write_results(
     let mut w = FolderWriter::with_inputs(dir, inputs)?;
     let mut files = Vec::new();
     let header = tables::provenance(rep);
-    let drawn = figures::figures(rep, &header);
+    let drawn = figures::figures(rep, &header).map_err(|e| OutputError {
+        path: format!("{}.svg", e.file),
+        message: e.to_string(),
+    })?;
     let names: Vec<String> = drawn.iter().map(|d| d.file.clone()).collect();
     let mut put = |w: &mut FolderWriter, name: String, bytes: &[u8]| -> Result<(), OutputError> {
         w.write(&name, bytes)?;

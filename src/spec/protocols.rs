@@ -5,6 +5,7 @@
 
 use super::reader::{check_children, check_root, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
+use crate::integrate::{DEFAULT_ATOL, DEFAULT_OUTPUT_INTERVAL, DEFAULT_RTOL};
 use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, MAX_SWEEP_POINTS};
 use crate::names::check_path_name;
 use crate::spec::xml::{self, Element};
@@ -27,7 +28,8 @@ pub struct ProtocolFile {
     pub protocols: Vec<ProtocolSpec>,
 }
 
-/// Integrator choice and tolerances (on normalised states).
+/// Integrator choice and tolerances (on normalised states); what the file leaves out is
+/// musclesim's default ([`crate::integrate::DEFAULT_RTOL`] and the others beside it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct IntegratorSpec {
     pub method: IntegratorMethod,
@@ -44,9 +46,9 @@ impl Default for IntegratorSpec {
     fn default() -> Self {
         IntegratorSpec {
             method: IntegratorMethod::Dopri5,
-            rtol: 1e-7,
-            atol: 1e-9,
-            output_interval: 1e-3,
+            rtol: DEFAULT_RTOL,
+            atol: DEFAULT_ATOL,
+            output_interval: DEFAULT_OUTPUT_INTERVAL,
             max_step: f64::INFINITY,
             span: None,
         }
@@ -1300,4 +1302,53 @@ fn read_excitation(
     };
     check_children(s, &[], d);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The XSD's words, whitespace collapsed.
+    fn schema_text() -> String {
+        include_str!("../../schemas/protocols.xsd")
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// One owner of the integrator defaults: the file's defaults, the simulator's and the
+    /// schema's words are `integrate`'s constants.
+    #[test]
+    fn integrator_defaults_are_the_integrate_constants_everywhere() {
+        let spec = IntegratorSpec::default();
+        assert_eq!(
+            (spec.rtol, spec.atol, spec.output_interval),
+            (1e-7, 1e-9, 1e-3)
+        );
+        assert_eq!(spec.rtol, DEFAULT_RTOL);
+        assert_eq!(spec.atol, DEFAULT_ATOL);
+        assert_eq!(spec.output_interval, DEFAULT_OUTPUT_INTERVAL);
+        let sim = crate::simulate::IntegratorSettings::default();
+        assert_eq!((sim.rtol, sim.atol), (spec.rtol, spec.atol));
+        assert_eq!(sim.max_step, spec.max_step);
+        let xsd = schema_text();
+        for doc in [
+            format!("default {DEFAULT_RTOL:e}"),
+            format!("default {DEFAULT_ATOL:e}"),
+            format!("default {DEFAULT_OUTPUT_INTERVAL})"),
+        ] {
+            assert!(
+                xsd.contains(&doc),
+                "schemas/protocols.xsd does not say `{doc}`"
+            );
+        }
+    }
+
+    /// A file without `<integrator>` runs at the defaults.
+    #[test]
+    fn a_file_without_integrator_gets_the_defaults() {
+        let text = r#"<musclesim-protocols format="2" muscles="m.xml"/>"#;
+        let (f, _) = parse("p.xml", text).expect("an empty protocol file loads");
+        assert_eq!(f.integrator, IntegratorSpec::default());
+    }
 }
