@@ -689,60 +689,18 @@ pub fn reproduce(
     warnings.extend(spec.muscles.warnings.clone());
     let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
     let (configs, n_variants) = configurations(&paper, opts, default_variant.clone())?;
-    // Every (configuration, group) is independent.
-    let jobs: Vec<(usize, usize)> = (0..configs.len())
-        .flat_map(|c| (0..paper.group.len()).map(move |g| (c, g)))
-        .collect();
-    let run_one = |&(ci, gi): &(usize, usize)| -> Result<(Model, Outcome), ReproduceError> {
-        let cfg = &configs[ci];
-        let group = &paper.group[gi];
-        let model =
-            load_model(files, group, cfg, opts.balance_inertia).map_err(ReproduceError::Load)?;
-        let (study, _): (Study, _) =
-            protocol::prepare(&model, &pfile).map_err(ReproduceError::Load)?;
-        let out =
-            protocol::run_study(&model, &study, &cfg.run).map_err(|e| ReproduceError::Run {
-                group: group.label.clone(),
-                config: cfg.name.clone(),
-                source: e,
-            })?;
-        Ok((model, out))
+    let jobs = Jobs {
+        files,
+        paper: &paper,
+        protocols: &pfile,
+        configs: &configs,
+        opts,
     };
-    let results: Vec<Result<(Model, Outcome), ReproduceError>> = if opts.parallel {
-        jobs.par_iter().map(run_one).collect()
-    } else {
-        jobs.iter().map(run_one).collect()
-    };
-    let mut per_config: Vec<ConfigResult> = configs
-        .iter()
-        .map(|c| ConfigResult {
-            config: c.clone(),
-            outcomes: BTreeMap::new(),
-            cells: Vec::new(),
-            models: BTreeMap::new(),
-        })
-        .collect();
-    let mut stats = RunStats::default();
-    for ((ci, gi), r) in jobs.iter().zip(results) {
-        let (model, out) = r?;
-        stats.add(&out.stats);
-        let key = paper.group[*gi].key.clone();
-        per_config[*ci].outcomes.insert(key.clone(), out);
-        per_config[*ci].models.insert(key, model);
-    }
-    for r in &mut per_config {
-        r.cells = paper
-            .cell
-            .iter()
-            .map(|c| cell_value(c, &r.outcomes))
-            .collect::<Result<_, _>>()
-            .map_err(ReproduceError::Paper)?;
-    }
+    let (mut per_config, stats) = jobs.run()?;
     let choices = per_config.split_off(n_variants);
     let mut sources = files.sources();
     sources.sort_by(|a, b| a.role.cmp(b.role));
     Ok(Reproduction {
-        paper,
         default_variant,
         variants: per_config,
         choices,
@@ -764,7 +722,77 @@ pub fn reproduce(
             .iter()
             .map(|h| (h.joint.value.clone(), h.value))
             .collect(),
+        paper,
     })
+}
+
+/// Every (configuration, group) of a reproduction: independent runs of the protocol file on
+/// the group's model of the configuration.
+struct Jobs<'a> {
+    files: &'a ModelFiles,
+    paper: &'a PaperSpec,
+    protocols: &'a protocol_spec::ProtocolFile,
+    configs: &'a [Config],
+    opts: &'a ReproduceOptions,
+}
+
+impl Jobs<'_> {
+    /// Run them all (in parallel when asked; the results do not depend on it) and evaluate
+    /// each configuration's cells: one result per configuration, in order, and the work done.
+    fn run(&self) -> Result<(Vec<ConfigResult>, RunStats), ReproduceError> {
+        let (paper, configs) = (self.paper, self.configs);
+        let jobs: Vec<(usize, usize)> = (0..configs.len())
+            .flat_map(|c| (0..paper.group.len()).map(move |g| (c, g)))
+            .collect();
+        let results: Vec<Result<(Model, Outcome), ReproduceError>> = if self.opts.parallel {
+            jobs.par_iter().map(|&(c, g)| self.one(c, g)).collect()
+        } else {
+            jobs.iter().map(|&(c, g)| self.one(c, g)).collect()
+        };
+        let mut per_config: Vec<ConfigResult> = configs
+            .iter()
+            .map(|c| ConfigResult {
+                config: c.clone(),
+                outcomes: BTreeMap::new(),
+                cells: Vec::new(),
+                models: BTreeMap::new(),
+            })
+            .collect();
+        let mut stats = RunStats::default();
+        for ((ci, gi), r) in jobs.iter().zip(results) {
+            let (model, out) = r?;
+            stats.add(&out.stats);
+            let key = paper.group[*gi].key.clone();
+            per_config[*ci].outcomes.insert(key.clone(), out);
+            per_config[*ci].models.insert(key, model);
+        }
+        for r in &mut per_config {
+            r.cells = paper
+                .cell
+                .iter()
+                .map(|c| cell_value(c, &r.outcomes))
+                .collect::<Result<_, _>>()
+                .map_err(ReproduceError::Paper)?;
+        }
+        Ok((per_config, stats))
+    }
+
+    /// Configuration `ci` on group `gi`: its model, and the protocols' outcomes on it.
+    fn one(&self, ci: usize, gi: usize) -> Result<(Model, Outcome), ReproduceError> {
+        let cfg = &self.configs[ci];
+        let group = &self.paper.group[gi];
+        let model = load_model(self.files, group, cfg, self.opts.balance_inertia)
+            .map_err(ReproduceError::Load)?;
+        let (study, _): (Study, _) =
+            protocol::prepare(&model, self.protocols).map_err(ReproduceError::Load)?;
+        let out =
+            protocol::run_study(&model, &study, &cfg.run).map_err(|e| ReproduceError::Run {
+                group: group.label.clone(),
+                config: cfg.name.clone(),
+                source: e,
+            })?;
+        Ok((model, out))
+    }
 }
 
 /// Integrator settings with the run's tolerance overrides (absolute, then the factor).

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use musclesim::report::{self, output, tables};
-use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions};
+use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions, Reproduction};
 use musclesim::spec::Sources;
 
 use super::args::{set_jobs, CliError};
@@ -28,19 +28,7 @@ pub struct Options {
 pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let start = Instant::now();
     set_jobs(o.jobs)?;
-    for (name, v) in [
-        ("--rtol", o.rtol),
-        ("--atol", o.atol),
-        ("--tolerance-factor", o.tolerance_factor),
-    ] {
-        if let Some(v) = v {
-            if !(v > 0.0 && v < 1.0) {
-                return Err(CliError::Usage(format!(
-                    "{name} must be in (0, 1), found {v}"
-                )));
-            }
-        }
-    }
+    check_tolerances(&o)?;
     let files = match &o.model {
         None => ModelFiles::embedded(),
         Some(dir) => {
@@ -67,27 +55,11 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
                 .unwrap_or_else(|| "the embedded model".into())
         );
     }
-    let ropts = ReproduceOptions {
-        // --json reports the default (or the given) variant only.
-        only_variant: if o.json {
-            o.variant.clone().or_else(|| default_variant(&files))
-        } else {
-            o.variant.clone()
-        },
-        skip_choices: o.no_choices || o.json,
-        rtol: o.rtol,
-        atol: o.atol,
-        parallel: o.jobs != Some(1),
-        sets: o.sets.clone(),
-        sets_after: o.sets_after.clone(),
-        skip_series: o.json,
-        tolerance_factor: o.tolerance_factor,
-        balance_inertia: o.balance_inertia,
-    };
-    let rep = reproduce::reproduce(&files, &ropts).map_err(|e| match e {
-        ReproduceError::Load(d) => CliError::Invalid(d),
-        other => CliError::Failed(other.to_string()),
-    })?;
+    let rep =
+        reproduce::reproduce(&files, &reproduce_options(&o, &files)).map_err(|e| match e {
+            ReproduceError::Load(d) => CliError::Invalid(d),
+            other => CliError::Failed(other.to_string()),
+        })?;
     let wall = start.elapsed().as_secs_f64();
     if o.json {
         let v = tables::reproduction_json(&rep, wall);
@@ -106,6 +78,51 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     print!("{}", tables::terminal_tables(&rep));
     let files_written =
         report::write_results(&rep, &o.out, &inputs).map_err(|e| CliError::Io(e.to_string()))?;
+    print_summary(&rep, &o, start, files_written.len());
+    Ok(0)
+}
+
+/// `--rtol`, `--atol` and `--tolerance-factor` each in (0, 1) when given.
+fn check_tolerances(o: &Options) -> Result<(), CliError> {
+    for (name, v) in [
+        ("--rtol", o.rtol),
+        ("--atol", o.atol),
+        ("--tolerance-factor", o.tolerance_factor),
+    ] {
+        if let Some(v) = v {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(CliError::Usage(format!(
+                    "{name} must be in (0, 1), found {v}"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// What to reproduce: `--json` is the cells of one variant (the given or the default one),
+/// without the modelling choices and the series behind the figures.
+fn reproduce_options(o: &Options, files: &ModelFiles) -> ReproduceOptions {
+    ReproduceOptions {
+        only_variant: if o.json {
+            o.variant.clone().or_else(|| default_variant(files))
+        } else {
+            o.variant.clone()
+        },
+        skip_choices: o.no_choices || o.json,
+        rtol: o.rtol,
+        atol: o.atol,
+        parallel: o.jobs != Some(1),
+        sets: o.sets.clone(),
+        sets_after: o.sets_after.clone(),
+        skip_series: o.json,
+        tolerance_factor: o.tolerance_factor,
+        balance_inertia: o.balance_inertia,
+    }
+}
+
+/// The closing lines on stdout: the cells within tolerance, the report's place, the work done.
+fn print_summary(rep: &Reproduction, o: &Options, start: Instant, files: usize) {
     let (w, n) = rep.within_count();
     println!(
         "\n{w} of {n} scored cells within {} % / {} points of the paper (variant `{}`); report: {}",
@@ -123,9 +140,8 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
         s.steady_state_solves,
         s.steps,
         s.evaluations,
-        files_written.len()
+        files
     );
-    Ok(0)
 }
 
 fn default_variant(files: &ModelFiles) -> Option<String> {
