@@ -154,7 +154,7 @@ impl Ranges {
             add(*c, *v, *v);
         }
         for p in &study.file.protocols {
-            for t in &p.tests {
+            for t in p.tests() {
                 let Some(&(_, c)) = study
                     .directions
                     .iter()
@@ -162,16 +162,16 @@ impl Ranges {
                 else {
                     continue;
                 };
-                match p.kind {
+                match p.kind() {
                     ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
                         let a = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);
                         add(c, a, a);
                     }
                     ProtocolKind::TorqueAngle | ProtocolKind::Isokinetic => {
-                        if let (Some(a), Some(b)) = (p.from, p.to) {
-                            add(c, a, b);
+                        if let Some(r) = p.range() {
+                            add(c, r.from, r.to);
                         }
-                        if let Some(pw) = &p.power {
+                        if let Some(pw) = p.power() {
                             add(c, pw.from, pw.to);
                         }
                     }

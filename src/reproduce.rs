@@ -180,6 +180,7 @@ pub struct GroupSpec {
     pub sex: String,
 }
 
+/// The `kind` of a `[[cell]]` (`value` when it gives none).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CellKind {
@@ -205,8 +206,11 @@ pub struct Miss {
     pub reason: String,
 }
 
+/// A cell of the paper's tables: where it stands, the paper's value and what it computes (by
+/// its `kind`: a value cell takes `measure` and `group`, the others `a` and `b`; a field of
+/// another kind, or a missing one, is a load error at the cell).
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "RawCell")]
 pub struct CellSpec {
     pub id: String,
     /// One of the paper file's `[[table]]` names.
@@ -215,29 +219,149 @@ pub struct CellSpec {
     pub column: String,
     pub json: String,
     pub paper: f64,
-    #[serde(default)]
-    pub kind: CellKind,
-    pub unit: Option<String>,
-    pub measure: Option<MeasureKey>,
-    pub group: Option<String>,
-    pub a: Option<MeasureRef>,
-    pub b: Option<MeasureRef>,
-    #[serde(default)]
+    pub quantity: CellQuantity,
     pub experimental: Vec<String>,
     pub inconsistency: Option<String>,
-    #[serde(default = "yes")]
     pub scored: bool,
     pub miss: Option<Miss>,
+}
+
+/// What a cell computes from the outcomes.
+#[derive(Clone, Debug, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellQuantity {
+    /// One measure of one group, in `unit` (`ms`: a time in s shown in ms; otherwise the
+    /// measure's own unit).
+    Value {
+        measure: MeasureRef,
+        unit: Option<String>,
+    },
+    /// `100 a / b` (percent).
+    Ratio { a: MeasureRef, b: MeasureRef },
+    /// `100 (1 - a / b)` (percent).
+    Loss { a: MeasureRef, b: MeasureRef },
+    /// `100 (a / b - 1)` (percent).
+    Prolonged { a: MeasureRef, b: MeasureRef },
+}
+
+/// A `[[cell]]` as toml reads it, before its kind decides which fields it takes.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCell {
+    id: String,
+    table: toml::Spanned<String>,
+    row: String,
+    column: String,
+    json: String,
+    paper: f64,
+    #[serde(default)]
+    kind: CellKind,
+    unit: Option<String>,
+    measure: Option<MeasureKey>,
+    group: Option<String>,
+    a: Option<MeasureRef>,
+    b: Option<MeasureRef>,
+    #[serde(default)]
+    experimental: Vec<String>,
+    inconsistency: Option<String>,
+    #[serde(default = "yes")]
+    scored: bool,
+    miss: Option<Miss>,
 }
 
 fn yes() -> bool {
     true
 }
 
+impl TryFrom<RawCell> for CellSpec {
+    type Error = String;
+
+    fn try_from(c: RawCell) -> Result<Self, String> {
+        let quantity = cell_quantity(&c).map_err(|e| format!("cell `{}`: {e}", c.id))?;
+        Ok(CellSpec {
+            id: c.id,
+            table: c.table,
+            row: c.row,
+            column: c.column,
+            json: c.json,
+            paper: c.paper,
+            quantity,
+            experimental: c.experimental,
+            inconsistency: c.inconsistency,
+            scored: c.scored,
+            miss: c.miss,
+        })
+    }
+}
+
+/// The quantity of a cell of its kind, or why its fields do not make one.
+fn cell_quantity(c: &RawCell) -> Result<CellQuantity, String> {
+    let kind = match c.kind {
+        CellKind::Value => "value",
+        CellKind::Ratio => "ratio",
+        CellKind::Loss => "loss",
+        CellKind::Prolonged => "prolonged",
+    };
+    let given = |fields: &[(&str, bool)]| -> Vec<String> {
+        fields
+            .iter()
+            .filter(|(_, g)| *g)
+            .map(|(n, _)| format!("`{n}`"))
+            .collect()
+    };
+    if c.kind == CellKind::Value {
+        let wrong = given(&[("a", c.a.is_some()), ("b", c.b.is_some())]);
+        if !wrong.is_empty() {
+            return Err(format!(
+                "a value cell takes `measure` and `group`, not {}",
+                wrong.join(" or ")
+            ));
+        }
+        let (Some(measure), Some(group)) = (&c.measure, &c.group) else {
+            return Err("a value cell needs `measure` and `group`".into());
+        };
+        let measure = MeasureRef {
+            measure: measure.clone(),
+            group: group.clone(),
+        };
+        let unit = c.unit.clone();
+        return Ok(CellQuantity::Value { measure, unit });
+    }
+    let wrong = given(&[
+        ("measure", c.measure.is_some()),
+        ("group", c.group.is_some()),
+        ("unit", c.unit.is_some()),
+    ]);
+    if !wrong.is_empty() {
+        return Err(format!(
+            "a {kind} cell takes `a` and `b` (in percent), not {}",
+            wrong.join(", ")
+        ));
+    }
+    let (Some(a), Some(b)) = (c.a.clone(), c.b.clone()) else {
+        return Err(format!("a {kind} cell needs `a` and `b`"));
+    };
+    Ok(match c.kind {
+        CellKind::Ratio => CellQuantity::Ratio { a, b },
+        CellKind::Loss => CellQuantity::Loss { a, b },
+        _ => CellQuantity::Prolonged { a, b },
+    })
+}
+
 impl CellSpec {
+    /// The cell's kind.
+    pub fn kind(&self) -> CellKind {
+        match self.quantity {
+            CellQuantity::Value { .. } => CellKind::Value,
+            CellQuantity::Ratio { .. } => CellKind::Ratio,
+            CellQuantity::Loss { .. } => CellKind::Loss,
+            CellQuantity::Prolonged { .. } => CellKind::Prolonged,
+        }
+    }
+
     /// Whether a value is within the paper's tolerance.
     pub fn within(&self, spec: &PaperSpec, v: f64) -> bool {
-        match self.kind {
+        match self.kind() {
             CellKind::Value => {
                 (v - self.paper).abs() <= spec.tolerance_percent / 100.0 * self.paper.abs()
             }
@@ -247,15 +371,15 @@ impl CellSpec {
 
     /// The unit shown.
     pub fn unit(&self) -> &str {
-        match self.kind {
-            CellKind::Value => self.unit.as_deref().unwrap_or(""),
+        match &self.quantity {
+            CellQuantity::Value { unit, .. } => unit.as_deref().unwrap_or(""),
             _ => "%",
         }
     }
 
     /// Difference from the paper: percent for values, points for the others.
     pub fn difference(&self, v: f64) -> (f64, &'static str) {
-        match self.kind {
+        match self.kind() {
             CellKind::Value => (100.0 * (v - self.paper) / self.paper, "%"),
             _ => (v - self.paper, "pt"),
         }
@@ -712,8 +836,8 @@ pub fn reproduce(
             .protocols
             .iter()
             .filter_map(|p| {
-                let i = with_overrides(p.integrator.clone()?, opts);
-                Some((p.name.value.clone(), i))
+                let i = with_overrides(p.common().integrator.clone()?, opts);
+                Some((p.name().value.clone(), i))
             })
             .collect(),
         labels: Labels::of(&pfile),
@@ -828,42 +952,33 @@ fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, 
 /// A cell's value in its unit.
 pub fn cell_value(c: &CellSpec, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, String> {
     let err = |e: String| format!("cell `{}`: {e}", c.id);
-    match c.kind {
-        CellKind::Value => {
-            let (Some(me), Some(g)) = (&c.measure, &c.group) else {
-                return Err(err("a value cell needs `measure` and `group`".into()));
-            };
-            let v = measure(
-                &MeasureRef {
-                    measure: me.clone(),
-                    group: g.clone(),
-                },
-                outcomes,
-            )
-            .map_err(err)?;
-            let f = match c.unit.as_deref() {
+    let pair = |a: &MeasureRef, b: &MeasureRef| -> Result<(f64, f64), String> {
+        Ok((
+            measure(a, outcomes).map_err(err)?,
+            measure(b, outcomes).map_err(err)?,
+        ))
+    };
+    Ok(match &c.quantity {
+        CellQuantity::Value { measure: m, unit } => {
+            let f = match unit.as_deref() {
                 Some("ms") => 1000.0,
                 _ => 1.0,
             };
-            Ok(v * f)
+            measure(m, outcomes).map_err(err)? * f
         }
-        kind => {
-            let (Some(a), Some(b)) = (&c.a, &c.b) else {
-                return Err(err(
-                    "a ratio, loss or prolonged cell needs `a` and `b`".into()
-                ));
-            };
-            let (a, b) = (
-                measure(a, outcomes).map_err(err)?,
-                measure(b, outcomes).map_err(err)?,
-            );
-            Ok(match kind {
-                CellKind::Ratio => 100.0 * a / b,
-                CellKind::Loss => 100.0 * (1.0 - a / b),
-                _ => 100.0 * (a / b - 1.0),
-            })
+        CellQuantity::Ratio { a, b } => {
+            let (a, b) = pair(a, b)?;
+            100.0 * a / b
         }
-    }
+        CellQuantity::Loss { a, b } => {
+            let (a, b) = pair(a, b)?;
+            100.0 * (1.0 - a / b)
+        }
+        CellQuantity::Prolonged { a, b } => {
+            let (a, b) = pair(a, b)?;
+            100.0 * (a / b - 1.0)
+        }
+    })
 }
 
 /// Set a value at a dotted path in a JSON object.

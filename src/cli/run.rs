@@ -105,8 +105,12 @@ fn read_protocols(sources: &Sources, path: &Path) -> Result<ProtocolInput, CliEr
 fn run_options(o: &Options, input: &ProtocolInput) -> Result<RunOptions, CliError> {
     let pf = &input.file;
     if let Some(p) = &o.only {
-        if !pf.protocols.iter().any(|x| &x.name.value == p) {
-            let names: Vec<&str> = pf.protocols.iter().map(|x| x.name.value.as_str()).collect();
+        if !pf.protocols.iter().any(|x| &x.name().value == p) {
+            let names: Vec<&str> = pf
+                .protocols
+                .iter()
+                .map(|x| x.name().value.as_str())
+                .collect();
             return Err(CliError::Usage(format!(
                 "--protocol: `{}` has no protocol `{p}`; it has {}",
                 input.name,
@@ -161,12 +165,12 @@ fn provenance(
         integ.atol
     ));
     let included =
-        |p: &&protocols::ProtocolSpec| ropts.protocol.as_ref().is_none_or(|n| n == &p.name.value);
+        |p: &&protocols::ProtocolSpec| ropts.protocol.as_ref().is_none_or(|n| n == &p.name().value);
     for p in input.file.protocols.iter().filter(included) {
-        if let Some(i) = p.integrator.as_ref() {
+        if let Some(i) = p.common().integrator.as_ref() {
             header.push(format!(
                 "integrator of protocol {}: {:?} rtol {:e} atol {:e}",
-                p.name.value,
+                p.name().value,
                 i.method,
                 rtol.unwrap_or(i.rtol),
                 i.atol

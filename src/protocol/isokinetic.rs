@@ -4,7 +4,7 @@
 //! the mean power of [`super::power`].
 
 use crate::simulate::{Motion, SimError};
-use crate::spec::protocols::Mode;
+use crate::spec::protocols::{Isokinetic, Mode};
 
 use super::key::{Quantity, SeriesKey, Sweep};
 use super::measure::{exert, Context, Exertion};
@@ -31,14 +31,15 @@ impl Ramp {
     }
 }
 
-/// One run of the sweep at `speed` (rad/s) in `mode`.
-pub fn isokinetic(cx: &Context<'_>, speed: f64, mode: Mode) -> Result<Outcome, SimError> {
-    let (p, dir) = (cx.protocol, cx.direction);
-    let (Some(a), Some(b)) = (p.from, p.to) else {
-        return Err(SimError::Setup(
-            "an isokinetic protocol needs from and to".into(),
-        ));
-    };
+/// One run of the sweep of `p` at `speed` (rad/s) in `mode`.
+pub fn isokinetic(
+    cx: &Context<'_>,
+    p: &Isokinetic,
+    speed: f64,
+    mode: Mode,
+) -> Result<Outcome, SimError> {
+    let dir = cx.direction;
+    let (a, b) = (p.range.from, p.range.to);
     let (lo, hi) = (a.min(b), a.max(b));
     // Shortening moves the coordinate in the tested direction (agonist moment arms have the
     // direction's sign, so dL = -r dq < 0).
@@ -63,7 +64,8 @@ pub fn isokinetic(cx: &Context<'_>, speed: f64, mode: Mode) -> Result<Outcome, S
         },
     )?;
     let (t_peak, peak) = run.peak()?;
-    let key = SeriesKey::new(&p.name.value, &dir.name, Some(Sweep { mode, speed }));
+    let name = &p.common.name.value;
+    let key = SeriesKey::new(name, &dir.name, Some(Sweep { mode, speed }));
     let mut out = Outcome {
         stats: run.stats,
         ..Default::default()
@@ -75,7 +77,7 @@ pub fn isokinetic(cx: &Context<'_>, speed: f64, mode: Mode) -> Result<Outcome, S
     );
     if let Some(pw) = p.power.as_ref().filter(|pw| pw.measures(speed, mode)) {
         let power = super::power::mean_power(&mut run, &ramp, pw)?;
-        let key = SeriesKey::new(&p.name.value, &dir.name, None);
+        let key = SeriesKey::new(name, &dir.name, None);
         out.insert(key.measure(Quantity::Power), power);
     }
     if cx.opts.skip_series {

@@ -5,6 +5,7 @@
 //! Fig. 2); the twitch measures are in [`super::twitch`].
 
 use crate::simulate::{ExcitationFn, Motion, SimError};
+use crate::spec::protocols::RapidIsometric;
 
 use super::key::{Quantity, SeriesKey};
 use super::measure::{exert, unmeasurable, Context, Exerted, Exertion};
@@ -32,14 +33,18 @@ fn onset(e: &ExcitationFn) -> f64 {
     }
 }
 
-/// Lock the tested joint at `angle` (rad), run, and measure the peak torque, its time, the
-/// resting torque and the angle. A peak at or before the agonists' onset makes every time
+/// Lock the tested joint at `angle` (rad), run for `duration` (s), and measure the peak torque,
+/// its time, the resting torque and the angle. A peak at or before the agonists' onset makes every time
 /// measured from the onset meaningless: `timed` (the kind's first timed quantity) is then
 /// unmeasurable.
-pub fn hold<'a>(cx: &Context<'a>, angle: f64, timed: Quantity) -> Result<Held<'a>, SimError> {
+pub fn hold<'a>(
+    cx: &Context<'a>,
+    angle: f64,
+    duration: f64,
+    timed: Quantity,
+) -> Result<Held<'a>, SimError> {
     let mut q = cx.base_q();
     q[cx.direction.coordinate] = angle;
-    let duration = cx.protocol.duration.unwrap_or(1.0);
     let motions = q.iter().map(|v| Motion::Locked(*v)).collect();
     let mut run = exert(
         cx,
@@ -50,7 +55,7 @@ pub fn hold<'a>(cx: &Context<'a>, angle: f64, timed: Quantity) -> Result<Held<'a
         },
     )?;
     let (t_peak, peak) = run.peak()?;
-    let key = SeriesKey::new(&cx.protocol.name.value, &cx.direction.name, None);
+    let key = SeriesKey::new(&cx.protocol.name().value, &cx.direction.name, None);
     let mut out = Outcome {
         stats: run.stats,
         ..Default::default()
@@ -80,10 +85,10 @@ pub fn hold<'a>(cx: &Context<'a>, angle: f64, timed: Quantity) -> Result<Held<'a
     })
 }
 
-/// A rapid isometric exertion: the shared measures and T50.
-pub fn rapid(cx: &Context<'_>, angle: f64) -> Result<Outcome, SimError> {
-    let mut h = hold(cx, angle, Quantity::T50)?;
-    let fraction = cx.protocol.t50_fraction;
+/// A rapid isometric exertion of `p` at `angle` (rad): the shared measures and T50.
+pub fn rapid(cx: &Context<'_>, p: &RapidIsometric, angle: f64) -> Result<Outcome, SimError> {
+    let mut h = hold(cx, angle, p.duration.value, Quantity::T50)?;
+    let fraction = p.t50_fraction;
     let level = fraction * h.peak;
     let t50 = h.run.crossing(h.t_on, level, true)?.ok_or_else(|| {
         unmeasurable(

@@ -47,6 +47,7 @@ impl Context<'_> {
     pub fn integrator(&self) -> IntegratorSpec {
         let (p, opts) = (self.protocol, self.opts);
         let mut s = p
+            .common()
             .integrator
             .clone()
             .unwrap_or_else(|| self.study.integrator.clone());
@@ -67,9 +68,9 @@ impl Context<'_> {
     /// the run's twitch-lag override.
     pub fn excitations(&self, roles: &[i8]) -> Vec<ExcitationFn> {
         let p = self.protocol;
-        let mut ag = p.agonists.clone();
+        let mut ag = p.common().agonists.clone();
         if let (Some(lag), Excitation::Pulse { lag: l, .. }) = (self.opts.twitch_lag, &mut ag) {
-            if p.kind == ProtocolKind::Twitch {
+            if p.kind() == ProtocolKind::Twitch {
                 *l = lag;
             }
         }
@@ -77,7 +78,7 @@ impl Context<'_> {
             .iter()
             .map(|r| match r {
                 1 => ExcitationFn::Shape(shape(&ag)),
-                -1 => ExcitationFn::Shape(shape(&p.antagonists)),
+                -1 => ExcitationFn::Shape(shape(&p.common().antagonists)),
                 _ => ExcitationFn::constant(0.0),
             })
             .collect()

@@ -23,7 +23,7 @@ use rayon::prelude::*;
 
 use crate::model::{fwd_position, Data, Model, StageError};
 use crate::simulate::SimError;
-use crate::spec::protocols::{Mode, ProtocolKind, TorqueReference};
+use crate::spec::protocols::{Isokinetic, Mode, ProtocolSpec, TestSpec, TorqueReference};
 
 pub mod isokinetic;
 pub mod isometric;
@@ -144,41 +144,19 @@ pub fn run_study(
     let mut jobs = Vec::new();
     for (pi, p) in study.file.protocols.iter().enumerate() {
         if let Some(name) = &opts.protocol {
-            if &p.name.value != name {
+            if &p.name().value != name {
                 continue;
             }
         }
-        for ti in 0..p.tests.len() {
-            if p.kind == ProtocolKind::Isokinetic {
-                for &speed in &p.speeds {
-                    for &mode in &p.modes {
-                        jobs.push(Job {
-                            protocol: pi,
-                            test: ti,
-                            sweep: Some((speed, mode)),
-                        });
-                    }
-                }
-                // The power run may use a speed not in the list.
-                if let Some(pw) = &p.power {
-                    if !p
-                        .speeds
-                        .iter()
-                        .any(|&s| p.modes.iter().any(|&m| pw.measures(s, m)))
-                    {
-                        jobs.push(Job {
-                            protocol: pi,
-                            test: ti,
-                            sweep: Some((pw.speed, pw.mode)),
-                        });
-                    }
-                }
-            } else {
-                jobs.push(Job {
-                    protocol: pi,
-                    test: ti,
-                    sweep: None,
-                });
+        for ti in 0..p.tests().len() {
+            let job = |sweep| Job {
+                protocol: pi,
+                test: ti,
+                sweep,
+            };
+            match p {
+                ProtocolSpec::Isokinetic(k) => jobs.extend(sweeps(k).map(|s| job(Some(s)))),
+                _ => jobs.push(job(None)),
             }
         }
     }
@@ -193,6 +171,29 @@ pub fn run_study(
         out.merge(r?);
     }
     Ok(out)
+}
+
+/// The runs of one test of an isokinetic protocol: every speed in every mode, and the power
+/// run when its speed or mode is not among them.
+fn sweeps(k: &Isokinetic) -> impl Iterator<Item = (f64, Mode)> + '_ {
+    let listed = k
+        .speeds
+        .iter()
+        .flat_map(|&s| k.modes.iter().map(move |&m| (s, m)));
+    let power = k
+        .power
+        .as_ref()
+        .filter(|pw| !listed.clone().any(|(s, m)| pw.measures(s, m)))
+        .map(|pw| (pw.speed, pw.mode));
+    listed.chain(power)
+}
+
+/// The angle (rad) of a test of an isometric kind (the reader requires it there).
+fn test_angle(t: &TestSpec) -> Result<f64, SimError> {
+    t.angle
+        .as_ref()
+        .map(|a| a.value)
+        .ok_or_else(|| SimError::Setup("an isometric test without `angle_deg`".into()))
 }
 
 /// Which muscles are agonists (+1), antagonists (-1) or neither (0) in a direction at the
@@ -235,14 +236,15 @@ fn run_job(
     job: &Job,
 ) -> Result<Outcome, ProtocolError> {
     let p = &study.file.protocols[job.protocol];
-    let t = &p.tests[job.test];
+    let t = &p.tests()[job.test];
+    let name = &p.name().value;
     let dir = study
         .directions
         .iter()
         .find(|d| d.name == t.direction.value)
         .cloned()
         .ok_or_else(|| ProtocolError {
-            protocol: p.name.value.clone(),
+            protocol: name.clone(),
             test: t.direction.value.clone(),
             source: SimError::Setup(format!("unknown direction `{}`", t.direction.value)),
         })?;
@@ -251,7 +253,7 @@ fn run_job(
         None => dir.label.clone(),
     };
     let wrap = |e: SimError| ProtocolError {
-        protocol: p.name.value.clone(),
+        protocol: name.clone(),
         test: test_name.clone(),
         source: e,
     };
@@ -261,17 +263,21 @@ fn run_job(
         opts,
         protocol: p,
         direction: &dir,
-        torque: opts.torque.unwrap_or(p.torque),
+        // A torque-angle sweep has no reference: its steady torques have no resting offset.
+        torque: opts.torque.or(p.torque()).unwrap_or(TorqueReference::Raw),
     };
-    let angle = t.angle.as_ref().map(|a| a.value).unwrap_or(0.0);
-    let out = match p.kind {
-        ProtocolKind::Twitch => twitch::twitch(&cx, angle),
-        ProtocolKind::RapidIsometric => isometric::rapid(&cx, angle),
-        ProtocolKind::TorqueAngle => torque_angle::torque_angle(&cx),
-        ProtocolKind::Isokinetic => {
-            let (speed, mode) = job.sweep.unwrap_or((1.0, Mode::Shortening));
-            isokinetic::isokinetic(&cx, speed, mode)
+    let out = match (p, job.sweep) {
+        (ProtocolSpec::Twitch(tw), _) => test_angle(t).and_then(|a| twitch::twitch(&cx, tw, a)),
+        (ProtocolSpec::RapidIsometric(r), _) => {
+            test_angle(t).and_then(|a| isometric::rapid(&cx, r, a))
         }
+        (ProtocolSpec::TorqueAngle(ta), _) => torque_angle::torque_angle(&cx, ta),
+        (ProtocolSpec::Isokinetic(k), Some((speed, mode))) => {
+            isokinetic::isokinetic(&cx, k, speed, mode)
+        }
+        (ProtocolSpec::Isokinetic(_), None) => Err(SimError::Setup(
+            "an isokinetic run without its speed and mode".into(),
+        )),
     }
     .map_err(wrap)?;
     // The last guard: no outcome leaves here NaN or infinite (exit 0 with a NaN is a silent

@@ -112,7 +112,7 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
 /// given).
 fn limit_warnings(model: &Model, file: &ProtocolFile, d: &mut Diagnostics) {
     for p in &file.protocols {
-        for t in &p.tests {
+        for t in p.tests() {
             let Some(dir) = file
                 .directions
                 .iter()
@@ -123,18 +123,19 @@ fn limit_warnings(model: &Model, file: &ProtocolFile, d: &mut Diagnostics) {
             let Some(c) = model.coordinate(&dir.joint.value).map(|c| c.0) else {
                 continue;
             };
-            let what = format!("protocol `{}` test angle", p.name.value);
+            let what = format!("protocol `{}` test angle", p.name().value);
             if let Some(a) = &t.angle {
                 if let Some(w) = outside_limits(model, c, a.value, &a.span, &what) {
                     d.push(w);
                 }
             }
-            let what = format!("protocol `{}` range", p.name.value);
+            let what = format!("protocol `{}` range", p.name().value);
             // Once per protocol and joint, not once per test of it.
-            let w = [p.from, p.to]
+            let w = p
+                .range()
                 .into_iter()
-                .flatten()
-                .find_map(|v| outside_limits(model, c, v, &p.span, &what));
+                .flat_map(|r| [r.from, r.to])
+                .find_map(|v| outside_limits(model, c, v, &p.common().span, &what));
             if let Some(w) = w.filter(|w| !d.iter().any(|x| x == w)) {
                 d.push(w);
             }

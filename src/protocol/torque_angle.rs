@@ -5,19 +5,16 @@
 use crate::model::{fwd_actuation, fwd_position, fwd_velocity, Data, MuscleState};
 use crate::muscle;
 use crate::simulate::SimError;
+use crate::spec::protocols::TorqueAngle;
 
 use super::key::{Quantity, SeriesKey};
 use super::measure::{shape, Context};
 use super::{Outcome, Series};
 
-/// Peak torque and its angle over the range, and the curve (deg, N m).
-pub fn torque_angle(cx: &Context<'_>) -> Result<Outcome, SimError> {
-    let (model, p, dir) = (cx.model, cx.protocol, cx.direction);
-    let (Some(from), Some(to), Some(step)) = (p.from, p.to, p.step) else {
-        return Err(SimError::Setup(
-            "a torque-angle protocol needs from, to and step".into(),
-        ));
-    };
+/// Peak torque and its angle over the range of `p`, and the curve (deg, N m).
+pub fn torque_angle(cx: &Context<'_>, p: &TorqueAngle) -> Result<Outcome, SimError> {
+    let (model, dir) = (cx.model, cx.direction);
+    let (from, to, step) = (p.range.from, p.range.to, p.step.value);
     let mut q = cx.base_q();
     q[dir.coordinate] = 0.5 * (from + to);
     let roles = super::roles(model, dir, &q)?;
@@ -36,7 +33,7 @@ pub fn torque_angle(cx: &Context<'_>) -> Result<Outcome, SimError> {
         angles.push(angle.to_degrees());
         torques.push(dir.sign * steady_torque(cx, &roles, &q, &mut scratch)?);
     }
-    let key = SeriesKey::new(&p.name.value, &dir.name, None);
+    let key = SeriesKey::new(&p.common.name.value, &dir.name, None);
     let (imax, peak) =
         torques.iter().enumerate().fold(
             (0, f64::NEG_INFINITY),
@@ -76,7 +73,7 @@ fn steady_torque(
     q: &[f64],
     s: &mut Scratch,
 ) -> Result<f64, SimError> {
-    let (model, p, j) = (cx.model, cx.protocol, cx.direction.coordinate);
+    let (model, p, j) = (cx.model, cx.protocol.common(), cx.direction.coordinate);
     let Scratch {
         data,
         states,

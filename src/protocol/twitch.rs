@@ -3,15 +3,17 @@
 //! to half the peak.
 
 use crate::simulate::SimError;
+use crate::spec::protocols::Twitch;
 
 use super::isometric::{finish, hold};
 use super::key::Quantity;
 use super::measure::{unmeasurable, Context};
 use super::Outcome;
 
-/// A twitch at `angle` (rad): the isometric measures, contraction and half-relaxation times.
-pub fn twitch(cx: &Context<'_>, angle: f64) -> Result<Outcome, SimError> {
-    let mut h = hold(cx, angle, Quantity::ContractionTime)?;
+/// A twitch of `p` at `angle` (rad): the isometric measures, contraction and half-relaxation
+/// times.
+pub fn twitch(cx: &Context<'_>, p: &Twitch, angle: f64) -> Result<Outcome, SimError> {
+    let mut h = hold(cx, angle, p.duration.value, Quantity::ContractionTime)?;
     let duration = h.duration;
     // A peak at the end of the run is no twitch peak: the torque was still rising.
     if h.t_peak >= duration * (1.0 - 1e-9) {

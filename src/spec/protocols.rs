@@ -6,9 +6,19 @@
 use super::reader::{check_children, check_root, one_of, token_spans, AttrReader, Spanned};
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, LineIndex, Span};
 use crate::integrate::{DEFAULT_ATOL, DEFAULT_OUTPUT_INTERVAL, DEFAULT_RTOL};
-use crate::limits::{grid_points, MAX_SERIES_ROWS, MAX_SIMULATIONS_PER_PROTOCOL, MAX_SWEEP_POINTS};
 use crate::names::check_path_name;
 use crate::spec::xml::{self, Element};
+
+mod counts;
+mod excitation;
+mod protocol;
+
+use counts::{check_counts, Interval};
+use protocol::read_protocol;
+pub use protocol::{
+    AngleRange, Common, Isokinetic, PowerSpec, ProtocolSpec, RapidIsometric, TestSpec, TorqueAngle,
+    Twitch,
+};
 
 /// The format written by this musclesim: 2 adds `joint_label` on `<direction>`.
 pub const FORMAT_VERSION: u32 = 2;
@@ -164,19 +174,6 @@ pub enum ProtocolKind {
     Isokinetic,
 }
 
-impl ProtocolKind {
-    const NAMES: [&'static str; 4] = ["twitch", "rapid_isometric", "torque_angle", "isokinetic"];
-    fn from_name(s: &str) -> Option<Self> {
-        Some(match s {
-            "twitch" => ProtocolKind::Twitch,
-            "rapid_isometric" => ProtocolKind::RapidIsometric,
-            "torque_angle" => ProtocolKind::TorqueAngle,
-            "isokinetic" => ProtocolKind::Isokinetic,
-            _ => return None,
-        })
-    }
-}
-
 /// How the measured torque is taken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -224,53 +221,6 @@ impl Mode {
             Mode::Lengthening => "lengthening",
         }
     }
-}
-
-#[derive(Clone, Debug)]
-pub struct TestSpec {
-    /// The `<test>` element.
-    pub span: Span,
-    pub direction: Spanned<String>,
-    /// Test angle (rad), for isometric kinds.
-    pub angle: Option<Spanned<f64>>,
-}
-
-#[derive(Clone, Debug)]
-pub struct PowerSpec {
-    /// rad/s
-    pub speed: f64,
-    pub mode: Mode,
-    /// Window in coordinate values (rad), in either order.
-    pub from: f64,
-    pub to: f64,
-    pub span: Span,
-}
-
-#[derive(Clone, Debug)]
-pub struct ProtocolSpec {
-    pub name: Spanned<String>,
-    pub kind: ProtocolKind,
-    pub span: Span,
-    /// s (time-domain kinds).
-    pub duration: Option<f64>,
-    pub torque: TorqueReference,
-    pub t50_fraction: f64,
-    pub tests: Vec<TestSpec>,
-    pub agonists: Excitation,
-    pub antagonists: Excitation,
-    /// Angle range (rad) for torque-angle and isokinetic kinds.
-    pub from: Option<f64>,
-    pub to: Option<f64>,
-    pub step: Option<f64>,
-    /// rad/s
-    pub speeds: Vec<f64>,
-    pub modes: Vec<Mode>,
-    pub power: Option<PowerSpec>,
-    /// This protocol's integrator settings, when it gives its own `<integrator>` (its
-    /// attributes override the file-level ones).
-    pub integrator: Option<IntegratorSpec>,
-    /// The element, resolved against the file-level settings once the file is read.
-    integrator_element: Option<Element>,
 }
 
 pub fn parse(file: &str, text: &str) -> Result<(ProtocolFile, Diagnostics), Diagnostics> {
@@ -335,131 +285,6 @@ fn read_integrator(c: &Element, base: &IntegratorSpec, d: &mut Diagnostics) -> I
     integrator
 }
 
-/// The counts each protocol derives from the file's numbers (series rows, sweep angles,
-/// simulations), refused beyond [`crate::limits`] at the attribute that makes them large: the
-/// `output_interval` when the file gives one, else the `duration`, `speeds_deg_s` or
-/// `step_deg` (a protocol's own `<integrator>` is checked against its own interval too).
-fn check_counts(
-    root: &Element,
-    integrator: &IntegratorSpec,
-    protocols: &[ProtocolSpec],
-    d: &mut Diagnostics,
-) {
-    let attr_span = |el: Option<&Element>, name: &str| {
-        el.and_then(|e| e.attr(name)).map(|a| a.value_span.clone())
-    };
-    let file_dt_span = attr_span(
-        root.children_named("integrator")
-            .filter(|e| e.attr("output_interval").is_some())
-            .last(),
-        "output_interval",
-    );
-    for c in root.children_named("protocol") {
-        let Some(p) = protocols.iter().find(|p| p.span == c.span) else {
-            continue;
-        };
-        let name = &p.name.value;
-        // The longest run of the protocol and the attribute that sets it.
-        let run = match p.kind {
-            ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
-                p.duration.map(|t| (t, attr_span(Some(c), "duration")))
-            }
-            ProtocolKind::Isokinetic => match (p.from, p.to) {
-                (Some(from), Some(to)) => p
-                    .speeds
-                    .iter()
-                    .copied()
-                    .reduce(f64::min)
-                    .map(|v| ((to - from).abs() / v, attr_span(Some(c), "speeds_deg_s"))),
-                _ => None,
-            },
-            ProtocolKind::TorqueAngle => None,
-        };
-        if let Some((t, run_span)) = run {
-            let own = p.integrator.as_ref().map(|i| {
-                let el = c.child("integrator");
-                (i.output_interval, attr_span(el, "output_interval"))
-            });
-            for (dt, dt_span) in [(integrator.output_interval, file_dt_span.clone())]
-                .into_iter()
-                .chain(own)
-            {
-                if grid_points(t, dt, MAX_SERIES_ROWS).is_none() {
-                    let span = dt_span
-                        .or_else(|| run_span.clone())
-                        .unwrap_or(c.span.clone());
-                    d.push(
-                        err(
-                            "too-many-samples",
-                            &span,
-                            format!(
-                                "protocol `{name}` runs {t} s; at an output interval of {dt} s \
-                                 its series would have {:.3e} rows, more than the limit of {MAX_SERIES_ROWS}",
-                                t / dt
-                            ),
-                        )
-                        .with_expected(format!(
-                            "an output_interval of at least {:.2e} s for this run",
-                            crate::limits::round_up_3(t / (MAX_SERIES_ROWS - 1) as f64)
-                        )),
-                    );
-                    break;
-                }
-            }
-        }
-        if let (ProtocolKind::TorqueAngle, Some(from), Some(to), Some(step)) =
-            (p.kind, p.from, p.to, p.step)
-        {
-            if grid_points((to - from).abs(), step, MAX_SWEEP_POINTS).is_none() {
-                let span = attr_span(Some(c), "step_deg").unwrap_or(c.span.clone());
-                d.push(
-                    err(
-                        "too-many-samples",
-                        &span,
-                        format!(
-                            "protocol `{name}` sweeps {} deg in steps of {} deg: {:.3e} angles, \
-                             more than the limit of {MAX_SWEEP_POINTS}",
-                            (to - from).abs().to_degrees(),
-                            step.to_degrees(),
-                            (to - from).abs() / step
-                        ),
-                    )
-                    .with_expected(format!(
-                        "a step_deg of at least {:.2e}",
-                        crate::limits::round_up_3(
-                            (to - from).abs().to_degrees() / (MAX_SWEEP_POINTS - 1) as f64
-                        )
-                    )),
-                );
-            }
-        }
-        let per_test = match p.kind {
-            ProtocolKind::Isokinetic => p.speeds.len().saturating_mul(p.modes.len()),
-            _ => 1,
-        };
-        let sims = p.tests.len().saturating_mul(per_test);
-        if sims > MAX_SIMULATIONS_PER_PROTOCOL {
-            let span = match p.kind {
-                ProtocolKind::Isokinetic => attr_span(Some(c), "speeds_deg_s"),
-                _ => None,
-            }
-            .unwrap_or(c.span.clone());
-            d.push(
-                err(
-                    "too-many-simulations",
-                    &span,
-                    format!(
-                        "protocol `{name}` asks for {sims} simulations ({} test(s) x {per_test}), \
-                         more than the limit of {MAX_SIMULATIONS_PER_PROTOCOL}",
-                        p.tests.len()
-                    ),
-                )
-                .with_expected("fewer tests, speeds or modes"),
-            );
-        }
-    }
-}
-
 /// `duplicate-element` at `el` when an element of its kind was seen before.
 fn once(el: &Element, seen: bool, d: &mut Diagnostics) {
     if seen {
@@ -492,7 +317,8 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
     let mut integrator_seen = false;
     let mut holds: Vec<Hold> = Vec::new();
     let mut directions: Vec<DirectionSpec> = Vec::new();
-    let mut protocols: Vec<ProtocolSpec> = Vec::new();
+    // Each protocol with its element (its own `<integrator>` is read against the file's).
+    let mut protocols: Vec<(&Element, ProtocolSpec)> = Vec::new();
     for c in &root.children {
         match c.name.as_str() {
             "integrator" => {
@@ -508,25 +334,33 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<P
             }
             "protocol" => {
                 if let Some(p) = read_protocol(c, d) {
-                    if protocols.iter().any(|x| x.name.value == p.name.value) {
+                    let name = p.name();
+                    if protocols.iter().any(|(_, x)| x.name().value == name.value) {
                         d.push(err(
                             "duplicate-protocol",
-                            &p.name.span,
-                            format!("protocol `{}` is defined twice", p.name.value),
+                            &name.span,
+                            format!("protocol `{}` is defined twice", name.value),
                         ));
                     }
-                    protocols.push(p);
+                    protocols.push((c, p));
                 }
             }
             _ => {}
         }
     }
-    for p in &mut protocols {
-        if let Some(el) = p.integrator_element.take() {
-            p.integrator = Some(read_integrator(&el, &integrator, d));
+    let file_interval = Interval::of(
+        root.children_named("integrator")
+            .filter(|e| e.attr("output_interval").is_some())
+            .last(),
+        integrator.output_interval,
+    );
+    for (c, p) in &mut protocols {
+        if let Some(el) = c.child("integrator") {
+            p.common_mut().integrator = Some(read_integrator(el, &integrator, d));
         }
+        check_counts(p, c, &file_interval, d);
     }
-    check_counts(root, &integrator, &protocols, d);
+    let protocols: Vec<ProtocolSpec> = protocols.into_iter().map(|(_, p)| p).collect();
     check_joint_labels(&directions, d);
     check_tests(&holds, &directions, &protocols, d);
     Some(ProtocolFile {
@@ -606,7 +440,7 @@ fn check_tests(
     let names: Vec<&str> = directions.iter().map(|x| x.name.value.as_str()).collect();
     for h in holds {
         let tested = protocols.iter().find_map(|p| {
-            p.tests.iter().find_map(|t| {
+            p.tests().iter().find_map(|t| {
                 directions
                     .iter()
                     .find(|x| x.name.value == t.direction.value && x.joint.value == h.joint.value)
@@ -620,7 +454,10 @@ fn check_tests(
                     &h.joint.span,
                     format!(
                         "joint `{}` is held, but protocol `{}` tests it (direction `{}`, line {})",
-                        h.joint.value, p.name.value, dir.name.value, t.span.line
+                        h.joint.value,
+                        p.name().value,
+                        dir.name.value,
+                        t.span.line
                     ),
                 )
                 .with_expected("holds only of joints that no tested direction moves")
@@ -629,14 +466,15 @@ fn check_tests(
         }
     }
     for p in protocols {
-        for t in &p.tests {
+        for t in p.tests() {
             if !names.contains(&t.direction.value.as_str()) {
                 let mut diag = err(
                     "unknown-direction",
                     &t.direction.span,
                     format!(
                         "protocol `{}` tests unknown direction `{}`",
-                        p.name.value, t.direction.value
+                        p.name().value,
+                        t.direction.value
                     ),
                 )
                 .with_expected(one_of(&names));
@@ -757,553 +595,6 @@ fn read_direction(
         });
     }
 }
-const PROTOCOL_ATTRS: &[&str] = &[
-    "name",
-    "kind",
-    "duration",
-    "torque",
-    "t50_fraction",
-    "from_deg",
-    "to_deg",
-    "step_deg",
-    "speeds_deg_s",
-    "modes",
-];
-
-fn read_protocol(c: &Element, d: &mut Diagnostics) -> Option<ProtocolSpec> {
-    let mut r = AttrReader::new(c);
-    let name = r.required_string("name", d);
-    if let Some(n) = &name {
-        check_path_name("protocol name", &n.value, &n.span, d);
-    }
-    let kind_s = r.required_string("kind", d);
-    let duration = r.number("duration", d);
-    let torque_s = r.string("torque");
-    let t50 = r.number("t50_fraction", d);
-    let from = r.number("from_deg", d);
-    let to = r.number("to_deg", d);
-    let step = r.number("step_deg", d);
-    let speeds_s = r.string("speeds_deg_s");
-    let modes_s = r.string("modes");
-    r.finish(PROTOCOL_ATTRS, d);
-    check_children(
-        c,
-        &["test", "agonists", "antagonists", "power", "integrator"],
-        d,
-    );
-    // Each of these once: the reader takes the first, so a second one would be ignored.
-    for name in ["agonists", "antagonists", "power", "integrator"] {
-        for (i, el) in c.children_named(name).enumerate() {
-            once(el, i > 0, d);
-        }
-    }
-
-    let kind = kind_s.as_ref().and_then(|k| {
-        let v = ProtocolKind::from_name(&k.value);
-        if v.is_none() {
-            let mut diag = err(
-                "unknown-kind",
-                &k.span,
-                format!("unknown protocol kind `{}`", k.value),
-            )
-            .with_expected(one_of(&ProtocolKind::NAMES));
-            if let Some(h) = did_you_mean(&k.value, ProtocolKind::NAMES) {
-                diag = diag.with_hint(h);
-            }
-            d.push(diag);
-        }
-        v
-    });
-    let torque = match torque_s {
-        None => TorqueReference::Raw,
-        Some(t) => match t.value.as_str() {
-            "raw" => TorqueReference::Raw,
-            "minus_resting" => TorqueReference::MinusResting,
-            _ => {
-                d.push(
-                    err(
-                        "bad-setting",
-                        &t.span,
-                        format!("unknown torque reference `{}`", t.value),
-                    )
-                    .with_expected("`raw` or `minus_resting`"),
-                );
-                TorqueReference::Raw
-            }
-        },
-    };
-    if let Some(t) = &t50 {
-        if !(t.value > 0.0 && t.value < 1.0) {
-            d.push(
-                err("out-of-range", &t.span, "t50_fraction must be in (0, 1)")
-                    .with_expected("a fraction such as 0.5"),
-            );
-        }
-    }
-    if let Some(du) = &duration {
-        if !(du.value > 0.0) {
-            d.push(
-                err("out-of-range", &du.span, "duration must be positive")
-                    .with_expected("a positive time in s"),
-            );
-        }
-    }
-    if let Some(s) = &step {
-        if !(s.value > 0.0) {
-            d.push(
-                err("out-of-range", &s.span, "step_deg must be positive")
-                    .with_expected("a positive angle step"),
-            );
-        }
-    }
-    let mut speeds: Vec<f64> = Vec::new();
-    if let Some(s) = &speeds_s {
-        for (span, tok) in token_spans(s) {
-            match tok.parse::<f64>() {
-                Ok(v) if v > 0.0 && v.is_finite() && speeds.contains(&v.to_radians()) => d.push(
-                    err(
-                        "duplicate-speed",
-                        &span,
-                        format!("speed {tok} deg/s is listed twice"),
-                    )
-                    .with_expected("each speed once (it would be simulated twice)"),
-                ),
-                Ok(v) if v > 0.0 && v.is_finite() => speeds.push(v.to_radians()),
-                _ => d.push(
-                    err(
-                        "bad-number",
-                        &span,
-                        format!("speed `{tok}` is not a positive number"),
-                    )
-                    .with_expected("positive speeds in deg/s separated by spaces"),
-                ),
-            }
-        }
-    }
-    let mut modes = Vec::new();
-    if let Some(s) = &modes_s {
-        for (span, tok) in token_spans(s) {
-            let mode = match tok.as_str() {
-                "shortening" => Some(Mode::Shortening),
-                "lengthening" => Some(Mode::Lengthening),
-                _ => None,
-            };
-            match mode {
-                Some(m) if modes.contains(&m) => d.push(
-                    err(
-                        "duplicate-mode",
-                        &span,
-                        format!("mode `{tok}` is listed twice"),
-                    )
-                    .with_expected("each mode once (it would be simulated twice)"),
-                ),
-                Some(m) => modes.push(m),
-                None => d.push(
-                    err("bad-setting", &span, format!("unknown mode `{tok}`"))
-                        .with_expected("`shortening` and/or `lengthening`"),
-                ),
-            }
-        }
-    }
-
-    let mut tests = Vec::new();
-    for t in c.children_named("test") {
-        let mut r = AttrReader::new(t);
-        let direction = r.required_string("direction", d);
-        let angle = r.number("angle_deg", d).map(|a| Spanned {
-            value: a.value.to_radians(),
-            span: a.span,
-        });
-        r.finish(&["direction", "angle_deg"], d);
-        check_children(t, &[], d);
-        if let Some(direction) = direction {
-            tests.push(TestSpec {
-                span: t.span.clone(),
-                direction,
-                angle,
-            });
-        }
-    }
-    // The range of a torque-angle or isokinetic protocol must not be empty.
-    if let (Some(f), Some(t)) = (&from, &to) {
-        empty_range(f, t, "", "range", d);
-    }
-    let power = c
-        .child("power")
-        .and_then(|p| read_power(p, kind, from.as_ref().zip(to.as_ref()), d));
-    // When the run ends: the duration of an isometric kind; for an isokinetic one the
-    // shortest ramp (the range at the fastest speed, the power run's included).
-    let run_end = match kind {
-        Some(ProtocolKind::Twitch | ProtocolKind::RapidIsometric) => {
-            duration.as_ref().filter(|du| du.value > 0.0).map(|du| {
-                (
-                    du.value,
-                    format!("the run ends at {} s (`duration`)", du.value),
-                )
-            })
-        }
-        Some(ProtocolKind::Isokinetic) => {
-            let fastest = speeds
-                .iter()
-                .copied()
-                .chain(power.as_ref().map(|p| p.speed))
-                .fold(0.0f64, f64::max);
-            match (&from, &to) {
-                (Some(f), Some(t)) if fastest > 0.0 && f.value != t.value => {
-                    let end = (f.value - t.value).abs().to_radians() / fastest;
-                    Some((
-                        end,
-                        format!(
-                            "the shortest run ends at {end} s ({} deg at {} deg/s)",
-                            (f.value - t.value).abs(),
-                            fastest.to_degrees()
-                        ),
-                    ))
-                }
-                _ => None,
-            }
-        }
-        _ => None,
-    };
-    let agonists = read_excitation(c, "agonists", run_end.as_ref(), d);
-    let antagonists = read_excitation(c, "antagonists", run_end.as_ref(), d);
-
-    let name = name?;
-    let kind = kind?;
-    // What each kind needs.
-    let need = |ok: bool, what: &str, d: &mut Diagnostics| {
-        if !ok {
-            d.push(
-                err(
-                    "missing-attribute",
-                    &c.span,
-                    format!(
-                        "a `{}` protocol needs {what}",
-                        kind_s.as_ref().map(|k| k.value.as_str()).unwrap_or("")
-                    ),
-                )
-                .with_expected(what.to_string()),
-            );
-        }
-    };
-    match kind {
-        ProtocolKind::Twitch | ProtocolKind::RapidIsometric => {
-            need(duration.is_some(), "`duration`", d);
-            for t in &tests {
-                if t.angle.is_none() {
-                    d.push(
-                        err(
-                            "missing-attribute",
-                            &t.span,
-                            "an isometric test needs `angle_deg`",
-                        )
-                        .with_expected("`angle_deg=\"...\"`"),
-                    );
-                }
-            }
-        }
-        ProtocolKind::TorqueAngle => {
-            need(
-                from.is_some() && to.is_some() && step.is_some(),
-                "`from_deg`, `to_deg` and `step_deg`",
-                d,
-            );
-        }
-        ProtocolKind::Isokinetic => {
-            need(from.is_some() && to.is_some(), "`from_deg` and `to_deg`", d);
-            need(!speeds.is_empty(), "`speeds_deg_s`", d);
-            need(!modes.is_empty(), "`modes`", d);
-        }
-    }
-    if tests.is_empty() {
-        d.push(
-            err(
-                "missing-element",
-                &c.span,
-                format!("protocol `{}` has no `<test>`", name.value),
-            )
-            .with_expected("at least one `<test direction=\"...\"/>`"),
-        );
-    }
-    Some(ProtocolSpec {
-        name,
-        kind,
-        span: c.span.clone(),
-        duration: duration.map(|x| x.value),
-        torque,
-        t50_fraction: t50.map(|t| t.value).unwrap_or(0.5),
-        tests,
-        agonists: agonists.unwrap_or(Excitation::Constant { value: 0.0 }),
-        antagonists: antagonists.unwrap_or(Excitation::Constant { value: 0.0 }),
-        from: from.map(|x| x.value.to_radians()),
-        to: to.map(|x| x.value.to_radians()),
-        step: step.map(|x| x.value.to_radians()),
-        speeds,
-        modes,
-        power,
-        integrator: None,
-        integrator_element: c.child("integrator").cloned(),
-    })
-}
-
-/// `empty-range` at `to` when `to_deg` equals `from_deg` (`whose`: "" or "the power window's ";
-/// `noun`: what is empty). Returns whether it is empty.
-fn empty_range(
-    from: &Spanned<f64>,
-    to: &Spanned<f64>,
-    whose: &str,
-    noun: &str,
-    d: &mut Diagnostics,
-) -> bool {
-    if from.value != to.value {
-        return false;
-    }
-    let its = if whose.is_empty() { "" } else { "its " };
-    d.push(
-        err(
-            "empty-range",
-            &to.span,
-            format!(
-                "{whose}`to_deg` equals {its}`from_deg` ({} deg): the {noun} is empty",
-                to.value
-            ),
-        )
-        .with_expected("`to_deg` different from `from_deg`"),
-    );
-    true
-}
-
-/// A `<power>` window, checked against the protocol's kind and range (`from_deg`, `to_deg`).
-fn read_power(
-    p: &Element,
-    kind: Option<ProtocolKind>,
-    range: Option<(&Spanned<f64>, &Spanned<f64>)>,
-    d: &mut Diagnostics,
-) -> Option<PowerSpec> {
-    let mut r = AttrReader::new(p);
-    let speed = r.required_number("speed_deg_s", d);
-    let mode = r.required_string("mode", d);
-    let from = r.required_number("from_deg", d);
-    let to = r.required_number("to_deg", d);
-    r.finish(&["speed_deg_s", "mode", "from_deg", "to_deg"], d);
-    check_children(p, &[], d);
-    if kind.is_some_and(|k| k != ProtocolKind::Isokinetic) {
-        d.push(
-            err(
-                "misplaced-element",
-                &p.name_span,
-                "`<power>` in a protocol that is not isokinetic: nothing would measure it",
-            )
-            .with_expected("`<power>` only in a `kind=\"isokinetic\"` protocol"),
-        );
-    }
-    let speed = speed.filter(|v| {
-        let ok = v.value > 0.0;
-        if !ok {
-            d.push(
-                err(
-                    "out-of-range",
-                    &v.span,
-                    format!("power speed {} deg/s is not positive", v.value),
-                )
-                .with_expected("a positive speed in deg/s"),
-            );
-        }
-        ok
-    });
-    if let (Some(f), Some(t)) = (&from, &to) {
-        let empty = empty_range(f, t, "the power window's ", "window", d);
-        if let Some((a, b)) = range.filter(|(a, b)| !empty && a.value != b.value) {
-            let (lo, hi) = (a.value.min(b.value), a.value.max(b.value));
-            if let Some(out) = [f, t].into_iter().find(|x| !(lo..=hi).contains(&x.value)) {
-                d.push(
-                    err(
-                        "outside-run",
-                        &out.span,
-                        format!(
-                            "the power window reaches {} deg, outside the protocol's range {} to {} deg",
-                            out.value, a.value, b.value
-                        ),
-                    )
-                    .with_expected(format!("a window within [{lo}, {hi}] deg")),
-                );
-            }
-        }
-    }
-    let mode = mode.and_then(|m| match m.value.as_str() {
-        "shortening" => Some(Mode::Shortening),
-        "lengthening" => Some(Mode::Lengthening),
-        _ => {
-            d.push(
-                err(
-                    "bad-setting",
-                    &m.span,
-                    format!("unknown mode `{}`", m.value),
-                )
-                .with_expected("`shortening` or `lengthening`"),
-            );
-            None
-        }
-    });
-    Some(PowerSpec {
-        speed: speed?.value.to_radians(),
-        mode: mode?,
-        from: from?.value.to_radians(),
-        to: to?.value.to_radians(),
-        span: p.span.clone(),
-    })
-}
-
-const SHAPES: [&str; 3] = ["constant", "pulse", "filtered_step"];
-
-/// The excitation of `<which>`; an onset at or after `run_end` (s, with what sets it) is
-/// `outside-run`.
-fn read_excitation(
-    c: &Element,
-    which: &str,
-    run_end: Option<&(f64, String)>,
-    d: &mut Diagnostics,
-) -> Option<Excitation> {
-    let el = c.child(which)?;
-    AttrReader::new(el).finish(&[], d);
-    check_children(el, &SHAPES, d);
-    let shapes: Vec<&Element> = el
-        .children
-        .iter()
-        .filter(|x| SHAPES.contains(&x.name.as_str()))
-        .collect();
-    if shapes.len() != 1 {
-        d.push(
-            err(
-                "excitation-shape",
-                &el.span,
-                format!("`<{which}>` has {} excitation shapes", shapes.len()),
-            )
-            .with_expected(format!(
-                "exactly one of {}",
-                SHAPES.map(|x| format!("`{x}`")).join(", ")
-            )),
-        );
-        return None;
-    }
-    let s = shapes[0];
-    let mut r = AttrReader::new(s);
-    let unit = |v: Option<Spanned<f64>>, d: &mut Diagnostics| -> Option<f64> {
-        let v = v?;
-        if (0.0..=1.0).contains(&v.value) {
-            Some(v.value)
-        } else {
-            d.push(
-                err(
-                    "out-of-range",
-                    &v.span,
-                    format!("excitation {} is outside [0, 1]", v.value),
-                )
-                .with_expected("a value in [0, 1]"),
-            );
-            None
-        }
-    };
-    let nonneg = |v: Option<Spanned<f64>>, pos: bool, d: &mut Diagnostics| -> Option<f64> {
-        let v = v?;
-        if v.value > 0.0 || (!pos && v.value == 0.0) {
-            Some(v.value)
-        } else {
-            d.push(
-                err(
-                    "out-of-range",
-                    &v.span,
-                    format!(
-                        "{} must be {}",
-                        v.value,
-                        if pos { "positive" } else { "non-negative" }
-                    ),
-                )
-                .with_expected(if pos {
-                    "a positive time in s"
-                } else {
-                    "a time >= 0 in s"
-                }),
-            );
-            None
-        }
-    };
-    let late_onset = |start: Option<&Spanned<f64>>, d: &mut Diagnostics| {
-        if let (Some(v), Some((end, why))) = (start, run_end) {
-            if v.value >= *end {
-                d.push(
-                    err(
-                        "outside-run",
-                        &v.span,
-                        format!(
-                            "the `<{which}>` excitation starts at {} s, after the run: {why}",
-                            v.value
-                        ),
-                    )
-                    .with_expected(format!("a start before {end} s")),
-                );
-            }
-        }
-    };
-    let out = match s.name.as_str() {
-        "constant" => {
-            let v = r.required_number("value", d);
-            r.finish(&["value"], d);
-            unit(v, d).map(|value| Excitation::Constant { value })
-        }
-        "pulse" => {
-            let start = r.number("start", d);
-            let width = r.required_number("width", d);
-            let amp = r.number("amplitude", d);
-            let lag = r.number("lag", d);
-            r.finish(&["start", "width", "amplitude", "lag"], d);
-            late_onset(start.as_ref(), d);
-            let start = match start {
-                Some(s) => nonneg(Some(s), false, d),
-                None => Some(0.0),
-            };
-            let width = nonneg(width, true, d);
-            let amplitude = match amp {
-                Some(a) => unit(Some(a), d),
-                None => Some(1.0),
-            };
-            let lag = match lag {
-                Some(l) => nonneg(Some(l), false, d),
-                None => Some(0.0),
-            };
-            Some(Excitation::Pulse {
-                start: start?,
-                width: width?,
-                amplitude: amplitude?,
-                lag: lag?,
-            })
-        }
-        _ => {
-            let start = r.number("start", d);
-            let tau = r.required_number("tau", d);
-            let amp = r.number("amplitude", d);
-            r.finish(&["start", "tau", "amplitude"], d);
-            late_onset(start.as_ref(), d);
-            let start = match start {
-                Some(s) => nonneg(Some(s), false, d),
-                None => Some(0.0),
-            };
-            let tau = nonneg(tau, true, d);
-            let amplitude = match amp {
-                Some(a) => unit(Some(a), d),
-                None => Some(1.0),
-            };
-            Some(Excitation::FilteredStep {
-                start: start?,
-                tau: tau?,
-                amplitude: amplitude?,
-            })
-        }
-    };
-    check_children(s, &[], d);
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1350,5 +641,93 @@ mod tests {
         let text = r#"<musclesim-protocols format="2" muscles="m.xml"/>"#;
         let (f, _) = parse("p.xml", text).expect("an empty protocol file loads");
         assert_eq!(f.integrator, IntegratorSpec::default());
+    }
+
+    /// The shipped file reads into one variant per kind, each with its own fields.
+    #[test]
+    fn the_shipped_protocols_read_into_their_kinds() {
+        let text = include_str!("../../models/thelen2003/protocols.xml");
+        let (f, _) = parse("protocols.xml", text).expect("the shipped file loads");
+        let kinds: Vec<ProtocolKind> = f.protocols.iter().map(|p| p.kind()).collect();
+        assert_eq!(
+            kinds,
+            [
+                ProtocolKind::Twitch,
+                ProtocolKind::RapidIsometric,
+                ProtocolKind::TorqueAngle,
+                ProtocolKind::Isokinetic,
+                ProtocolKind::TorqueAngle
+            ]
+        );
+        let ProtocolSpec::Twitch(t) = &f.protocols[0] else {
+            panic!("not a twitch")
+        };
+        assert_eq!((t.duration.value, t.torque), (0.6, TorqueReference::Raw));
+        assert_eq!(
+            t.common.tests[0].angle.as_ref().map(|a| a.value),
+            Some((-10.0f64).to_radians())
+        );
+        let ProtocolSpec::RapidIsometric(r) = &f.protocols[1] else {
+            panic!("not a rapid isometric exertion")
+        };
+        assert_eq!((r.duration.value, r.t50_fraction), (1.0, 0.5));
+        let ProtocolSpec::TorqueAngle(ta) = &f.protocols[2] else {
+            panic!("not a torque-angle sweep")
+        };
+        assert_eq!(
+            (ta.range, ta.step.value),
+            (
+                AngleRange {
+                    from: 15f64.to_radians(),
+                    to: (-45f64).to_radians()
+                },
+                1f64.to_radians()
+            )
+        );
+        assert!(ta.common.tests.iter().all(|t| t.angle.is_none()));
+        let ProtocolSpec::Isokinetic(k) = &f.protocols[3] else {
+            panic!("not isokinetic")
+        };
+        let deg_s: Vec<f64> = k.speeds.iter().map(|v| v.to_degrees().round()).collect();
+        assert_eq!(deg_s, [30.0, 60.0, 120.0, 180.0, 240.0]);
+        assert_eq!(k.modes, [Mode::Shortening, Mode::Lengthening]);
+        let pw = k.power.as_ref().expect("the Table 5 window");
+        assert_eq!((pw.speed, pw.mode), (120f64.to_radians(), Mode::Shortening));
+        let own = k.common.integrator.as_ref().expect("its own integrator");
+        assert_eq!(
+            (own.rtol, own.atol, own.output_interval),
+            (1e-7, 1e-9, 1e-3)
+        );
+        assert_eq!(
+            f.protocols[3].power().map(|p| p.mode),
+            Some(Mode::Shortening)
+        );
+        assert_eq!(f.protocols[0].power().map(|p| p.mode), None);
+        assert_eq!(f.protocols[0].torque(), Some(TorqueReference::Raw));
+        assert_eq!(f.protocols[2].torque(), None);
+    }
+
+    /// An attribute of another kind is refused where it is written, with the kind's own list.
+    #[test]
+    fn an_attribute_of_another_kind_is_misplaced_at_its_name() {
+        let text = r#"<musclesim-protocols format="2" muscles="m.xml">
+  <direction name="df" joint="ankle_r" sign="1"/>
+  <protocol name="t" kind="torque_angle" from_deg="10" to_deg="-10" step_deg="1" duration="1">
+    <test direction="df"/>
+  </protocol>
+</musclesim-protocols>"#;
+        let d = parse("p.xml", text).expect_err("a duration on a sweep is refused");
+        let e: Vec<_> = d.iter().collect();
+        assert_eq!(e.len(), 1, "{d}");
+        assert_eq!(e[0].code, "misplaced-attribute");
+        let span = e[0].span.as_ref().expect("a place");
+        assert_eq!((span.line, span.column), (3, 82));
+        assert!(
+            e[0].to_string().contains(
+                "`duration` is an attribute of a `twitch` protocol, not of a `torque_angle` one"
+            ),
+            "{}",
+            e[0]
+        );
     }
 }

@@ -229,7 +229,7 @@ impl StudyModel {
             .protocols
             .protocols
             .iter()
-            .map(|p| p.name.value.as_str())
+            .map(|p| p.name().value.as_str())
             .collect();
         let mut d = Diagnostics::new();
         let mut want: Vec<&str> = Vec::new();
