@@ -129,12 +129,12 @@ pub fn _run<'py>(
     }
     let (model, study) = load_study(py, &protocols, &req.options(py)?)?;
     if let Some(p) = &only {
-        if !study.file.protocols.iter().any(|x| &x.name.value == p) {
+        if !study.file.protocols.iter().any(|x| &x.name().value == p) {
             let names: Vec<&str> = study
                 .file
                 .protocols
                 .iter()
-                .map(|x| x.name.value.as_str())
+                .map(|x| x.name().value.as_str())
                 .collect();
             return Err(PyValueError::new_err(format!(
                 "protocol: `{}` has no protocol `{p}`; it has {}",
