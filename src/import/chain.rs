@@ -196,6 +196,23 @@ impl Chain<'_> {
             self.fold(a, a.function.function.eval(gv).value);
             return;
         }
+        // `c = indep` exactly (leg6dof9musc's patella): an axis f(c) is f(indep).
+        if g.is_identity() {
+            let first = !fates.contains_key(c);
+            fates.insert(
+                c.to_string(),
+                CoordinateFate::Coupled {
+                    independent: indep.to_string(),
+                },
+            );
+            let name = if first && a.function.spec.is_identity() {
+                c.to_string()
+            } else {
+                format!("{}_{}", self.joint.name, a.name)
+            };
+            self.moving(a, name, Some((indep.to_string(), a.function.spec.clone())));
+            return;
+        }
         if !a.function.spec.is_identity() || fates.contains_key(c) {
             d.push(
                 Diagnostic::error(

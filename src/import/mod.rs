@@ -65,6 +65,9 @@ pub struct Imported {
     pub rows: Vec<Row>,
     /// IMPORT.md.
     pub markdown: String,
+    /// The couplings written: (dependent URDF joint, independent coordinate, function), the
+    /// `<coupling>` elements of the muscle file.
+    pub couplings: Vec<(String, String, crate::geometry::function::Function)>,
 }
 
 /// Import `o` with `options`; every refusal is a positioned diagnostic in the `.osim`.
@@ -107,12 +110,21 @@ pub fn import(o: &Osim, options: &ImportOptions) -> Result<Imported, Diagnostics
     report::structure_rows(o, &bodies, &joints, &fates, &urdf_joints, &mut rows);
     report::dropped_rows(o, &kept_muscles, &bodies, &mut rows);
     let markdown = report::markdown(o, &options.provenance, &rows);
+    let couplings = urdf_joints
+        .iter()
+        .filter_map(|j| {
+            let (c, f) = j.coupling.as_ref()?;
+            let f = crate::osim::function::build(f).ok()?;
+            Some((j.name.clone(), c.clone(), f))
+        })
+        .collect();
     Ok(Imported {
         urdf_name,
         urdf,
         muscles,
         rows,
         markdown,
+        couplings,
     })
 }
 

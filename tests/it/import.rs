@@ -409,3 +409,59 @@ fn cli_import_writes_the_files_check_writes_nothing() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// Body poses of an imported model over the fixture's postures: coupled joints (the knee
+/// translations, the patella) take their coupling's value, as the coupling loader will.
+fn poses_match(osim: &str, model: &str, o: &ImportOptions) -> f64 {
+    let imported = import_model(osim, o);
+    // Poses do not depend on inertias; leg6dof9musc's toes_r (0, 0, 0.0009) is not physical.
+    let robot = urdf_rs::read_from_string(&imported.urdf).unwrap();
+    let balance = UrdfOptions {
+        inertia: musclesim::dynamics::InertiaPolicy::Balance,
+        ..UrdfOptions::default()
+    };
+    let tree = from_urdf(&robot, &balance).unwrap_or_else(|e| panic!("{e:?}"));
+    let mut data = Data::new(&tree);
+    let poses = fixture(&format!("{model}_body_poses.csv"));
+    let mut worst: f64 = 0.0;
+    for (k, posture) in postures(model).iter().enumerate() {
+        let mut values = posture.clone();
+        for (joint, coordinate, f) in &imported.couplings {
+            values.insert(joint.clone(), f.eval(posture[coordinate]).value);
+        }
+        forward_kinematics(&tree, &mut data, &q_of(&tree, &values)).unwrap();
+        for row in poses.iter().filter(|r| r["posture"] == k.to_string()) {
+            let Some(b) = tree.body_index(&row["body"]) else {
+                continue;
+            };
+            let pose = &data.world[b];
+            for (i, c) in ["px", "py", "pz"].iter().enumerate() {
+                worst = worst.max((pose.translation[i] - f(row, c)).abs());
+            }
+            for i in 0..3 {
+                for j in 0..3 {
+                    worst = worst.max((pose.rotation[(i, j)] - f(row, &format!("r{i}{j}"))).abs());
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn gait2392_and_leg6dof9musc_body_poses_match_opensim_to_1e_9() {
+    // gait2392 --side r --weld-base: the knee's SimmSpline translations are coupled joints.
+    let w = poses_match(
+        "gait2392_thelen2003muscle.osim",
+        "gait2392",
+        &options(Selection::Side('r'), true),
+    );
+    assert!(w < 1e-9, "gait2392: largest pose difference {w:e}");
+    // leg6dof9musc --weld-base: the planar pelvis welded, the patella coupled to the knee.
+    let w = poses_match(
+        "leg6dof9musc.osim",
+        "leg6dof9musc",
+        &options(Selection::All, true),
+    );
+    assert!(w < 1e-9, "leg6dof9musc: largest pose difference {w:e}");
+}
