@@ -705,12 +705,12 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
         warn_far_points(model, unit, spec, &mut em);
         warn_wraps(model, &mut data, m, ranges, spec, &mut em);
         let ls = unit.muscle.params().tendon_slack;
-        for &c in &unit.path.coordinates {
+        for &c in &unit.coordinates {
             let co = &model.coordinates[c];
             let cost = ranges
                 .samples(model, c)
                 .len()
-                .saturating_mul(bodies + unit.path.coordinates.len() + EQUILIBRIUM_COST);
+                .saturating_mul(bodies + unit.coordinates.len() + EQUILIBRIUM_COST);
             if spent.saturating_add(cost) > CHECK_BUDGET {
                 skipped += 1;
                 continue;

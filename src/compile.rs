@@ -28,6 +28,10 @@ use crate::subject::{self, Resolved, ResolvedMuscle, SubjectRequest};
 
 pub use crate::spec::source::{is_content_error, read_text, LoadError, TextSource, MAX_FILE_BYTES};
 
+mod coupling;
+use coupling::CouplingSource;
+pub use coupling::MimicPolicy;
+
 /// What to build: which subject, which variant, which overrides.
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
@@ -39,6 +43,8 @@ pub struct LoadOptions {
     /// ones (with a warning) instead of refusing them. The muscle file's `balance_inertia="true"`
     /// turns it on too.
     pub balance_inertia: bool,
+    /// `--mimic`: URDF mimic joints as couplings (default) or independent coordinates.
+    pub mimic: MimicPolicy,
 }
 
 impl LoadOptions {
@@ -177,13 +183,17 @@ pub fn compile_spec(
     let policy = inertia_policy(
         options.balance_inertia || file.balance_inertia.as_ref().is_some_and(|b| b.value),
     );
+    let sources = coupling_sources(&spec.urdf, options.mimic);
     let tree = match tree_from_spec(
         &spec.urdf,
         &TreeScale {
             length: resolved.subject.length_scale,
             mass: resolved.subject.mass_scale,
         },
-        policy,
+        &TreeOptions {
+            inertia: policy,
+            dependent: &coupling::dependent_names(&sources),
+        },
         &mut d,
     ) {
         Some(t) => t,
@@ -191,7 +201,7 @@ pub fn compile_spec(
     };
     let model = build(
         file,
-        &tree,
+        (&tree, &sources),
         resolved,
         &spec.urdf.source,
         &spec.muscles.source,
@@ -217,13 +227,50 @@ struct TreeScale {
     mass: f64,
 }
 
+/// How to build the tree: the inertia policy and the dependent joints (numbered last).
+struct TreeOptions<'a> {
+    inertia: InertiaPolicy,
+    dependent: &'a [String],
+}
+
+/// The couplings the files give (today the URDF's mimic joints under `mimic`).
+fn coupling_sources(urdf: &UrdfSpec, mimic: MimicPolicy) -> Vec<CouplingSource> {
+    match &urdf.robot {
+        Ok(robot) => coupling::mimic_sources(robot, &urdf.index, mimic),
+        Err(_) => Vec::new(),
+    }
+}
+
+/// The independent coordinates of a tree built with `sources`' joints dependent, and the
+/// couplings resolved (diagnostics in `d`); `k` is the subject's length scale.
+fn coordinates_and_couplings(
+    tree: &Tree,
+    sources: &[CouplingSource],
+    k: f64,
+    d: &mut Diagnostics,
+) -> (Vec<Coordinate>, Vec<crate::model::Coupling>) {
+    let mut coordinates = coordinates_of(tree);
+    // The dependent joints are numbered last (a source naming no moving joint took no number).
+    let dependent = tree
+        .coordinate_names()
+        .iter()
+        .filter(|n| sources.iter().any(|s| &s.joint == *n))
+        .count();
+    let nc = tree.nq() - dependent;
+    coordinates.truncate(nc);
+    let couplings = coupling::resolve(tree, nc, sources, d);
+    let couplings = coupling::scaled(couplings, &coordinates, k, d);
+    (coordinates, couplings)
+}
+
 /// The parsed URDF scaled and built into a tree; `None` with the errors in `d` on failure.
 fn tree_from_spec(
     urdf: &UrdfSpec,
     scale: &TreeScale,
-    inertia: InertiaPolicy,
+    options: &TreeOptions,
     d: &mut Diagnostics,
 ) -> Option<Tree> {
+    let inertia = options.inertia;
     let uspans = &urdf.index;
     let robot = match &urdf.robot {
         Ok(r) => r.clone(),
@@ -243,6 +290,7 @@ fn tree_from_spec(
         &UrdfOptions {
             has_limit: Some(&has_limit),
             inertia,
+            dependent: options.dependent,
         },
     ) {
         Ok(t) => t,
@@ -255,18 +303,13 @@ fn tree_from_spec(
     };
     for w in tree.warnings() {
         match w {
-            TreeWarning::MimicIgnored { joint, leader } => {
-                // The text pass already warns with a position; only add when it did not.
-                if !d.iter().any(|x| x.code == "mimic-joint") {
-                    d.push(Diagnostic::warning(
-                        "mimic-joint",
-                        uspans.joint(joint).map(|j| j.element.clone()),
-                        format!(
-                            "joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"
-                        ),
-                    ));
-                }
-            }
+            TreeWarning::MimicIgnored { joint, leader } => d.push(Diagnostic::warning(
+                "mimic-joint",
+                uspans
+                    .joint(joint)
+                    .map(|j| j.mimic.clone().unwrap_or(j.element.clone())),
+                format!("joint `{joint}` mimics `{leader}`: it loads as an independent coordinate"),
+            )),
             TreeWarning::InertiaBalanced {
                 link,
                 before: [a, b, c],
@@ -311,22 +354,39 @@ pub fn compile_urdf_with(
     compile_urdf_spec(&UrdfSpec::parse(urdf.clone())?, gravity, balance_inertia)
 }
 
-/// [`compile_urdf_with`] on a URDF parsed once.
+/// [`compile_urdf_with`] on a URDF parsed once (mimic joints coupled).
 pub fn compile_urdf_spec(
     urdf: &UrdfSpec,
     gravity: Vector3<f64>,
     balance_inertia: bool,
+) -> Result<(Model, Diagnostics), Diagnostics> {
+    compile_urdf_mimic(urdf, gravity, balance_inertia, MimicPolicy::Coupled)
+}
+
+/// [`compile_urdf_spec`] with the treatment of mimic joints (`--mimic`).
+pub fn compile_urdf_mimic(
+    urdf: &UrdfSpec,
+    gravity: Vector3<f64>,
+    balance_inertia: bool,
+    mimic: MimicPolicy,
 ) -> Result<(Model, Diagnostics), Diagnostics> {
     let mut d = urdf.warnings.clone();
     let unscaled = TreeScale {
         length: 1.0,
         mass: 1.0,
     };
-    let policy = inertia_policy(balance_inertia);
-    let Some(tree) = tree_from_spec(urdf, &unscaled, policy, &mut d) else {
+    let sources = coupling_sources(urdf, mimic);
+    let options = TreeOptions {
+        inertia: inertia_policy(balance_inertia),
+        dependent: &coupling::dependent_names(&sources),
+    };
+    let Some(tree) = tree_from_spec(urdf, &unscaled, &options, &mut d) else {
         return Err(d);
     };
-    let coordinates = coordinates_of(&tree);
+    let (coordinates, couplings) = coordinates_and_couplings(&tree, &sources, 1.0, &mut d);
+    if d.has_errors() {
+        return Err(d);
+    }
     let model = Model {
         name: tree
             .bodies()
@@ -334,6 +394,8 @@ pub fn compile_urdf_spec(
             .map(|b| b.name.clone())
             .unwrap_or_default(),
         coordinates,
+        coupling_note: coupling::note(&couplings, true),
+        couplings,
         gravity,
         muscles: Vec::new(),
         subject: model_subject(&crate::subject::Subject {
@@ -390,6 +452,28 @@ fn coordinates_of(tree: &Tree) -> Vec<Coordinate> {
             }
         })
         .collect()
+}
+
+/// The coordinates a muscle's length depends on: its path's tree joints, a dependent joint
+/// counted as the coordinate it follows (sorted, each once).
+fn muscle_coordinates(path: &Path, nc: usize, couplings: &[crate::model::Coupling]) -> Vec<usize> {
+    let mut out: Vec<usize> = path
+        .coordinates
+        .iter()
+        .map(|&j| {
+            if j < nc {
+                j
+            } else {
+                couplings
+                    .iter()
+                    .find(|c| c.joint == j)
+                    .map_or(j, |c| c.coordinate)
+            }
+        })
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// Scale a robot's geometry by `k` and its masses by `ms` (inertia by ms k^2).
@@ -489,7 +573,6 @@ struct PathContext<'a> {
     urdf_name: &'a str,
     link_names: Vec<&'a str>,
     joint_names: Vec<&'a str>,
-    coordinates: &'a [Coordinate],
     topology: &'a TreeTopology,
     k: f64,
     /// The file's surfaces and each one placed on its link (`None`: unknown link, reported).
@@ -576,7 +659,7 @@ fn point_condition(
 ) -> Option<Condition> {
     match &p.condition {
         None => None,
-        Some(c) => match cx.coordinates.iter().position(|x| x.name == c.joint.value) {
+        Some(c) => match cx.joint_names.iter().position(|x| *x == c.joint.value) {
             Some(ci) => Some(Condition {
                 coordinate: ci,
                 min: c.min.value,
@@ -657,7 +740,7 @@ fn muscle_path(ms: &MuscleSpec, cx: &PathContext, d: &mut Diagnostics) -> Option
 fn muscle_unit(
     ms: &MuscleSpec,
     rm: &ResolvedMuscle,
-    path: Path,
+    (path, coordinates): (Path, Vec<usize>),
     settings: &MuscleSettings,
     d: &mut Diagnostics,
 ) -> Option<MuscleUnit> {
@@ -708,6 +791,7 @@ fn muscle_unit(
         Ok(muscle) => Some(MuscleUnit {
             muscle,
             path,
+            coordinates,
             acknowledged: ms.acknowledge.clone(),
         }),
         Err(e) => {
@@ -723,7 +807,7 @@ fn muscle_unit(
 
 fn build(
     spec: &MuscleFile,
-    tree: &Tree,
+    (tree, sources): (&Tree, &[CouplingSource]),
     resolved: Resolved,
     urdf: &TextSource,
     muscles: &TextSource,
@@ -731,16 +815,16 @@ fn build(
 ) -> Option<Model> {
     let topology = TreeTopology::new(tree);
     let bodies = tree.bodies();
-    let coordinates = coordinates_of(tree);
-    let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
-    let joint_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
     let k = resolved.subject.length_scale;
+    let (coordinates, couplings) = coordinates_and_couplings(tree, sources, k, d);
+    let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+    // Every moving joint, dependent ones too (a conditional point may name one).
+    let joint_names: Vec<&str> = tree.coordinate_names().iter().map(|n| n.as_str()).collect();
 
     let mut cx = PathContext {
         urdf_name: &urdf.name,
         link_names,
         joint_names,
-        coordinates: &coordinates,
         topology: &topology,
         k,
         surfaces: &spec.surfaces,
@@ -752,7 +836,8 @@ fn build(
         let Some(path) = muscle_path(ms, &cx, d) else {
             continue;
         };
-        units.extend(muscle_unit(ms, rm, path, &rm.settings.to_settings(), d));
+        let coords = muscle_coordinates(&path, coordinates.len(), &couplings);
+        units.extend(muscle_unit(ms, rm, (path, coords), &rm.settings.to_settings(), d));
     }
     for n in &resolved.notes {
         d.push(Diagnostic::warning("override-replaced", None, n.clone()));
@@ -766,6 +851,8 @@ fn build(
         name: spec.name.clone().unwrap_or_else(|| "model".into()),
         tree: tree.clone(),
         coordinates,
+        coupling_note: coupling::note(&couplings, false),
+        couplings,
         gravity,
         muscles: units,
         subject: model_subject(&resolved.subject),

@@ -5,7 +5,10 @@
 //! that changes with the state lives in a [`Data`] sized once from the model, filled by the
 //! stage functions [`fwd_position`], [`fwd_velocity`] and [`fwd_actuation`] (see `data.rs`).
 
+pub mod coupling;
 mod data;
+pub mod dynamics;
+pub use coupling::Coupling;
 pub use data::{fwd_actuation, fwd_position, fwd_velocity, Data, MuscleState, StageError};
 
 use nalgebra::Vector3;
@@ -18,7 +21,7 @@ use crate::path::Path;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MuscleId(pub usize);
 
-/// Index of a coordinate (a non-fixed joint, in URDF order).
+/// Index of a coordinate (an independent moving joint, in URDF order).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct CoordinateId(pub usize);
 
@@ -27,6 +30,10 @@ pub struct CoordinateId(pub usize);
 pub struct MuscleUnit {
     pub muscle: Muscle,
     pub path: Path,
+    /// The coordinates this muscle's length depends on (sorted; `path.coordinates` are tree
+    /// joints, which differ from coordinates where a joint is coupled: a dependent joint
+    /// counts as the coordinate it follows).
+    pub coordinates: Vec<usize>,
     /// Warning codes the file acknowledges for this muscle.
     pub acknowledged: Vec<String>,
 }
@@ -39,7 +46,7 @@ pub struct SourceFile {
     pub sha256: String,
 }
 
-/// A coordinate: a revolute, continuous or prismatic joint.
+/// A coordinate: a revolute, continuous or prismatic joint that no coupling makes dependent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coordinate {
     /// The joint's name.
@@ -82,7 +89,13 @@ impl Subject {
 pub struct Model {
     pub name: String,
     pub tree: Tree,
+    /// The independent coordinates (tree joints 0..nq; the dependent joints follow them).
     pub coordinates: Vec<Coordinate>,
+    /// The dependent joints, in joint order (empty: every moving joint is a coordinate).
+    pub couplings: Vec<Coupling>,
+    /// Where the couplings came from, for reports' headers: "no couplings: URDF only", or the
+    /// files and mimic joints that gave them.
+    pub coupling_note: String,
     /// m/s^2, in the root (world) frame.
     pub gravity: Vector3<f64>,
     pub muscles: Vec<MuscleUnit>,
@@ -119,6 +132,11 @@ impl Model {
             .iter()
             .map(|m| m.muscle.name.as_str())
             .collect()
+    }
+
+    /// The coupling that makes joint `name` dependent, if any.
+    pub fn coupling(&self, name: &str) -> Option<&Coupling> {
+        self.couplings.iter().find(|c| c.name == name)
     }
 
     pub fn body(&self, name: &str) -> Option<usize> {

@@ -16,9 +16,7 @@
 //! Locked and prescribed coordinates have known accelerations; hybrid dynamics gives the free
 //! accelerations and the generalised forces that hold the others (the dynamometer's reaction).
 
-use nalgebra::Vector3;
-
-use crate::dynamics::{self, DynamicsError, HybridInput};
+use crate::dynamics::{DynamicsError, HybridInput};
 use crate::integrate::{
     AbsoluteTolerance, ErrorNorm, IntegrateError, Integrator, Method, NonFiniteQuantity,
     ObserverAction, OdeSystem, Settings, Span, Stats, StepView,
@@ -473,16 +471,14 @@ fn hybrid<'d>(
     coords: &Coordinates,
     t: f64,
 ) -> Result<(&'d [f64], &'d [f64]), SimError> {
-    let gravity: Vector3<f64> = model.gravity;
-    let (tree_data, tau) = data.kinematics_and_forces();
     let input = HybridInput {
         q: &coords.q,
         v: &coords.v,
-        tau,
+        tau: &[],
         known_accel: &coords.qdd_known,
         free: &coords.free,
     };
-    dynamics::hybrid_dynamics(&model.tree, tree_data, &input, &gravity).map_err(
+    crate::model::dynamics::hybrid_dynamics_with_muscles(model, data, &input).map_err(
         |e: DynamicsError| SimError::Dynamics {
             t,
             detail: e.to_string(),

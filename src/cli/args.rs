@@ -135,6 +135,7 @@ pub fn load_options(subject: &SubjectArgs, model: &ModelArgs) -> Result<LoadOpti
         subject: subject.request()?,
         variant: model.variant.clone(),
         balance_inertia: model.urdf.balance_inertia,
+        mimic: model.urdf.mimic.into(),
         ..Default::default()
     }
     .with_sets(&model.sets)
@@ -174,7 +175,8 @@ pub fn load_urdf_or_model(
         None => {
             let src = sources.read(urdf).map_err(CliError::from_read)?;
             let g = nalgebra::Vector3::from(gravity.unwrap_or([0.0, 0.0, -9.81]));
-            let (m, w) = compile::compile_urdf_with(&src, g, opts.balance_inertia)
+            let spec = musclesim::spec::UrdfSpec::parse(src).map_err(CliError::Invalid)?;
+            let (m, w) = compile::compile_urdf_mimic(&spec, g, opts.balance_inertia, opts.mimic)
                 .map_err(CliError::Invalid)?;
             eprint!("{w}");
             Ok(m)

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use serde_json::{json, Map, Value};
 
-use musclesim::compile::LoadOptions;
-use musclesim::dynamics::{self, DynamicsError};
+use musclesim::compile::{LoadOptions, MimicPolicy};
+use musclesim::dynamics::DynamicsError;
+use musclesim::model::dynamics as model_dynamics;
 use musclesim::model::{fwd_position, fwd_velocity, Data, Model};
 use musclesim::spec::Sources;
 
@@ -24,6 +25,7 @@ pub struct Options {
     pub json: bool,
     pub subject: SubjectArgs,
     pub balance_inertia: bool,
+    pub mimic: MimicPolicy,
 }
 
 fn by_name(names: &[&str], values: &[f64]) -> Value {
@@ -54,19 +56,20 @@ fn fail(e: impl std::fmt::Display) -> CliError {
     CliError::Failed(e.to_string())
 }
 
-/// Inverse dynamics, gravity forces, the mass matrix and forward dynamics on the poses of the
-/// position stage in `data`.
+/// Inverse dynamics, gravity forces, the mass matrix and forward dynamics in the model's
+/// coordinates (projected through the couplings when there are any).
 fn algorithms(model: &Model, data: &mut Data, s: &State) -> Result<Results, CliError> {
-    let (tree, g) = (&model.tree, model.gravity);
-    let d = data.kinematics_mut();
-    let inverse = dynamics::rnea(tree, d, &s.q, &s.v, &s.a, &g)
+    let inverse = model_dynamics::inverse_dynamics(model, data, &s.q, &s.v, &s.a)
         .map_err(fail)?
         .to_vec();
-    let gravity = dynamics::gravity_forces(tree, d, &s.q, &g)
+    let gravity = model_dynamics::gravity_forces(model, data, &s.q)
         .map_err(fail)?
         .to_vec();
-    let mm = dynamics::crba(tree, d, &s.q).map_err(fail)?.clone();
-    let forward = dynamics::aba(tree, d, &s.q, &s.v, &s.tau, &g).map(|x| x.to_vec());
+    let mm = model_dynamics::mass_matrix(model, data, &s.q)
+        .map_err(fail)?
+        .clone();
+    let forward =
+        model_dynamics::forward_dynamics(model, data, &s.q, &s.v, &s.tau).map(|x| x.to_vec());
     let mass_matrix = (0..mm.nrows())
         .map(|i| (0..mm.ncols()).map(|j| mm[(i, j)]).collect())
         .collect();
@@ -113,6 +116,7 @@ fn to_json(model: &Model, data: &Data, s: &State, r: &Results) -> Value {
     let g = model.gravity;
     let mut out = json!({
         "joints": names,
+        "couplings": model.coupling_note,
         "gravity": [g.x, g.y, g.z],
         "q": by_name(&names, &s.q),
         "v": by_name(&names, &s.v),
@@ -139,6 +143,7 @@ fn to_json(model: &Model, data: &Data, s: &State, r: &Results) -> Value {
 fn print_text(model: &Model, data: &Data, r: &Results) {
     let names = model.coordinate_names();
     println!("joints: {}", names.join(", "));
+    println!("{}", model.coupling_note);
     println!("links (world position, m):");
     for (i, b) in model.tree.bodies().iter().enumerate() {
         let p = &data.kinematics().world_pose[i].translation;
@@ -169,6 +174,26 @@ fn print_text(model: &Model, data: &Data, r: &Results) {
     }
 }
 
+/// A `joint=value` list naming a dependent (coupled) joint is a usage error saying which
+/// coordinate the joint follows.
+pub(crate) fn refuse_dependent(
+    model: &Model,
+    text: Option<&str>,
+    flag: &str,
+) -> Result<(), CliError> {
+    for item in text.unwrap_or("").split(',') {
+        let name = item.split_once('=').map_or(item, |(n, _)| n).trim();
+        if let Some(c) = model.coupling(name) {
+            return Err(CliError::Usage(format!(
+                "{flag}: joint `{name}` is not a coordinate: it follows `{}` through a coupling; \
+                 give `{}` instead (or load with `--mimic independent` for a URDF mimic joint)",
+                model.coordinates[c.coordinate].name, model.coordinates[c.coordinate].name
+            )));
+        }
+    }
+    Ok(())
+}
+
 pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let gravity_arg = o
         .gravity
@@ -178,16 +203,21 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let opts = LoadOptions {
         subject: o.subject.request()?,
         balance_inertia: o.balance_inertia,
+        mimic: o.mimic,
         ..Default::default()
     };
     let model: Model =
         load_urdf_or_model(sources, &o.urdf, o.muscles.as_deref(), &opts, gravity_arg)?;
     let names = model.coordinate_names();
+    let list = |text: Option<&str>, flag: &str| -> Result<Vec<f64>, CliError> {
+        refuse_dependent(&model, text, flag)?;
+        parse_joint_list(text, &names, flag)
+    };
     let s = State {
-        q: parse_joint_list(o.q.as_deref(), &names, "--q")?,
-        v: parse_joint_list(o.v.as_deref(), &names, "--v")?,
-        a: parse_joint_list(o.a.as_deref(), &names, "--a")?,
-        tau: parse_joint_list(o.tau.as_deref(), &names, "--tau")?,
+        q: list(o.q.as_deref(), "--q")?,
+        v: list(o.v.as_deref(), "--v")?,
+        a: list(o.a.as_deref(), "--a")?,
+        tau: list(o.tau.as_deref(), "--tau")?,
     };
     let mut data = Data::new(&model);
     fwd_position(&model, &s.q, &mut data).map_err(fail)?;

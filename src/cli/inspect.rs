@@ -150,7 +150,6 @@ fn muscles(model: &Model, out: &mut String) {
             p.f_toe, p.k_toe
         );
         let crosses: Vec<&str> = u
-            .path
             .coordinates
             .iter()
             .map(|c| model.coordinates[*c].name.as_str())
@@ -166,7 +165,7 @@ fn muscles(model: &Model, out: &mut String) {
                     .map(|c| {
                         format!(
                             " while {} in [{}, {}] deg",
-                            model.coordinates[c.coordinate].name,
+                            model.tree.coordinate_names()[c.coordinate],
                             deg(c.min),
                             deg(c.max)
                         )
@@ -321,7 +320,7 @@ fn swept_joint(
         return Ok(model
             .muscles
             .iter()
-            .flat_map(|u| u.path.coordinates.iter().copied())
+            .flat_map(|u| u.coordinates.iter().copied())
             .find(|c| model.coordinates[*c].revolute));
     };
     let c = model.coordinate(j).ok_or_else(|| {

@@ -15,7 +15,7 @@ mod validate;
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use musclesim::spec::Sources;
 
 pub use args::CliError;
@@ -72,6 +72,28 @@ pub struct UrdfArgs {
     /// principal axes, warning with the relative change, instead of refusing them.
     #[arg(long)]
     pub balance_inertia: bool,
+    /// URDF `<mimic>` joints: `coupled` (default) follow the joint they name,
+    /// q = multiplier q_leader + offset, and are not coordinates; `independent` makes each a
+    /// coordinate of its own (the behaviour before couplings, with a warning).
+    #[arg(long, value_enum, default_value_t = MimicArg::Coupled)]
+    pub mimic: MimicArg,
+}
+
+/// `--mimic`.
+#[derive(ValueEnum, Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum MimicArg {
+    #[default]
+    Coupled,
+    Independent,
+}
+
+impl From<MimicArg> for musclesim::compile::MimicPolicy {
+    fn from(m: MimicArg) -> Self {
+        match m {
+            MimicArg::Coupled => musclesim::compile::MimicPolicy::Coupled,
+            MimicArg::Independent => musclesim::compile::MimicPolicy::Independent,
+        }
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -335,6 +357,7 @@ impl From<DynamicsArgs> for dynamics::Options {
             json: a.json,
             subject: a.subject,
             balance_inertia: a.urdf_args.balance_inertia,
+            mimic: a.urdf_args.mimic.into(),
         }
     }
 }

@@ -39,6 +39,7 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
             sets_after: o.sets_after.clone(),
             urdf: UrdfArgs {
                 balance_inertia: o.balance_inertia,
+                ..Default::default()
             },
         },
     )?;

@@ -71,6 +71,14 @@ fn usage(m: impl Into<String>) -> CliError {
 }
 
 fn joint_index(model: &Model, name: &str, flag: &str) -> Result<usize, CliError> {
+    if let Some(c) = model.coupling(name) {
+        let leader = &model.coordinates[c.coordinate].name;
+        return Err(usage(format!(
+            "{flag}: joint `{name}` is not a coordinate: it follows `{leader}` through a \
+             coupling; give `{leader}` instead (or load with `--mimic independent` for a URDF \
+             mimic joint)"
+        )));
+    }
     model.coordinate(name).map(|c| c.0).ok_or_else(|| {
         let names = model.coordinate_names();
         let hint = musclesim::diagnostics::did_you_mean(name, names.iter().copied())
@@ -279,6 +287,7 @@ fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
             model.variant.as_deref().unwrap_or("none")
         ));
     }
+    header.push(model.coupling_note.clone());
     header.push(format!(
         "integrator dopri5 rtol {:e} atol {:e}; {} steps, {} derivative evaluations",
         a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations

@@ -174,7 +174,7 @@ pub(super) fn moving_point(
     let mut ok = true;
     let axes = m.axes.clone().map(|a| {
         let coordinate = a.coordinate.as_ref().and_then(|c| {
-            let found = cx.coordinates.iter().position(|x| x.name == c.value);
+            let found = cx.joint_names.iter().position(|x| *x == c.value);
             if found.is_none() {
                 ok = false;
                 let mut diag = Diagnostic::error(

@@ -22,11 +22,20 @@
 //! only run them for every muscle in model order, in the floating-point order the simulator
 //! always used.
 //!
+//! Coupled coordinates ([`super::coupling`]): the position stage first fills every tree
+//! joint's position q_J from the coordinates q (q_J = (q, f_i(q_k))) and the slopes f_i' and
+//! curvatures f_i'' of the couplings, then runs the kinematics and the paths on q_J; the moment
+//! arms the paths give about the tree joints are projected onto the coordinates (r = Jᵀ r_J).
+//! The velocity stage fills v_J = J v. A model without couplings skips all of it (the arms are
+//! computed in place, as before).
+//!
 //! Error policy (the one place): a stage fails with a [`StageError`] that names the muscle (for
 //! a path or a muscle) and the state it failed at; the caller adds the time when there is one.
 //! Nothing is skipped or replaced by a default.
 
 use crate::dynamics::{self, DynamicsError};
+use crate::model::coupling::project_row;
+use crate::model::dynamics::Projected;
 use crate::model::Model;
 use crate::muscle::{self, MuscleEval};
 
@@ -88,9 +97,13 @@ const NAN_EVAL: MuscleEval = MuscleEval {
 #[derive(Clone, Debug)]
 pub struct Data {
     /// Tree kinematics and the dynamics algorithms' scratch.
-    tree: dynamics::Data,
+    pub(super) tree: dynamics::Data,
     /// Number of coordinates (row length of `arms`).
     nq: usize,
+    /// The tree joints' state from the coordinates (empty without couplings).
+    pub(super) joints: JointState,
+    /// Scratch and results of the projected dynamics (empty without couplings).
+    pub(super) projected: Projected,
     /// L^MT per muscle, m (set by [`fwd_position`]).
     length: Vec<f64>,
     /// dL^MT/dt per muscle, m/s (set by [`fwd_velocity`]).
@@ -104,10 +117,86 @@ pub struct Data {
     tendon_force: Vec<f64>,
     /// Generalised muscle force per coordinate, sum over muscles of r_mj F_m: N m or N (set by
     /// [`fwd_actuation`]).
-    tau: Vec<f64>,
+    pub(super) tau: Vec<f64>,
     /// Per muscle, the buffers of a wrapped or moving path's evaluation (empty for a straight
     /// path).
     paths: Vec<crate::path::PathScratch>,
+}
+
+/// Every tree joint's state from the coordinates, for a model with couplings (all empty
+/// without): one entry per tree joint (`q`, `v`, `arms` rows) or per coupling (`slope`,
+/// `curvature`).
+#[derive(Clone, Debug, Default)]
+pub(super) struct JointState {
+    /// Number of tree joints (row length of `arms`).
+    pub(super) nj: usize,
+    /// q_J: every joint's position, rad or m (set by [`fwd_position`] and the projected
+    /// dynamics).
+    pub(super) q: Vec<f64>,
+    /// v_J = J v, rad/s or m/s (set by [`fwd_velocity`] and the projected dynamics).
+    pub(super) v: Vec<f64>,
+    /// f_i'(q_k) per coupling: the dependent row of J (joint unit per coordinate unit).
+    pub(super) slope: Vec<f64>,
+    /// f_i''(q_k) per coupling (J-dot v of row i = curvature_i v_k²).
+    pub(super) curvature: Vec<f64>,
+    /// r_J = -dL/dq_J per muscle and tree joint, muscle-major (m, or 1 for prismatic).
+    pub(super) arms: Vec<f64>,
+}
+
+impl JointState {
+    fn new(model: &Model) -> JointState {
+        if model.couplings.is_empty() {
+            return JointState::default();
+        }
+        let nj = model.tree.nq();
+        let n = model.couplings.len();
+        JointState {
+            nj,
+            q: vec![f64::NAN; nj],
+            v: vec![f64::NAN; nj],
+            slope: vec![f64::NAN; n],
+            curvature: vec![f64::NAN; n],
+            arms: vec![0.0; model.muscles.len() * nj],
+        }
+    }
+
+    /// q_J from the coordinates `q` (rad or m), with the slope and curvature of every coupling.
+    pub(super) fn set_positions(&mut self, model: &Model, q: &[f64]) -> Result<(), DynamicsError> {
+        let nc = model.nq();
+        if q.len() != nc {
+            return Err(DynamicsError::Dimension {
+                input: "q",
+                expected: nc,
+                found: q.len(),
+            });
+        }
+        self.q[..nc].copy_from_slice(q);
+        for (i, c) in model.couplings.iter().enumerate() {
+            let f = c.function.eval(q[c.coordinate]);
+            self.q[c.joint] = f.value;
+            self.slope[i] = f.d1;
+            self.curvature[i] = f.d2;
+        }
+        Ok(())
+    }
+
+    /// v_J = J v from the coordinate speeds `v` (rad/s or m/s) and the slopes of the last
+    /// [`JointState::set_positions`].
+    pub(super) fn set_velocities(&mut self, model: &Model, v: &[f64]) -> Result<(), DynamicsError> {
+        let nc = model.nq();
+        if v.len() != nc {
+            return Err(DynamicsError::Dimension {
+                input: "v",
+                expected: nc,
+                found: v.len(),
+            });
+        }
+        self.v[..nc].copy_from_slice(v);
+        for (c, s) in model.couplings.iter().zip(&self.slope) {
+            self.v[c.joint] = s * v[c.coordinate];
+        }
+        Ok(())
+    }
 }
 
 impl Data {
@@ -118,6 +207,8 @@ impl Data {
         Data {
             tree: dynamics::Data::new(&model.tree),
             nq,
+            joints: JointState::new(model),
+            projected: Projected::new(model),
             length: vec![f64::NAN; nm],
             speed: vec![f64::NAN; nm],
             arms: vec![0.0; nm * nq],
@@ -165,6 +256,16 @@ impl Data {
         &self.speed
     }
 
+    /// Every tree joint's position q_J at the last [`fwd_position`] (rad or m, tree joint
+    /// order): the coordinates themselves when the model has no couplings.
+    pub fn joint_positions<'a>(&'a self, q: &'a [f64]) -> &'a [f64] {
+        if self.joints.nj == 0 {
+            q
+        } else {
+            &self.joints.q
+        }
+    }
+
     /// The moment arms of muscle `m` about every coordinate (m, or 1 for prismatic).
     pub fn arms(&self, m: usize) -> &[f64] {
         &self.arms[m * self.nq..(m + 1) * self.nq]
@@ -197,9 +298,14 @@ impl Data {
 }
 
 /// Position stage: the tree kinematics at `q` (rad or m, coordinate order), then every muscle's
-/// path length and moment arms ([`crate::path::Path::length_and_arms`]).
+/// path length and moment arms ([`crate::path::Path::length_and_arms`]). With couplings the
+/// joints' positions come first and the arms about the joints are projected onto the
+/// coordinates (module docs).
 /// Errors: the kinematics' (wrong length, not finite), or a non-finite path length.
 pub fn fwd_position(model: &Model, q: &[f64], data: &mut Data) -> Result<(), StageError> {
+    if !model.couplings.is_empty() {
+        return fwd_position_coupled(model, q, data);
+    }
     dynamics::forward_kinematics(&model.tree, &mut data.tree, q)?;
     let nq = data.nq;
     for (m, unit) in model.muscles.iter().enumerate() {
@@ -207,14 +313,40 @@ pub fn fwd_position(model: &Model, q: &[f64], data: &mut Data) -> Result<(), Sta
         let length = unit
             .path
             .length_and_arms_in(&data.tree, q, arms, &mut data.paths[m]);
-        if !length.is_finite() {
-            return Err(StageError::Path {
-                muscle: unit.muscle.name.clone(),
-                length,
-                q: q.to_vec(),
-            });
-        }
+        check_length(unit, length, q)?;
         data.length[m] = length;
+    }
+    Ok(())
+}
+
+/// A non-finite path length is a [`StageError::Path`] naming the muscle.
+fn check_length(unit: &crate::model::MuscleUnit, length: f64, q: &[f64]) -> Result<(), StageError> {
+    if length.is_finite() {
+        Ok(())
+    } else {
+        Err(StageError::Path {
+            muscle: unit.muscle.name.clone(),
+            length,
+            q: q.to_vec(),
+        })
+    }
+}
+
+/// [`fwd_position`] of a model with couplings: q_J, the kinematics and paths on it, r = Jᵀ r_J.
+fn fwd_position_coupled(model: &Model, q: &[f64], data: &mut Data) -> Result<(), StageError> {
+    let j = &mut data.joints;
+    j.set_positions(model, q)?;
+    dynamics::forward_kinematics(&model.tree, &mut data.tree, &j.q)?;
+    let (nq, nj) = (data.nq, j.nj);
+    for (m, unit) in model.muscles.iter().enumerate() {
+        let joint_arms = &mut j.arms[m * nj..(m + 1) * nj];
+        let length = unit
+            .path
+            .length_and_arms_in(&data.tree, &j.q, joint_arms, &mut data.paths[m]);
+        check_length(unit, length, q)?;
+        data.length[m] = length;
+        let arms = &mut data.arms[m * nq..(m + 1) * nq];
+        project_row(&model.couplings, &j.slope, joint_arms, arms);
     }
     Ok(())
 }
@@ -223,6 +355,18 @@ pub fn fwd_position(model: &Model, q: &[f64], data: &mut Data) -> Result<(), Sta
 /// (rad/s or m/s, coordinate order), from the arms of the last [`fwd_position`]
 /// ([`crate::path::Path::speed`]). `v` must have one entry per coordinate.
 pub fn fwd_velocity(model: &Model, v: &[f64], data: &mut Data) {
+    if !model.couplings.is_empty() {
+        // Σ_J r_J v_J = Σ_k (Jᵀ r_J)_k v_k: the speed from the joints' arms and speeds.
+        let j = &mut data.joints;
+        if j.set_velocities(model, v).is_err() {
+            data.speed.iter_mut().for_each(|s| *s = f64::NAN);
+            return;
+        }
+        for (m, unit) in model.muscles.iter().enumerate() {
+            data.speed[m] = unit.path.speed(&j.arms[m * j.nj..(m + 1) * j.nj], &j.v);
+        }
+        return;
+    }
     let nq = data.nq;
     for (m, unit) in model.muscles.iter().enumerate() {
         data.speed[m] = unit.path.speed(&data.arms[m * nq..(m + 1) * nq], v);

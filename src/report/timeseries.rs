@@ -177,7 +177,7 @@ pub fn record_outputs(
         ] {
             columns.push(format!("{n}.{q}"));
         }
-        for c in &u.path.coordinates {
+        for c in &u.coordinates {
             columns.push(format!("{n}.moment_arm.{}", model.coordinates[*c].name));
         }
     }
@@ -216,7 +216,7 @@ pub fn record_outputs(
                 e.active_fiber_force,
                 e.passive_fiber_force,
             ]);
-            for c in &u.path.coordinates {
+            for c in &u.coordinates {
                 row.push(sim.data().arm(m, *c));
             }
         }

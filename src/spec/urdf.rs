@@ -32,9 +32,10 @@
 //! Departures from urdfdom/urdf-rs, each with its reason:
 //! - A revolute or prismatic joint without `<limit>` is a warning (`no-limit`, treated as
 //!   unlimited), not an error: musculoskeletal models often leave ranges to the muscles.
-//! - A `<mimic>` joint is a warning (`mimic-joint`): the simulator does not couple it and it
-//!   loads as an independent coordinate. A mimic naming a joint that does not exist is a
-//!   warning too (`unknown-joint`), for the same reason.
+//! - A `<mimic>` joint follows the joint it names as a linear coupling (`compile`, issue 13
+//!   §3); with `--mimic independent` it loads as an independent coordinate with a warning
+//!   (`mimic-joint`, from `compile`). A mimic naming a joint that does not exist is a warning
+//!   (`unknown-joint`): that joint stays independent.
 //! - A `<texture>` without `filename` is accepted (urdfdom does; urdf-rs does not, so
 //!   [`text_for_urdf_rs`] adds an empty one before urdf-rs reads the text).
 //! - `floating`, `planar` and `spherical` joints are errors (`unsupported-joint-type`): the
@@ -780,20 +781,13 @@ impl Scanner<'_> {
         }
     }
 
-    /// `<mimic>`: warned about (it loads as an independent coordinate); the joint it names.
-    fn mimic(&mut self, m: &Element, joint: &str) -> NameRef {
+    /// `<mimic>`: its numbers and the joint it names (the coupling is `compile`'s).
+    fn mimic(&mut self, m: &Element, _joint: &str) -> NameRef {
         self.known_attrs(m, &["joint", "multiplier", "offset"]);
         self.number(m, "multiplier", false);
         self.number(m, "offset", false);
-        let leader = self
-            .require_attr(m, "joint")
-            .map(|j| (j.value.trim().to_string(), j.value_span.clone()));
-        self.warn(
-            "mimic-joint",
-            &m.span,
-            format!("joint `{joint}` mimics another joint: it loads as an independent coordinate"),
-        );
-        leader
+        self.require_attr(m, "joint")
+            .map(|j| (j.value.trim().to_string(), j.value_span.clone()))
     }
 
     fn limit(&mut self, el: &Element, jt: &str, joint: &str) {

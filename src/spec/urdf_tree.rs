@@ -40,6 +40,10 @@ pub struct UrdfOptions<'a> {
     /// written (as Pinocchio does; ANYmal C's camera and hatch links have them). Balanced and
     /// kept inertias are listed in `Tree::warnings`.
     pub inertia: InertiaPolicy,
+    /// Joints that follow another joint (couplings, `crate::model::coupling`, issue 13 §3):
+    /// numbered after every independent moving joint, so that the independent ones keep
+    /// coordinate index = tree joint index. A mimic joint listed here is not warned about.
+    pub dependent: &'a [String],
 }
 
 impl std::fmt::Debug for UrdfOptions<'_> {
@@ -47,6 +51,7 @@ impl std::fmt::Debug for UrdfOptions<'_> {
         f.debug_struct("UrdfOptions")
             .field("has_limit", &self.has_limit.map(|_| "fn"))
             .field("inertia", &self.inertia)
+            .field("dependent", &self.dependent)
             .finish()
     }
 }
@@ -65,8 +70,10 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
 ///
 /// Bodies are ordered depth first from the root (children in file order), so parents come
 /// first; coordinates are numbered in URDF joint order (coordinate index = position among the
-/// non-fixed joints as they appear in the file). `continuous` joints are revolute without limits;
-/// mimic joints are independent coordinates (listed in `Tree::warnings`).
+/// non-fixed joints as they appear in the file), the joints of `options.dependent` after all the
+/// others (in URDF order among themselves). `continuous` joints are revolute without limits;
+/// mimic joints not in `options.dependent` are independent coordinates (listed in
+/// `Tree::warnings`).
 ///
 /// Every problem is collected, each naming its link or joint and field. This reader checks
 /// what makes a tree of the file: duplicate link or joint names, a joint naming a missing link,
@@ -189,21 +196,31 @@ impl Joints {
             j.link(ji, joint, link_index, errors);
             let kind = joint_kind(joint, errors);
             j.limits.push(joint_limit(joint, options));
+            let dependent = options.dependent.iter().any(|d| d == name);
             if let Some(mimic) = &joint.mimic {
-                if is_moving(&joint.joint_type) {
+                if is_moving(&joint.joint_type) && !dependent {
                     j.warnings.push(TreeWarning::MimicIgnored {
                         joint: name.to_string(),
                         leader: mimic.joint.clone(),
                     });
                 }
             }
-            j.coordinate.push(if matches!(kind, JointKind::Fixed) {
-                None
-            } else {
-                nq += 1;
-                Some(nq - 1)
-            });
+            j.coordinate
+                .push(if matches!(kind, JointKind::Fixed) || dependent {
+                    None
+                } else {
+                    nq += 1;
+                    Some(nq - 1)
+                });
             j.kinds.push(kind);
+        }
+        // The dependent joints, numbered after the independent ones.
+        for (ji, joint) in robot.joints.iter().enumerate() {
+            let moving = !matches!(j.kinds[ji], JointKind::Fixed);
+            if moving && options.dependent.contains(&joint.name) {
+                nq += 1;
+                j.coordinate[ji] = Some(nq - 1);
+            }
         }
         j
     }

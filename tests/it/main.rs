@@ -1,6 +1,7 @@
 mod arm26;
 mod bad_inputs;
 mod cli;
+mod coupling;
 mod faults;
 mod formats;
 mod fuzz_regressions;
