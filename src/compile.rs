@@ -183,7 +183,8 @@ pub fn compile_spec(
     let policy = inertia_policy(
         options.balance_inertia || file.balance_inertia.as_ref().is_some_and(|b| b.value),
     );
-    let sources = coupling_sources(&spec.urdf, options.mimic);
+    let mut sources = coupling::file_sources(&file.couplings);
+    sources.extend(coupling_sources(&spec.urdf, options.mimic));
     let tree = match tree_from_spec(
         &spec.urdf,
         &TreeScale {

@@ -117,6 +117,22 @@ fn derivative_allocates_nothing_with_a_free_coordinate() {
     assert_eq!(derivative_allocations(&model, motions, 1000), 0);
 }
 
+/// A model with couplings (mimic joints under two muscles): the joints' state, the projected
+/// arms and the projected hybrid dynamics allocate nothing either.
+#[test]
+fn derivative_allocates_nothing_with_coupled_coordinates() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/dynamics/mimic_arm_muscles.xml");
+    let model = musclesim::compile::load_files(&path, None, &LoadOptions::default())
+        .expect("the mimic arm compiles")
+        .0;
+    assert_eq!(model.couplings.len(), 2);
+    let mut motions = vec![Motion::Locked(0.2); model.nq()];
+    motions[0] = Motion::Free { q0: 0.3, v0: 0.5 };
+    motions[1] = Motion::Free { q0: 0.05, v0: -0.1 };
+    assert_eq!(derivative_allocations(&model, motions, 1000), 0);
+}
+
 /// The grouped Jacobian of the locked case (two derivative calls per Jacobian) allocates
 /// nothing either.
 #[test]

@@ -2,10 +2,11 @@
 //! unless `--mimic independent`, and later the muscle file's `<coupling>` elements), and their
 //! names resolved against the tree into [`Coupling`]s, each problem a positioned diagnostic.
 
-use crate::diagnostics::{Diagnostic, Diagnostics, Span};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, Span};
 use crate::dynamics::{JointKind, Tree};
 use crate::geometry::function::Function;
 use crate::model::{Coordinate, Coupling};
+use crate::spec::coupling::CouplingSpec;
 use crate::spec::urdf::UrdfIndex;
 
 /// Whether URDF `<mimic>` joints are couplings (the default) or independent coordinates
@@ -28,8 +29,11 @@ pub(crate) struct CouplingSource {
     /// The independent joint it follows.
     pub(crate) coordinate: String,
     pub(crate) function: Function,
-    /// Where a diagnostic about it points.
+    /// Where a diagnostic about it as a whole points (`<coupling>` or `<mimic>`).
     pub(crate) span: Option<Span>,
+    /// Where a diagnostic about the joint, and about the coordinate, points.
+    pub(crate) joint_span: Option<Span>,
+    pub(crate) coordinate_span: Option<Span>,
     /// Where it came from, for messages ("URDF `<mimic>`", "muscle file `<coupling>`").
     pub(crate) origin: &'static str,
 }
@@ -65,13 +69,32 @@ pub(crate) fn mimic_sources(
                 slope: m.multiplier.unwrap_or(1.0),
                 intercept: m.offset.unwrap_or(0.0),
             };
+            let span = idx.joint(&j.name).and_then(|s| s.mimic.clone());
             Some(CouplingSource {
                 joint: j.name.clone(),
                 coordinate: leader.to_string(),
                 function,
-                span: idx.joint(&j.name).and_then(|s| s.mimic.clone()),
+                joint_span: span.clone(),
+                coordinate_span: span.clone(),
+                span,
                 origin: "URDF `<mimic>`",
             })
+        })
+        .collect()
+}
+
+/// The muscle file's `<coupling>` elements as sources.
+pub(crate) fn file_sources(couplings: &[CouplingSpec]) -> Vec<CouplingSource> {
+    couplings
+        .iter()
+        .map(|c| CouplingSource {
+            joint: c.joint.value.clone(),
+            coordinate: c.coordinate.value.clone(),
+            function: c.function.value.clone(),
+            span: Some(c.span.clone()),
+            joint_span: Some(c.joint.span.clone()),
+            coordinate_span: Some(c.coordinate.span.clone()),
+            origin: "`<coupling>`",
         })
         .collect()
 }
@@ -124,13 +147,14 @@ fn resolve_one(
         d.push(
             Diagnostic::error(
                 "unknown-joint",
-                s.span.clone(),
+                s.joint_span.clone(),
                 format!(
                     "{} couples joint `{}`, which the URDF does not have",
                     s.origin, s.joint
                 ),
             )
-            .with_expected("a revolute, continuous or prismatic joint of the URDF"),
+            .with_expected("a revolute, continuous or prismatic joint of the URDF")
+            .with_hint(hint(tree, &s.joint)),
         );
         return None;
     };
@@ -138,7 +162,7 @@ fn resolve_one(
         d.push(
             Diagnostic::error(
                 "fixed-joint-coupling",
-                s.span.clone(),
+                s.joint_span.clone(),
                 format!("{} couples joint `{}`, which is fixed", s.origin, s.joint),
             )
             .with_expected("a revolute, continuous or prismatic dependent joint"),
@@ -152,7 +176,7 @@ fn resolve_one(
             d.push(
                 Diagnostic::error(
                     "coupling-chain",
-                    s.span.clone(),
+                    s.coordinate_span.clone(),
                     format!(
                         "{} makes joint `{}` follow `{}`, which itself follows another joint",
                         s.origin, s.joint, s.coordinate
@@ -167,13 +191,14 @@ fn resolve_one(
             d.push(
                 Diagnostic::error(
                     "unknown-joint",
-                    s.span.clone(),
+                    s.coordinate_span.clone(),
                     format!(
                         "{} makes joint `{}` follow `{}`, which is not a moving joint of the URDF",
                         s.origin, s.joint, s.coordinate
                     ),
                 )
-                .with_expected("a revolute, continuous or prismatic joint of the URDF"),
+                .with_expected("a revolute, continuous or prismatic joint of the URDF")
+                .with_hint(hint(tree, &s.coordinate)),
             );
             return None;
         }
@@ -226,6 +251,17 @@ pub(crate) fn scaled(
         out.push(c);
     }
     out
+}
+
+/// "did you mean" among the tree's moving joints, else the list of them.
+fn hint(tree: &Tree, name: &str) -> String {
+    let names = tree.coordinate_names().iter().map(|n| n.as_str());
+    did_you_mean(name, names.clone()).unwrap_or_else(|| {
+        format!(
+            "the moving joints are {}",
+            names.collect::<Vec<_>>().join(", ")
+        )
+    })
 }
 
 /// The note reports print about the couplings: "no couplings: URDF only" for a URDF alone

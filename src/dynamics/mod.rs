@@ -42,9 +42,11 @@
 //! - Singular articulated inertia of a free coordinate is an error naming the joint (relative
 //!   threshold 1e-12 of the trace of the world-frame block about the world origin, angular for
 //!   revolute, linear for prismatic joints), not a NaN.
-//! - URDF `<dynamics damping friction>`, `<mimic>` coupling, safety controllers, calibration,
-//!   visual and collision geometry (mesh files are never opened) are ignored; mimic joints
-//!   become independent coordinates with a warning.
+//! - URDF `<dynamics damping friction>`, safety controllers, calibration, visual and collision
+//!   geometry (mesh files are never opened) are ignored. A tree knows nothing of couplings: every
+//!   moving joint is one of its coordinates. Mimic joints and `<coupling>`s are the model's
+//!   (`crate::model::coupling`, `crate::model::dynamics`), which runs these algorithms on the
+//!   joints' state and projects their results onto the independent coordinates.
 
 mod aba;
 mod crba;

@@ -2,6 +2,7 @@
 //!
 //! - [`source`]: the one door every input file is read through ([`Sources`], bounded and
 //!   counted).
+//! - [`coupling`]: the `<coupling>` element (a dependent joint as a function of a coordinate).
 //! - [`format`]: the format versions of each file kind.
 //! - [`function`]: the function elements (constant, splines, ...) into
 //!   [`crate::geometry::function::Function`], the one reader of them.
@@ -20,6 +21,7 @@
 //! texts in memory) yields the URDF and the muscle file parsed, and everything downstream
 //! (`compile`, `check`, `validate`) takes the parsed spec.
 
+pub mod coupling;
 pub mod format;
 pub mod function;
 pub mod muscles;

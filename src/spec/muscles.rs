@@ -60,6 +60,8 @@ pub struct MuscleFile {
     pub subject: Option<SubjectRecord>,
     pub variants: Vec<Variant>,
     pub default_variant: Option<Spanned<String>>,
+    /// `<coupling>` elements (format 2): dependent joints as functions of coordinates.
+    pub couplings: Vec<super::coupling::CouplingSpec>,
 }
 
 #[derive(Clone, Debug)]
@@ -241,6 +243,7 @@ const ROOT_CHILDREN: &[&str] = &[
     "subjects",
     "subject",
     "variants",
+    "coupling",
 ];
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<MuscleFile> {
@@ -268,6 +271,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         subject,
         variants,
         default_variant,
+        couplings,
     } = read_children(root, d);
     geometry::check_wraps(
         root,
@@ -297,6 +301,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         subject,
         variants,
         default_variant,
+        couplings,
     };
     check_default_variant(&file, d);
     check_subject_kind(&file, &root.name_span, d);
@@ -324,6 +329,7 @@ struct Children {
     subject: Option<SubjectRecord>,
     variants: Vec<Variant>,
     default_variant: Option<Spanned<String>>,
+    couplings: Vec<super::coupling::CouplingSpec>,
 }
 
 /// Every child of the root, in document order (a repeated once-only element is reported).
@@ -338,6 +344,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
     let mut variants = Vec::new();
     let mut default_variant = None;
     let mut seen_variants = false;
+    let mut couplings = Vec::new();
 
     for c in &root.children {
         match c.name.as_str() {
@@ -369,6 +376,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
                 seen_variants = true;
                 default_variant = read_variants(c, &mut variants, d);
             }
+            "coupling" => couplings.extend(super::coupling::read_coupling(c, d)),
             _ => {}
         }
     }
@@ -382,11 +390,12 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
         subject,
         variants,
         default_variant,
+        couplings,
     }
 }
 
 /// What format 2 added, each at its attribute, is `format-too-old` in a format-1 file: the
-/// per-muscle settings and `initial_activation` (model level or per muscle).
+/// per-muscle settings and `initial_activation` (model level or per muscle), and `<coupling>`.
 pub fn check_format_features(file: &MuscleFile, d: &mut Diagnostics) {
     if file.format >= 2 {
         return;
@@ -402,6 +411,9 @@ pub fn check_format_features(file: &MuscleFile, d: &mut Diagnostics) {
         .map(|(s, v)| (v.span.clone(), s.name()));
     for (span, what) in model_level.into_iter().chain(per_muscle) {
         d.push(too_old(span, &format!("`{what}` here")));
+    }
+    for c in &file.couplings {
+        d.push(too_old(c.span.clone(), "`<coupling>`"));
     }
 }
 

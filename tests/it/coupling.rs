@@ -321,3 +321,183 @@ fn dynamics_and_simulate_refuse_a_dependent_joint() {
     ]);
     assert_eq!(ok.status.code(), Some(0), "{}", crate::cli::text(&ok));
 }
+
+/// A CSV of tests/data/opensim/models/ without its `#` lines: the header and the rows.
+fn opensim_csv(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(root().join("tests/data/opensim/models").join(name))
+        .expect("fixture");
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty());
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn gait_leg() -> Model {
+    let m = root().join("tests/data/opensim_models/gait2392_leg/gait2392_leg.xml");
+    let (model, _) = compile::load_files(&m, None, &Default::default()).expect("compiles");
+    model
+}
+
+fn num(s: &str) -> f64 {
+    s.parse().expect("number")
+}
+
+#[test]
+fn gait2392_leg_body_poses_agree_with_opensim() {
+    let model = gait_leg();
+    assert_eq!(
+        model.coordinate_names(),
+        [
+            "hip_flexion_r",
+            "hip_adduction_r",
+            "hip_rotation_r",
+            "knee_angle_r",
+            "ankle_angle_r",
+            "subtalar_angle_r",
+            "mtp_angle_r"
+        ]
+    );
+    let (ph, postures) = opensim_csv("gait2392_postures.csv");
+    let (_, poses) = opensim_csv("gait2392_body_poses.csv");
+    let mut data = Data::new(&model);
+    let mut worst = 0.0f64;
+    let mut checked = 0;
+    for p in &postures {
+        let q: Vec<f64> = model
+            .coordinate_names()
+            .iter()
+            .map(|n| num(&p[ph.iter().position(|h| h == n).expect("column")]))
+            .collect();
+        fwd_position(&model, &q, &mut data).unwrap();
+        for row in poses.iter().filter(|r| r[0] == p[0]) {
+            let Some(b) = model.body(&row[1]) else {
+                continue;
+            };
+            let w = &data.kinematics().world[b];
+            for k in 0..3 {
+                worst = worst.max((w.translation[k] - num(&row[2 + k])).abs());
+                for l in 0..3 {
+                    worst = worst.max((w.rotation[(k, l)] - num(&row[5 + 3 * k + l])).abs());
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40 * 6, "{checked} poses");
+    assert!(worst < 1e-12, "largest pose difference {worst:e}");
+}
+
+#[test]
+fn gait2392_leg_dynamics_agree_with_opensim_to_1e9_relative() {
+    let model = gait_leg();
+    let (h, rows) = opensim_csv("gait2392_dynamics.csv");
+    let (_, mm) = opensim_csv("gait2392_mass_matrix.csv");
+    let col = |n: &str| h.iter().position(|x| x == n).expect("column");
+    let names = model.coordinate_names();
+    let index = |n: &str| names.iter().position(|x| *x == n).expect("coordinate");
+    let mut data = Data::new(&model);
+    let mut worst = 0.0f64;
+    for state in ["0", "1", "2", "3", "4"] {
+        let mine: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == state).collect();
+        let [mut q, mut v, mut a] = [
+            vec![0.0; model.nq()],
+            vec![0.0; model.nq()],
+            vec![0.0; model.nq()],
+        ];
+        for r in &mine {
+            let k = index(&r[col("coordinate")]);
+            q[k] = num(&r[col("q")]);
+            v[k] = num(&r[col("qdot")]);
+            a[k] = num(&r[col("qddot")]);
+        }
+        let id = inverse_dynamics(&model, &mut data, &q, &v, &a)
+            .unwrap()
+            .to_vec();
+        let bias = inverse_dynamics(&model, &mut data, &q, &v, &[0.0; 7])
+            .unwrap()
+            .to_vec();
+        let g = gravity_forces(&model, &mut data, &q).unwrap().to_vec();
+        // Relative to the largest entry of each vector (an entry near zero has no relative
+        // error of its own).
+        let rel = |ours: &[f64], theirs: &[(usize, f64)]| {
+            let scale = theirs.iter().map(|(_, x)| x.abs()).fold(0.0, f64::max);
+            theirs
+                .iter()
+                .map(|&(k, x)| (ours[k] - x).abs() / scale)
+                .fold(0.0, f64::max)
+        };
+        for (quantity, ours) in [("inverse_dynamics", &id), ("bias", &bias), ("gravity", &g)] {
+            let theirs: Vec<(usize, f64)> = mine
+                .iter()
+                .map(|r| (index(&r[col("coordinate")]), num(&r[col(quantity)])))
+                .collect();
+            let e = rel(ours, &theirs);
+            assert!(e < 1e-9, "state {state} {quantity}: relative {e:e}");
+            worst = worst.max(e);
+        }
+        let m = mass_matrix(&model, &mut data, &q).unwrap().clone();
+        let entries: Vec<(usize, usize, f64)> = mm
+            .iter()
+            .filter(|r| r[0] == state)
+            .map(|r| (index(&r[2]), index(&r[3]), num(&r[4])))
+            .collect();
+        assert_eq!(entries.len(), 25);
+        let scale = entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+        for (i, j, x) in entries {
+            let e = (m[(i, j)] - x).abs() / scale;
+            assert!(
+                e < 1e-9,
+                "state {state} M[{i},{j}] {} vs {x}: relative {e:e}",
+                m[(i, j)]
+            );
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("gait2392 leg: largest relative difference {worst:e}");
+}
+
+#[test]
+fn gait2392_passive_knee_swing_agrees_with_opensim_to_1e6_rad() {
+    use musclesim::integrate::trajectory::Trajectory;
+    use musclesim::integrate::{ObserverAction, StepView};
+    use musclesim::simulate::{Motion, RunConfig, Simulator};
+    let model = gait_leg();
+    let knee = model.coordinate("knee_angle_r").unwrap().0;
+    let hip = model.coordinate("hip_flexion_r").unwrap().0;
+    let mut cfg = RunConfig::new(&model, 1.0);
+    cfg.motions[hip] = Motion::Locked(45f64.to_radians());
+    cfg.motions[knee] = Motion::Free {
+        q0: (-10f64).to_radians(),
+        v0: 0.0,
+    };
+    cfg.integrator.rtol = 1e-12;
+    cfg.integrator.atol = 1e-12;
+    let mut sim = Simulator::new(&model, cfg).unwrap();
+    let mut y = sim.initial_state().unwrap();
+    let mut traj = Trajectory::new(y.len());
+    sim.run(&mut y, |v: &StepView<'_>| {
+        traj.push(v);
+        ObserverAction::Continue
+    })
+    .unwrap();
+    let (h, rows) = opensim_csv("gait2392_knee_swing.csv");
+    let (tc, qc) = (0, h.iter().position(|x| x == "knee_angle_r").unwrap());
+    let mut state = vec![0.0; traj.dim()];
+    let mut worst = 0.0f64;
+    for r in &rows {
+        traj.state_at(num(&r[tc]), &mut state);
+        worst = worst.max((state[0] - num(&r[qc])).abs());
+    }
+    assert!(rows.len() > 1000);
+    eprintln!("gait2392 knee swing, 1 s: largest |dq| {worst:e} rad");
+    assert!(worst < 1e-6, "largest knee difference {worst:e} rad");
+}

@@ -1,0 +1,15 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- muscles_bad/coupling_missing_attribute.xml: a `<coupling>` without `coordinate` (derived from models/thelen2003/muscles.xml) -->
+<musclesim-model format="2" name="thelen2003" urdf="ankle.urdf">
+  <gravity xyz="-9.81 0 0"/>
+  <settings pennation_model="constant_thickness" tendon_model="compliant"/>
+  <defaults tau_act="0.015" tau_deact="0.050" vmax="10" eps0_muscle="0.6" flen="1.4"
+            k_pe="5" gamma="0.45" a_f="0.25" eps0_tendon="0.04" f_toe="0.33" k_toe="3"/>
+  <muscle name="soleus" f0="3150" l0="0.030" tendon_slack_ratio="8.8" pennation_deg="25">
+    <point link="tibia_r" xyz="-0.0024 -0.1533 0.0071"/>
+    <point link="calcn_r" xyz="0.0 0.031 -0.0053"/>
+  </muscle>
+  <coupling joint="ankle_r">
+    <linear slope="0.5" intercept="0"/>
+  </coupling>
+</musclesim-model>
