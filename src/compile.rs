@@ -838,7 +838,13 @@ fn build(
             continue;
         };
         let coords = muscle_coordinates(&path, coordinates.len(), &couplings);
-        units.extend(muscle_unit(ms, rm, (path, coords), &rm.settings.to_settings(), d));
+        units.extend(muscle_unit(
+            ms,
+            rm,
+            (path, coords),
+            &rm.settings.to_settings(),
+            d,
+        ));
     }
     for n in &resolved.notes {
         d.push(Diagnostic::warning("override-replaced", None, n.clone()));

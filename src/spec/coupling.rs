@@ -49,4 +49,3 @@ pub fn read_coupling(el: &Element, d: &mut Diagnostics) -> Option<CouplingSpec> 
         span: el.span.clone(),
     })
 }
-
