@@ -533,6 +533,26 @@ pub fn resolve(
     if d.has_errors() {
         return Err(d);
     }
+    let muscles = per_muscle(file, &settings, params, &before, overrides);
+    Ok(Resolved {
+        subject,
+        variant: variant_name,
+        settings,
+        muscles,
+        notes,
+    })
+}
+
+/// Each muscle's resolved parameters with its own settings: the model-level settings, replaced
+/// by the muscle's own where it gives one, unless an override (of either stage) set that
+/// setting, which then reaches every muscle.
+fn per_muscle(
+    file: &MuscleFile,
+    settings: &SettingSet,
+    params: Vec<ParamSet>,
+    before: &[Override],
+    overrides: &[Override],
+) -> Vec<ResolvedMuscle> {
     let overridden_settings: Vec<Setting> = before
         .iter()
         .chain(overrides.iter().filter(|o| o.stage == Stage::AfterRules))
@@ -541,8 +561,7 @@ pub fn resolve(
             OverrideTarget::Param { .. } => None,
         })
         .collect();
-    let muscles = file
-        .muscles
+    file.muscles
         .iter()
         .zip(params)
         .map(|(m, params)| {
@@ -558,14 +577,7 @@ pub fn resolve(
                 settings: own,
             }
         })
-        .collect();
-    Ok(Resolved {
-        subject,
-        variant: variant_name,
-        settings,
-        muscles,
-        notes,
-    })
+        .collect()
 }
 
 /// Whether the resolved slack of a muscle is a length (m), as `scale` writes it back.

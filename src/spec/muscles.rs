@@ -810,6 +810,34 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
     r.finish(&known, d);
     check_children(c, &["point", "moving_point", "wrap"], d);
 
+    check_required(c, &params, d);
+
+    let (points, wraps, written) = read_path(c, d);
+    let name = name?;
+    if written < 2 {
+        d.push(
+            Diagnostic::error(
+                "short-path",
+                Some(c.span.clone()),
+                format!("muscle `{}` has {} path point(s)", name.value, written),
+            )
+            .with_expected("at least two `<point>` elements"),
+        );
+    }
+    Some(MuscleSpec {
+        name,
+        span: c.span.clone(),
+        params,
+        tendon_slack,
+        settings,
+        points,
+        wraps,
+        acknowledge,
+    })
+}
+
+/// F0 and L0 must be given, and exactly one of the two tendon slack forms.
+fn check_required(c: &Element, params: &BTreeMap<Param, Spanned<f64>>, d: &mut Diagnostics) {
     for req in [Param::F0, Param::L0] {
         if !params.contains_key(&req) && c.attr(req.name()).is_none() {
             missing(c, req.name(), d);
@@ -837,7 +865,11 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
             ),
         );
     }
+}
 
+/// A muscle's path: its points (plain, conditional and moving, in file order) and its wraps;
+/// also how many points the file wrote (a wrap's range counts them).
+fn read_path(c: &Element, d: &mut Diagnostics) -> (Vec<PointSpec>, Vec<WrapSpec>, usize) {
     let written = c
         .children
         .iter()
@@ -856,27 +888,7 @@ fn read_muscle(c: &Element, d: &mut Diagnostics) -> Option<MuscleSpec> {
         .children_named("wrap")
         .filter_map(|w| geometry::read_wrap(w, written, d))
         .collect();
-    let name = name?;
-    if written < 2 {
-        d.push(
-            Diagnostic::error(
-                "short-path",
-                Some(c.span.clone()),
-                format!("muscle `{}` has {} path point(s)", name.value, written),
-            )
-            .with_expected("at least two `<point>` elements"),
-        );
-    }
-    Some(MuscleSpec {
-        name,
-        span: c.span.clone(),
-        params,
-        tendon_slack,
-        settings,
-        points,
-        wraps,
-        acknowledge,
-    })
+    (points, wraps, written)
 }
 
 /// One `<point>` of a path (`None` when its link or position is missing or bad: reported).
