@@ -480,7 +480,10 @@ fn warn_wraps(
     let mut engaged = vec![false; wraps.len()];
     let mut q = ranges.posture.clone();
     if fwd_position(model, &q, data).is_ok() {
-        if let Some(d) = unit.path.drawn(data.kinematics(), &q, 1) {
+        if let Some(d) = unit
+            .path
+            .drawn(data.kinematics(), data.joint_positions(&q), 1)
+        {
             let ends = [
                 ("origin", d.path.points.first()),
                 ("insertion", d.path.points.last()),
@@ -503,14 +506,17 @@ fn warn_wraps(
             }
         }
     }
-    for &c in &unit.path.coordinates {
+    for &c in &unit.coordinates {
         for x in ranges.samples(model, c) {
             q.clone_from(&ranges.posture);
             q[c] = x;
             if fwd_position(model, &q, data).is_err() {
                 continue;
             }
-            if let Some(d) = unit.path.drawn(data.kinematics(), &q, 1) {
+            if let Some(d) = unit
+                .path
+                .drawn(data.kinematics(), data.joint_positions(&q), 1)
+            {
                 for w in d.path.wrap_of.iter().flatten() {
                     engaged[*w] = true;
                 }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use musclesim::diagnostics::Diagnostics;
 use musclesim::dynamics;
+use musclesim::model::dynamics as model_dynamics;
 use musclesim::model::{fwd_position, Data, Model};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -349,8 +350,10 @@ type Array<'py> = Bound<'py, PyArray2<f64>>;
 
 type TreeDynamics = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
-/// Mass matrix (row-major), bias forces, accelerations and generalised forces at (q, v): the
-/// library's CRBA and RNEA, and ABA when `a` is not given.
+/// Mass matrix (row-major), bias forces, accelerations and generalised forces at (q, v) in the
+/// model's coordinates: the library's `model::dynamics` (the tree algorithms, projected through
+/// the couplings when the model has any); forward dynamics when `a` is not given. The bias is
+/// the inverse dynamics at zero acceleration (Coriolis, centrifugal and gravity forces).
 fn tree_dynamics(
     model: &Model,
     q: &[f64],
@@ -358,24 +361,24 @@ fn tree_dynamics(
     a: Option<&[f64]>,
     tau: &[f64],
 ) -> Result<TreeDynamics, String> {
-    let (tree, g) = (&model.tree, &model.gravity);
-    let mut d = dynamics::Data::new(tree);
+    let mut d = Data::new(model);
     let e = |e: dynamics::DynamicsError| e.to_string();
-    let m = dynamics::crba(tree, &mut d, q).map_err(e)?;
+    let m = model_dynamics::mass_matrix(model, &mut d, q).map_err(e)?;
     let nq = q.len();
     let mass: Vec<f64> = (0..nq * nq).map(|k| m[(k / nq, k % nq)]).collect();
-    let bias = dynamics::nonlinear_effects(tree, &mut d, q, v, g)
+    let zeros = vec![0.0; nq];
+    let bias = model_dynamics::inverse_dynamics(model, &mut d, q, v, &zeros)
         .map_err(e)?
         .to_vec();
     match a {
         Some(a) => {
-            let tau = dynamics::rnea(tree, &mut d, q, v, a, g)
+            let tau = model_dynamics::inverse_dynamics(model, &mut d, q, v, a)
                 .map_err(e)?
                 .to_vec();
             Ok((mass, bias, a.to_vec(), tau))
         }
         None => {
-            let acc = dynamics::aba(tree, &mut d, q, v, tau, g)
+            let acc = model_dynamics::forward_dynamics(model, &mut d, q, v, tau)
                 .map_err(e)?
                 .to_vec();
             Ok((mass, bias, acc, tau.to_vec()))

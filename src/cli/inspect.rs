@@ -648,12 +648,15 @@ fn muscle_series(
     chart: &mut Chart,
 ) -> Result<(), CliError> {
     let unit = &model.muscles[m];
-    let drawn = unit.path.drawn(data.kinematics(), q, 24).ok_or_else(|| {
-        CliError::Failed(format!(
-            "the path of `{}` cannot be evaluated",
-            unit.muscle.name
-        ))
-    })?;
+    let drawn = unit
+        .path
+        .drawn(data.kinematics(), data.joint_positions(q), 24)
+        .ok_or_else(|| {
+            CliError::Failed(format!(
+                "the path of `{}` cannot be evaluated",
+                unit.muscle.name
+            ))
+        })?;
     let (pts, wrap_of) = (&drawn.path.points, &drawn.path.wrap_of);
     let mut line = Vec::new();
     for k in 0..pts.len() {
