@@ -289,7 +289,6 @@ pub fn normal_cdf(x: f64) -> f64 {
 /// `-inf` at 0, `+inf` at 1, NaN outside [0, 1] or for NaN. The coefficients are printed as
 /// published (20 significant digits, hash sums 55.8831928806149014439,
 /// 49.33206503301610289036, 47.52583317549289671629), not rounded to f64 by hand.
-#[allow(clippy::excessive_precision)]
 pub fn normal_quantile(p: f64) -> f64 {
     if !(0.0..=1.0).contains(&p) {
         return f64::NAN;
@@ -331,6 +330,7 @@ fn horner(c: &[f64; 8], r: f64) -> f64 {
 }
 
 /// AS241 coefficients, central region, numerator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const CENTRAL_NUM: [f64; 8] = [
     2.5090809287301226727e+3,
     3.3430575583588128105e+4,
@@ -342,6 +342,7 @@ const CENTRAL_NUM: [f64; 8] = [
     3.3871328727963666080e+0,
 ];
 /// AS241 coefficients, central region, denominator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const CENTRAL_DEN: [f64; 8] = [
     5.2264952788528545610e+3,
     2.8729085735721942674e+4,
@@ -353,6 +354,7 @@ const CENTRAL_DEN: [f64; 8] = [
     1.0,
 ];
 /// AS241 coefficients, intermediate region, numerator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const MIDDLE_NUM: [f64; 8] = [
     7.74545014278341407640e-4,
     2.27238449892691845833e-2,
@@ -364,6 +366,7 @@ const MIDDLE_NUM: [f64; 8] = [
     1.42343711074968357734e+0,
 ];
 /// AS241 coefficients, intermediate region, denominator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const MIDDLE_DEN: [f64; 8] = [
     1.05075007164441684324e-9,
     5.47593808499534494600e-4,
@@ -375,6 +378,7 @@ const MIDDLE_DEN: [f64; 8] = [
     1.0,
 ];
 /// AS241 coefficients, far tail, numerator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const TAIL_NUM: [f64; 8] = [
     2.01033439929228813265e-7,
     2.71155556874348757815e-5,
@@ -386,6 +390,7 @@ const TAIL_NUM: [f64; 8] = [
     6.65790464350110377720e+0,
 ];
 /// AS241 coefficients, far tail, denominator, highest power first.
+#[allow(clippy::excessive_precision)] // AS241 prints 20 digits; kept as published
 const TAIL_DEN: [f64; 8] = [
     2.04426310338993978564e-15,
     1.42151175831644588870e-7,
