@@ -3,6 +3,7 @@
 //! into it), so one `Model` serves many threads at once; the work runs with the GIL released.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use musclesim::diagnostics::Diagnostics;
 use musclesim::dynamics;
@@ -31,16 +32,21 @@ pub struct PyModel {
     files: Files,
     request: Request,
     warnings: Diagnostics,
+    /// What every `simulate` result of this model shares (its column names, header lines and
+    /// input paths), made once at load.
+    outputs: Arc<simulate::ModelOutputs>,
 }
 
 impl PyModel {
     pub fn build(py: Python<'_>, files: Files, request: Request) -> PyResult<PyModel> {
         let (model, warnings) = files.compile(py, &request)?;
+        let outputs = Arc::new(simulate::ModelOutputs::new(&model));
         Ok(PyModel {
             model,
             files,
             request,
             warnings,
+            outputs,
         })
     }
 }
@@ -297,7 +303,7 @@ impl PyModel {
         let mut kw = Kwargs::new("simulate", options);
         let args = SimulateArgs::take(t_end, &mut kw)?;
         kw.finish()?;
-        simulate::run(py, &self.model, &args)
+        simulate::run(py, &self.model, &self.outputs, &args)
     }
 
     /// A trivial call (the coordinate count), for measuring the calling overhead.

@@ -1,7 +1,10 @@
 //! `Model.simulate`: the keywords become the library's `RunConfig` (coordinate motions and one
-//! `ExcitationFn` per muscle), the library's `Simulator` runs with the GIL released, and
-//! `report::timeseries::record_outputs` samples the outputs (the table `musclesim simulate`
-//! writes). An excitation table has the CLI's limit (`limits::MAX_EXCITATION_SAMPLES`).
+//! `ExcitationFn` per muscle), the library's `Simulator` runs with the GIL released while
+//! `report::timeseries::GridSampler` takes the states at the output times from its dense output,
+//! and `record_rows` evaluates the outputs there (the table `musclesim simulate` writes). The
+//! column names and the model's header lines are made once per `Model` ([`ModelOutputs`]), not
+//! per run: naming the ankle's 48 columns cost a tenth of a 1 s ankle simulation. An
+//! excitation table has the CLI's limit (`limits::MAX_EXCITATION_SAMPLES`).
 //!
 //! A Python callable u(t) is a `simulate::ExcitationCallback` that takes the GIL for the call
 //! only. The first exception it raises, or the first value outside [0, 1] (NaN included) it
@@ -12,11 +15,10 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
-use musclesim::integrate::trajectory::Trajectory;
 use musclesim::integrate::{ObserverAction, Stats, StepView};
 use musclesim::limits::{grid_points, round_up_3, MAX_EXCITATION_SAMPLES, MAX_SERIES_ROWS};
 use musclesim::model::Model;
-use musclesim::report::timeseries::{record_outputs, Table};
+use musclesim::report::timeseries::{output_columns, record_rows, GridSampler, Table};
 use musclesim::simulate::{
     ExcitationCallback, ExcitationFn, Motion, RunConfig, SimError, Simulator,
 };
@@ -297,18 +299,22 @@ fn motions(model: &Model, a: &SimulateArgs<'_>) -> PyResult<Vec<Motion>> {
     Ok(motions)
 }
 
+/// Output rows, one per sample time, in `output_columns` order.
+type Rows = Vec<Vec<f64>>;
+
 /// Run and sample the outputs (no Python here: called with the GIL released).
-fn simulate_table(
+fn simulate_rows(
     model: &Model,
     config: RunConfig,
     dt: f64,
     failure: &Failure,
-) -> Result<Option<(Table, Stats)>, SimError> {
+) -> Result<Option<(Rows, Stats)>, SimError> {
+    let t_end = config.t_end;
     let mut sim = Simulator::new(model, config)?;
     let mut y = sim.initial_state()?;
-    let mut traj = Trajectory::new(y.len());
+    let mut grid = GridSampler::new(dt, t_end, y.len());
     let stats = sim.run(&mut y, |v: &StepView<'_>| {
-        traj.push(v);
+        grid.observe(v);
         if failure.failed() {
             ObserverAction::Stop
         } else {
@@ -318,12 +324,16 @@ fn simulate_table(
     if failure.failed() {
         return Ok(None);
     }
-    let table = record_outputs(&mut sim, &traj, dt)?;
-    Ok(Some((table, stats)))
+    Ok(Some((record_rows(&mut sim, &grid)?, stats)))
 }
 
 /// `Model.simulate`.
-pub fn run(py: Python<'_>, model: &Model, a: &SimulateArgs<'_>) -> PyResult<SimulationResult> {
+pub fn run(
+    py: Python<'_>,
+    model: &Model,
+    outputs: &Arc<ModelOutputs>,
+    a: &SimulateArgs<'_>,
+) -> PyResult<SimulationResult> {
     let failure = Arc::new(Failure::default());
     let mut config = RunConfig::new(model, a.t_end);
     config.motions = motions(model, a)?;
@@ -331,31 +341,33 @@ pub fn run(py: Python<'_>, model: &Model, a: &SimulateArgs<'_>) -> PyResult<Simu
     config.integrator.rtol = a.rtol;
     config.integrator.atol = a.atol;
     let dt = a.output_interval;
-    let r = py.detach(|| simulate_table(model, config, dt, &failure));
+    let r = py.detach(|| simulate_rows(model, config, dt, &failure));
     if let Some(e) = failure.error(py) {
         return Err(e);
     }
-    let (table, stats) = r
+    let (rows, stats) = r
         .map_err(|e| SimulationError::new_err(e.to_string()))?
         .ok_or_else(|| SimulationError::new_err("the excitation callable failed"))?;
-    Ok(SimulationResult::new(model, table, stats, a))
+    Ok(SimulationResult {
+        outputs: Arc::clone(outputs),
+        rows,
+        stats,
+        tolerances: (a.rtol, a.atol),
+    })
 }
 
-/// The outputs of `Model.simulate`, sampled every `output_interval`: `t`, and by name every
-/// coordinate (`ankle_r`, `ankle_r.speed`, `.muscle_moment`, `.reaction`, `.acceleration`) and
-/// muscle output (`soleus.excitation`, `.activation`, `.fiber_length`, `.fiber_velocity`,
-/// `.pennation`, `.tendon_force`, `.active_fiber_force`, `.passive_fiber_force`,
-/// `.moment_arm.<coordinate>`), SI units; the columns of `musclesim simulate`.
-#[pyclass(module = "musclesim._musclesim", frozen)]
-pub struct SimulationResult {
-    table: Table,
+/// What every simulation of one model shares: the output column names
+/// (`report::timeseries::output_columns`), the header lines naming the version, the input
+/// files with their hashes, the subject and the variant, and the input paths an output may
+/// not replace.
+pub struct ModelOutputs {
+    columns: Vec<String>,
     header: Vec<String>,
-    stats: Stats,
     inputs: Vec<std::path::PathBuf>,
 }
 
-impl SimulationResult {
-    fn new(model: &Model, table: Table, stats: Stats, a: &SimulateArgs<'_>) -> Self {
+impl ModelOutputs {
+    pub fn new(model: &Model) -> Self {
         let mut header = vec![format!(
             "musclesim {} python simulate",
             musclesim::report::tables::VERSION
@@ -368,30 +380,63 @@ impl SimulationResult {
             "variant {}",
             model.variant.as_deref().unwrap_or("none")
         ));
-        header.push(format!(
-            "integrator dopri5 rtol {:e} atol {:e}; {} steps, {} derivative evaluations",
-            a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations
-        ));
-        header.push("units: s, rad, m, N, N m".into());
-        let inputs = model
-            .sources
-            .iter()
-            .map(|s| s.path.clone().into())
-            .collect();
-        SimulationResult {
-            table,
+        ModelOutputs {
+            columns: output_columns(model),
             header,
-            stats,
-            inputs,
+            inputs: model
+                .sources
+                .iter()
+                .map(|s| s.path.clone().into())
+                .collect(),
         }
+    }
+}
+
+/// The outputs of `Model.simulate`, sampled every `output_interval`: `t`, and by name every
+/// coordinate (`ankle_r`, `ankle_r.speed`, `.muscle_moment`, `.reaction`, `.acceleration`) and
+/// muscle output (`soleus.excitation`, `.activation`, `.fiber_length`, `.fiber_velocity`,
+/// `.pennation`, `.tendon_force`, `.active_fiber_force`, `.passive_fiber_force`,
+/// `.moment_arm.<coordinate>`), SI units; the columns of `musclesim simulate`.
+#[pyclass(module = "musclesim._musclesim", frozen)]
+pub struct SimulationResult {
+    outputs: Arc<ModelOutputs>,
+    rows: Vec<Vec<f64>>,
+    stats: Stats,
+    /// (rtol, atol) of the run, for the header.
+    tolerances: (f64, f64),
+}
+
+impl SimulationResult {
+    fn columns(&self) -> &[String] {
+        &self.outputs.columns
     }
 
     fn column_values(&self, i: usize) -> Vec<f64> {
-        self.table.rows.iter().map(|r| r[i]).collect()
+        self.rows.iter().map(|r| r[i]).collect()
+    }
+
+    /// The header lines of a written file: the model's, then the run's.
+    fn header(&self) -> Vec<String> {
+        let mut h = self.outputs.header.clone();
+        let (rtol, atol) = self.tolerances;
+        h.push(format!(
+            "integrator dopri5 rtol {rtol:e} atol {atol:e}; {} steps, {} derivative evaluations",
+            self.stats.accepted_steps, self.stats.rhs_evaluations
+        ));
+        h.push("units: s, rad, m, N, N m".into());
+        h
+    }
+
+    /// The outputs as a table (for writing: a copy).
+    fn table(&self) -> Table {
+        Table {
+            columns: self.outputs.columns.clone(),
+            rows: self.rows.clone(),
+        }
     }
 
     fn write(&self, path: std::path::PathBuf, text: String) -> PyResult<()> {
-        musclesim::report::output::write_file(&path, text.as_bytes(), &self.inputs)
+        musclesim::report::output::write_file(&path, text.as_bytes(), &self.outputs.inputs)
             .map_err(|e| PyOSError::new_err(e.to_string()))
     }
 }
@@ -406,8 +451,9 @@ impl SimulationResult {
 
     /// Every column name, `time` first.
     #[getter]
-    fn columns(&self) -> Vec<String> {
-        self.table.columns.clone()
+    #[pyo3(name = "columns")]
+    fn py_columns(&self) -> Vec<String> {
+        self.columns().to_vec()
     }
 
     /// Integrator work: accepted_steps, rejected_steps, rhs_evaluations.
@@ -423,8 +469,7 @@ impl SimulationResult {
     /// The column `name` as an array (KeyError when there is none).
     fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let i = self
-            .table
-            .columns
+            .columns()
             .iter()
             .position(|c| c == name)
             .ok_or_else(|| PyKeyError::new_err(name.to_string()))?;
@@ -432,18 +477,18 @@ impl SimulationResult {
     }
 
     fn __contains__(&self, name: &str) -> bool {
-        self.table.columns.iter().any(|c| c == name)
+        self.columns().iter().any(|c| c == name)
     }
 
     /// Number of samples.
     fn __len__(&self) -> usize {
-        self.table.rows.len()
+        self.rows.len()
     }
 
     /// Every column by name, as arrays.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (i, c) in self.table.columns.iter().enumerate() {
+        for (i, c) in self.columns().iter().enumerate() {
             d.set_item(c, PyArray1::from_vec(py, self.column_values(i)))?;
         }
         Ok(d)
@@ -458,19 +503,22 @@ impl SimulationResult {
 
     /// Write an OpenSim storage file (`.sto`, version 1), as `musclesim simulate` does.
     fn to_sto(&self, path: std::path::PathBuf) -> PyResult<()> {
-        self.write(path, self.table.to_sto("musclesim", &self.header, false))
+        self.write(
+            path,
+            self.table().to_sto("musclesim", &self.header(), false),
+        )
     }
 
     /// Write a CSV file with `#` header comments, as `musclesim simulate` does.
     fn to_csv(&self, path: std::path::PathBuf) -> PyResult<()> {
-        self.write(path, self.table.to_csv(&self.header))
+        self.write(path, self.table().to_csv(&self.header()))
     }
 
     fn __repr__(&self) -> String {
         format!(
             "<musclesim.SimulationResult: {} samples x {} columns>",
-            self.table.rows.len(),
-            self.table.columns.len()
+            self.rows.len(),
+            self.columns().len()
         )
     }
 }

@@ -5,13 +5,12 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use musclesim::compile::LoadOptions;
-use musclesim::integrate::trajectory::Trajectory;
 use musclesim::integrate::{self, ObserverAction, Stats, StepView};
 use musclesim::limits::{grid_points, MAX_SERIES_ROWS};
 use musclesim::model::Model;
 use musclesim::report::output::write_file;
 use musclesim::report::tables::VERSION;
-use musclesim::report::timeseries::record_outputs;
+use musclesim::report::timeseries::{record_outputs, GridSampler};
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
 use musclesim::spec::Sources;
 
@@ -329,14 +328,14 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
     let fail = |e: musclesim::simulate::SimError| CliError::Failed(e.to_string());
     let mut sim = Simulator::new(&model, cfg).map_err(fail)?;
     let mut y = sim.initial_state().map_err(fail)?;
-    let mut traj = Trajectory::new(y.len());
+    let mut grid = GridSampler::new(a.output_interval, a.t_end, y.len());
     let stats = sim
         .run(&mut y, |v: &StepView<'_>| {
-            traj.push(v);
+            grid.observe(v);
             ObserverAction::Continue
         })
         .map_err(fail)?;
-    let table = record_outputs(&mut sim, &traj, a.output_interval).map_err(fail)?;
+    let table = record_outputs(&mut sim, &grid).map_err(fail)?;
     let header = header(&model, &a, &stats);
     let text = if ext == "sto" {
         table.to_sto("musclesim", &header, false)

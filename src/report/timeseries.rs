@@ -143,19 +143,14 @@ pub fn series_csv(header: &[String], title: &str, s: &Series) -> String {
     t.to_csv(&h)
 }
 
-/// Every output of a simulation sampled every `dt` seconds from its dense solution: time,
-/// coordinates and speeds, each muscle's excitation, activation, fiber length and velocity,
-/// pennation, tendon, active and passive fiber force and moment arms, and per coordinate the
-/// net muscle moment (the paper's "joint torque": sum of r F over all muscles) and the
-/// reaction (the generalised force that holds a locked or prescribed coordinate, including the
-/// segments' inertia and gravity; 0 for free coordinates, whose acceleration is given instead).
-pub fn record_outputs(
-    sim: &mut crate::simulate::Simulator<'_>,
-    traj: &crate::integrate::Trajectory,
-    dt: f64,
-) -> Result<Table, crate::simulate::SimError> {
-    let model = sim.model();
-    let nq = model.nq();
+/// The output columns of a simulation of `model`, in the order [`record_rows`] fills them:
+/// `time`, every coordinate, every coordinate's `.speed`, per muscle its `.excitation`,
+/// `.activation`, `.fiber_length`, `.fiber_velocity`, `.pennation`, `.tendon_force`,
+/// `.active_fiber_force`, `.passive_fiber_force` and `.moment_arm.<coordinate>` per coordinate
+/// it spans, then per coordinate `.muscle_moment`, `.reaction` and `.acceleration`. They
+/// depend on the model only: a caller that simulates one model many times (the Python package)
+/// names them once.
+pub fn output_columns(model: &crate::model::Model) -> Vec<String> {
     let mut columns = vec!["time".to_string()];
     for c in &model.coordinates {
         columns.push(c.name.clone());
@@ -186,21 +181,117 @@ pub fn record_outputs(
         columns.push(format!("{}.reaction", c.name));
         columns.push(format!("{}.acceleration", c.name));
     }
-    let t_end = traj.t_end();
-    let n = if dt > 0.0 {
-        (t_end / dt).round() as usize
-    } else {
-        0
-    };
-    let mut rows = Vec::with_capacity(n + 1);
-    let mut y = vec![0.0; traj.dim()];
-    for i in 0..=n {
-        let t = (i as f64 * dt).min(t_end);
-        traj.state_at(t, &mut y);
-        let evals = sim.evaluate(t, &y)?;
+    columns
+}
+
+/// The states of a run at the output times `t_i = min(i dt, t_end)`, `i = 0..=round(t_end /
+/// dt)` (only `t = 0` when `dt` is not positive), taken from the integrator's dense output
+/// while it runs ([`GridSampler::observe`] in the observer), so that no step of the solution is
+/// kept. Each time is interpolated in the first step whose end reaches it, the step
+/// [`crate::integrate::Trajectory::state_at`] would use, so the samples are the ones a kept
+/// trajectory gives, bit for bit.
+#[derive(Clone, Debug)]
+pub struct GridSampler {
+    dt: f64,
+    t_end: f64,
+    dim: usize,
+    /// Output times not yet reached.
+    next: usize,
+    /// The last step's end state, for times past a run that stopped early.
+    last: Vec<f64>,
+    /// `dim` values per output time reached, in time order.
+    states: Vec<f64>,
+}
+
+impl GridSampler {
+    /// A sampler every `dt` seconds over [0, t_end] of a state of `dim` values.
+    pub fn new(dt: f64, t_end: f64, dim: usize) -> Self {
+        GridSampler {
+            dt,
+            t_end,
+            dim,
+            next: 0,
+            last: vec![0.0; dim],
+            // Reserved up to a modest size: a long series grows as the run reaches it.
+            states: Vec::with_capacity(dim * (Self::count(dt, t_end).min(4096) + 1)),
+        }
+    }
+
+    /// round(t_end / dt): the index of the last output time.
+    fn count(dt: f64, t_end: f64) -> usize {
+        if dt > 0.0 && t_end > 0.0 {
+            // Every caller checks the ratio against `limits::MAX_SERIES_ROWS` before the run
+            // (`limits::grid_points`); the cap keeps an unchecked one from growing without end.
+            (t_end / dt)
+                .round()
+                .min(crate::limits::MAX_SERIES_ROWS as f64) as usize
+        } else {
+            0
+        }
+    }
+
+    fn time(&self, i: usize) -> f64 {
+        (i as f64 * self.dt).min(self.t_end)
+    }
+
+    /// Take the output times that fall in this step (its end at or after them).
+    pub fn observe(&mut self, view: &crate::integrate::StepView<'_>) {
+        let n = Self::count(self.dt, self.t_end);
+        while self.next <= n {
+            let t = self.time(self.next);
+            if t > view.t_new() {
+                break;
+            }
+            let k = self.states.len();
+            self.states.resize(k + self.dim, 0.0);
+            view.interpolate(t, &mut self.states[k..]);
+            self.next += 1;
+        }
+        self.last.copy_from_slice(&view.y_new()[..self.dim]);
+    }
+
+    /// Every output time with its state: the ones the run reached, then (for a run that
+    /// stopped before `t_end`) the later ones at the last state, as a kept trajectory clamps.
+    fn samples(&self) -> impl Iterator<Item = (f64, &[f64])> {
+        let n = Self::count(self.dt, self.t_end);
+        let reached = self.states.len() / self.dim.max(1);
+        (0..=n).map(move |i| {
+            let y = if i < reached {
+                &self.states[i * self.dim..(i + 1) * self.dim]
+            } else {
+                &self.last[..]
+            };
+            (self.time(i), y)
+        })
+    }
+}
+
+/// Every output of a simulation at the sampler's times: one row per time, in the order of
+/// [`output_columns`]: time, coordinates and speeds, each muscle's excitation, activation,
+/// fiber length and velocity, pennation, tendon, active and passive fiber force and moment
+/// arms, and per coordinate the net muscle moment (the paper's "joint torque": sum of r F over
+/// all muscles) and the reaction (the generalised force that holds a locked or prescribed
+/// coordinate, including the segments' inertia and gravity; 0 for free coordinates, whose
+/// acceleration is given instead).
+pub fn record_rows(
+    sim: &mut crate::simulate::Simulator<'_>,
+    grid: &GridSampler,
+) -> Result<Vec<Vec<f64>>, crate::simulate::SimError> {
+    let model = sim.model();
+    let nq = model.nq();
+    let width: usize = 1
+        + 5 * nq
+        + model
+            .muscles
+            .iter()
+            .map(|u| 8 + u.coordinates.len())
+            .sum::<usize>();
+    let mut rows = Vec::with_capacity(GridSampler::count(grid.dt, grid.t_end).min(4096) + 1);
+    for (t, y) in grid.samples() {
+        let evals = sim.evaluate(t, y)?;
         let (qdd, react) = sim.reactions(t)?;
         let tau = sim.muscle_generalized_forces().to_vec();
-        let mut row = Vec::with_capacity(columns.len());
+        let mut row = Vec::with_capacity(width);
         row.push(t);
         row.extend_from_slice(sim.q());
         row.extend_from_slice(sim.v());
@@ -227,7 +318,19 @@ pub fn record_outputs(
         }
         rows.push(row);
     }
-    Ok(Table { columns, rows })
+    Ok(rows)
+}
+
+/// [`output_columns`] and [`record_rows`] together: the table `musclesim simulate` writes.
+pub fn record_outputs(
+    sim: &mut crate::simulate::Simulator<'_>,
+    grid: &GridSampler,
+) -> Result<Table, crate::simulate::SimError> {
+    let rows = record_rows(sim, grid)?;
+    Ok(Table {
+        columns: output_columns(sim.model()),
+        rows,
+    })
 }
 
 #[cfg(test)]
@@ -242,6 +345,55 @@ mod tests {
         };
         let back = Table::from_csv(&t.to_csv(&["made by a test".into()])).unwrap();
         assert_eq!(back, t);
+    }
+
+    /// The grid sampler takes each output time from the step a kept trajectory would use, by
+    /// the same interpolant: the samples agree bit for bit, output times on step ends included
+    /// (t = 0 and t_end always are), for a grid finer and one coarser than the steps.
+    #[test]
+    fn grid_sampler_gives_the_trajectorys_states_bit_for_bit() {
+        use crate::compile::{compile, LoadOptions};
+        use crate::integrate::{ObserverAction, Trajectory};
+        use crate::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
+        let f = crate::reproduce::ModelFiles::embedded();
+        let model = compile(&f.urdf, &f.muscles, &LoadOptions::default())
+            .unwrap()
+            .0;
+        for dt in [1e-3, 0.07, 1.0] {
+            let mut cfg = RunConfig::new(&model, 0.5);
+            cfg.motions = vec![Motion::Locked(0.1); model.nq()];
+            cfg.excitations = vec![ExcitationFn::constant(0.7); model.muscles.len()];
+            let mut sim = Simulator::new(&model, cfg).unwrap();
+            let mut y = sim.initial_state().unwrap();
+            let mut traj = Trajectory::new(y.len());
+            let mut grid = GridSampler::new(dt, 0.5, y.len());
+            sim.run(&mut y, |v| {
+                traj.push(v);
+                grid.observe(v);
+                ObserverAction::Continue
+            })
+            .unwrap();
+            let n = (0.5 / dt).round() as usize;
+            let samples: Vec<(f64, Vec<f64>)> =
+                grid.samples().map(|(t, y)| (t, y.to_vec())).collect();
+            assert_eq!(samples.len(), n + 1, "dt {dt}");
+            assert!(traj.steps() > 3);
+            let mut expect = vec![0.0; y.len()];
+            for (i, (t, got)) in samples.iter().enumerate() {
+                assert_eq!(*t, (i as f64 * dt).min(0.5));
+                traj.state_at(*t, &mut expect);
+                for (a, b) in got.iter().zip(&expect) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "dt {dt}, t {t}");
+                }
+            }
+            let (t_last, y_last) = samples.last().unwrap();
+            if *t_last == 0.5 {
+                assert_eq!(
+                    y_last, &y,
+                    "dt {dt}: the sample at t_end is the final state"
+                );
+            }
+        }
     }
 
     #[test]
