@@ -11,8 +11,9 @@ Usage:
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py            # every fixture
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py grid knee  # only some (names below)
 Fixture groups: grid (a, with the wrap tangent points), postures (b), knee (c), dynamics (d),
-swing (e), isometric (f), rules (conditional points at their range ends, moving points beyond
-their coordinate's range), muscles (every Thelen2003Muscle property as OpenSim reads it).
+swing (e), isometric (f: OpenSim's forward simulations, each experiment also written as a
+musclesim protocol file `<key>_rapid_isometric_protocols.xml`), rules (conditional points at
+their range ends, moving points beyond their coordinate's range), muscles (every Thelen2003Muscle property as OpenSim reads it).
 `scan` (not in the default set) writes nothing: it prints the largest departure of OpenSim's
 moment arm from -dL/dq on arm26 over the full shoulder range at 2 deg steps.
 Runs headless (no visualizer is created). Deterministic: same OpenSim, same bytes.
@@ -784,35 +785,55 @@ ISO_ACCURACY = (1e-9, 1e-10)
 ISO = {
     "arm26": dict(
         coordinate="r_elbow_flex", posture_deg={"r_elbow_flex": 90.0},
-        agonists=["BIClong", "BICshort", "BRA"], antagonists=["TRIlong", "TRIlat", "TRImed"],
+        agonists=["BIClong", "BICshort", "BRA"], direction=("flex", "elbow flexion", 1),
         what="elbow flexion at 90 deg (shoulder at its default 0)"),
+    # arm26 without the two muscles that wrap over ellipsoids (TRIlong: TRIlonghh, BIClong:
+    # BIClonghh), which musclesim refuses (`unimplemented-surface`): the part of arm26 that
+    # `import --muscles TRIlat,TRImed,BRA,BICshort` loads, the same experiment.
+    "arm26_no_ellipsoid": dict(
+        model="arm26", drop=["TRIlong", "BIClong"],
+        coordinate="r_elbow_flex", posture_deg={"r_elbow_flex": 90.0},
+        agonists=["BICshort", "BRA"], direction=("flex", "elbow flexion", 1),
+        what="elbow flexion at 90 deg (shoulder at its default 0), TRIlong and BIClong removed"),
     "gait2392": dict(
         coordinate="knee_angle_r",
         posture_deg={"knee_angle_r": -60.0, "hip_flexion_r": 90.0, "ankle_angle_r": 0.0},
         agonists=["rect_fem_r", "vas_med_r", "vas_int_r", "vas_lat_r"],
-        antagonists=["bifemlh_r", "bifemsh_r", "semimem_r", "semiten_r", "grac_r", "sar_r",
-                     "med_gas_r", "lat_gas_r"],
+        direction=("ext", "knee extension", 1),
         what="right knee extension at 60 deg flexion (knee_angle_r = -60 deg), hip_flexion_r "
              "90 deg, ankle neutral (0)"),
     "leg6dof9musc": dict(
         coordinate="knee_angle_r",
         posture_deg={"knee_angle_r": -60.0, "knee_angle_pat_r": -60.0, "hip_flexion_r": 90.0,
                      "ankle_angle_r": 0.0},
-        agonists=["rect_fem_r", "vas_int_r"],
-        antagonists=["bifemlh_r", "bifemsh_r", "med_gas_r"],
+        agonists=["rect_fem_r", "vas_int_r"], direction=("ext", "knee extension", 1),
         what="knee extension at 60 deg flexion (knee_angle_r = -60 deg; the patella coordinate "
              "knee_angle_pat_r at its coupled value, also -60 deg), hip_flexion_r 90 deg, ankle "
              "neutral (0)"),
 }
+# Every kept muscle that is not an agonist is an antagonist (0.05 u(t)), as musclesim's
+# protocols do when a direction lists its `agonists=` (src/protocol/mod.rs `roles`).
+
+
+def iso_source(key):
+    return ISO[key].get("model", key)
+
+
+def iso_kept(key):
+    """The muscles spanning the tested coordinate (right side on gait2392), minus `drop`."""
+    spec, src = ISO[key], iso_source(key)
+    probe, _ = load(src)
+    ms = [probe.getMuscles().get(i) for i in range(probe.getMuscles().getSize())]
+    return [m.getName() for m in ms
+            if spec["coordinate"] in spanned(probe, src, m)
+            and (src != "gait2392" or m.getName().endswith("_r"))
+            and m.getName() not in spec.get("drop", [])]
 
 
 def iso_model(key):
     spec = ISO[key]
-    model = osim.Model(os.path.join(SRC, MODELS[key]))
-    probe, _ = load(key)
-    keep = [probe.getMuscles().get(i).getName() for i in range(probe.getMuscles().getSize())
-            if spec["coordinate"] in spanned(probe, key, probe.getMuscles().get(i))
-            and (key != "gait2392" or probe.getMuscles().get(i).getName().endswith("_r"))]
+    model = osim.Model(os.path.join(SRC, MODELS[iso_source(key)]))
+    keep = iso_kept(key)
     fs = model.updForceSet()
     for i in reversed(range(fs.getSize())):
         if fs.get(i).getName() not in keep:
@@ -828,10 +849,8 @@ def iso_model(key):
     for name in keep:
         if name in spec["agonists"]:
             expr = f"1 - exp(-x / {ISO_TAU})"
-        elif name in spec["antagonists"]:
-            expr = f"{ISO_ANTAGONIST} * (1 - exp(-x / {ISO_TAU}))"
         else:
-            expr = "0"
+            expr = f"{ISO_ANTAGONIST} * (1 - exp(-x / {ISO_TAU}))"
         ctrl.addActuator(model.getMuscles().get(name))
         ctrl.prescribeControlForActuator(name, osim.ExpressionBasedFunction(expr, ["x"]))
     model.addController(ctrl)
@@ -849,7 +868,7 @@ def iso_run(key, accuracy):
     model.equilibrateMuscles(state)
     # Moment arms on a fresh, unlocked copy of the file at the same posture (constant: nothing
     # moves). Unlocking the locked state instead gives NaN on leg6dof9musc (its coupler).
-    probe, pstate = load(key)
+    probe, pstate = load(iso_source(key))
     set_coupled(probe, pstate, {c: cs.get(c).getValue(state) for c in coord_names(model)})
     arms = [probe.getMuscles().get(n).computeMomentArm(pstate, probe.getCoordinateSet().get(
         spec["coordinate"])) for n in names]
@@ -879,17 +898,20 @@ def fixture_isometric(key):
     (names, initial, rows), (_, _, check) = (iso_run(key, a) for a in ISO_ACCURACY)
     peak = max(abs(r_[1]) for r_ in rows)
     dm = max(abs(a[1] - b[1]) for a, b in zip(rows, check))
-    others = [n for n in names if n not in spec["agonists"] + spec["antagonists"]]
+    antagonists = [n for n in names if n not in spec["agonists"]]
+    dropped = spec.get("drop", [])
     head = [
-        f"{MODELS[key]}: rapid isometric {spec['what']}; every coordinate locked (Coordinate",
+        f"{MODELS[iso_source(key)]}: rapid isometric {spec['what']}; every coordinate locked "
+        "(Coordinate",
         "default_locked) at its default value except " + ", ".join(
             f"{c} = {v} deg" for c, v in spec["posture_deg"].items()) + " (pelvis at its defaults).",
         f"Kept muscles: those spanning {spec['coordinate']} (the others removed from the ForceSet:",
-        "with every coordinate locked they cannot affect this moment).",
+        "with every coordinate locked they cannot affect this moment)"
+        + (f"; also removed: {' '.join(dropped)}." if dropped else "."),
         f"Excitation (PrescribedController, ExpressionBasedFunction of t): u(t) = 1 - exp(-t / "
         f"{ISO_TAU}) on the agonists {' '.join(spec['agonists'])};",
-        f"{ISO_ANTAGONIST} u(t) on the antagonists {' '.join(spec['antagonists'])}; 0 on "
-        f"{' '.join(others) if others else '(none)'}.",
+        f"{ISO_ANTAGONIST} u(t) on every other kept muscle (antagonists): {' '.join(antagonists)}.",
+        f"The same experiment in musclesim's protocol format: {key}_rapid_isometric_protocols.xml.",
         "Muscles: Thelen2003Muscle exactly as in the file (no property changed; the file sets none",
         "of minimum_activation, default_activation, fv_linear_extrap_threshold,",
         "maximum_pennation_angle, so OpenSim 4.6's defaults 0.01, 0.05, 0.95, acos(0.1) apply;",
@@ -913,7 +935,48 @@ def fixture_isometric(key):
         "tendon force (N) after equilibrateMuscles, path length (m), moment arm (m)."],
         ["muscle", "default_activation", "activation", "fiber_length_m", "tendon_force_n",
          "length_m", "moment_arm_m"], [[i[0]] + [r(x) for x in i[1:]] for i in initial])
+    write_iso_protocol(key)
     print(f"isometric {key}: peak {peak:.6f} N m, accuracy re-run max diff {dm:.3e} N m")
+
+
+def write_iso_protocol(key):
+    """The fixture's experiment as a musclesim protocol file (README "Protocol file"): every
+    independent, non-base coordinate of the kept side held at the fixture's posture (or its
+    default), the tested one at its angle, the agonists named, everyone else an antagonist."""
+    spec, src = ISO[key], iso_source(key)
+    model, _ = load(src)
+    cs = model.getCoordinateSet()
+    name, label, sign = spec["direction"]
+    holds = []
+    for c in varied_coords(model, src):
+        if c == spec["coordinate"]:
+            continue
+        deg = spec["posture_deg"].get(c, math.degrees(cs.get(c).getDefaultValue()))
+        holds.append(f'  <hold joint="{c}" angle_deg="{deg!r}"/>')
+    text = "\n".join([
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f"<!-- generated by {GENERATOR}:",
+        f"     the experiment of {key}_rapid_isometric.csv for `musclesim import` of",
+        f"     {MODELS[src]}: {spec['what']}. -->",
+        '<musclesim-protocols format="2" muscles="muscles.xml">',
+        '  <integrator method="dopri5" rtol="1e-9" atol="1e-11" output_interval="0.001"/>',
+        *holds,
+        f'  <direction name="{name}" label="{label}" joint="{spec["coordinate"]}" sign="{sign}"',
+        f'             agonists="{" ".join(spec["agonists"])}"/>',
+        f'  <protocol name="rapid_isometric" kind="rapid_isometric" duration="{ISO_T!r}" '
+        'torque="raw">',
+        f'    <test direction="{name}" angle_deg="{spec["posture_deg"][spec["coordinate"]]!r}"/>',
+        f'    <agonists><filtered_step start="0" tau="{ISO_TAU!r}" amplitude="1"/></agonists>',
+        f'    <antagonists><filtered_step start="0" tau="{ISO_TAU!r}" '
+        f'amplitude="{ISO_ANTAGONIST!r}"/></antagonists>',
+        "  </protocol>",
+        "</musclesim-protocols>",
+        "",
+    ])
+    path = os.path.join(OUT, f"{key}_rapid_isometric_protocols.xml")
+    with open(path, "w") as f:
+        f.write(text)
+    print(f"wrote {os.path.relpath(path, ROOT)} ({os.path.getsize(path)} bytes)")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -15,11 +15,11 @@ use nalgebra::Vector3;
 
 use super::cli::{run, text};
 
-fn root() -> PathBuf {
+pub(super) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn options(selection: Selection, weld_base: bool) -> ImportOptions {
+pub(super) fn options(selection: Selection, weld_base: bool) -> ImportOptions {
     ImportOptions {
         selection,
         locks: Vec::new(),
@@ -32,7 +32,7 @@ fn options(selection: Selection, weld_base: bool) -> ImportOptions {
     }
 }
 
-fn import_model(name: &str, o: &ImportOptions) -> Imported {
+pub(super) fn import_model(name: &str, o: &ImportOptions) -> Imported {
     let path = root().join("tests/data/opensim_models").join(name);
     let text = std::fs::read_to_string(&path).unwrap();
     let osim = musclesim::osim::parse(name, &text).unwrap_or_else(|d| panic!("{d}"));
@@ -45,7 +45,7 @@ fn tree_of(imported: &Imported) -> Tree {
 }
 
 /// A fixture CSV as rows of named fields (after the `#` header).
-fn fixture(name: &str) -> Vec<BTreeMap<String, String>> {
+pub(super) fn fixture(name: &str) -> Vec<BTreeMap<String, String>> {
     let text =
         std::fs::read_to_string(root().join("tests/data/opensim/models").join(name)).unwrap();
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
@@ -65,7 +65,7 @@ fn fixture(name: &str) -> Vec<BTreeMap<String, String>> {
         .collect()
 }
 
-fn f(row: &BTreeMap<String, String>, col: &str) -> f64 {
+pub(super) fn f(row: &BTreeMap<String, String>, col: &str) -> f64 {
     row[col].parse().unwrap()
 }
 
@@ -75,7 +75,7 @@ fn q_of(tree: &Tree, values: &BTreeMap<String, f64>) -> Vec<f64> {
     names.iter().map(|n| values[n]).collect()
 }
 
-fn postures(model: &str) -> Vec<BTreeMap<String, f64>> {
+pub(super) fn postures(model: &str) -> Vec<BTreeMap<String, f64>> {
     fixture(&format!("{model}_postures.csv"))
         .iter()
         .map(|r| {

@@ -8,6 +8,7 @@ mod fuzz_regressions;
 mod geometry;
 mod golden_cells;
 mod import;
+mod import_agreement;
 mod inspect;
 mod layers;
 mod limits;

@@ -109,7 +109,7 @@ const TEXT_COLUMNS: [&str; 14] = [
 const SHAPE_COLUMNS: [&str; 5] = ["radius", "length", "a", "b", "c"];
 
 /// (file, rows): every fixture the script writes, with its row count.
-const FILES: [(&str, usize); 40] = [
+const FILES: [(&str, usize); 42] = [
     ("leg6dof9musc_knee_sweep.csv", 261 * 5),
     ("leg6dof9musc_knee_kinematics.csv", 261),
     ("arm26_muscles.csv", 6),
@@ -148,6 +148,9 @@ const FILES: [(&str, usize); 40] = [
     ("gait2392_knee_swing.csv", 1001),
     ("arm26_rapid_isometric.csv", 1001),
     ("arm26_rapid_isometric_initial.csv", 6),
+    // arm26 without TRIlong and BIClong (their ellipsoid wraps are not implemented)
+    ("arm26_no_ellipsoid_rapid_isometric.csv", 1001),
+    ("arm26_no_ellipsoid_rapid_isometric_initial.csv", 4),
     ("gait2392_rapid_isometric.csv", 1001),
     ("gait2392_rapid_isometric_initial.csv", 13),
     ("leg6dof9musc_rapid_isometric.csv", 1001),
@@ -688,10 +691,11 @@ fn knee_swing_conserves_energy_to_the_integrators_tolerance() {
 fn rapid_isometric_moment_is_the_sum_of_moment_arm_times_tendon_force() {
     for (model, agonists, peak) in [
         ("arm26", &["BIClong", "BICshort", "BRA"][..], 63.008),
+        ("arm26_no_ellipsoid", &["BICshort", "BRA"][..], 36.976),
         (
             "gait2392",
             &["rect_fem_r", "vas_med_r", "vas_int_r", "vas_lat_r"][..],
-            178.81,
+            178.83,
         ),
         ("leg6dof9musc", &["rect_fem_r", "vas_int_r"][..], 217.96),
     ] {
