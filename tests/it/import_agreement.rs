@@ -187,7 +187,7 @@ fn leg6dof9musc_lengths_and_moment_arms_match_opensim() {
 #[test]
 fn arm26_whole_is_refused_naming_its_two_ellipsoids() {
     let imported = import_model("arm26.osim", &options(Selection::All, false));
-    let e = compile(
+    let result = compile(
         &TextSource {
             name: imported.urdf_name.clone(),
             text: imported.urdf.clone(),
@@ -197,10 +197,11 @@ fn arm26_whole_is_refused_naming_its_two_ellipsoids() {
             text: imported.muscles.clone(),
         },
         &LoadOptions::default(),
-    )
-    .err()
-    .expect("arm26 with its ellipsoid wraps is refused")
-    .to_string();
+    );
+    let Err(d) = result else {
+        panic!("arm26 with its ellipsoid wraps loaded");
+    };
+    let e = d.to_string();
     assert!(e.contains("unimplemented-surface"), "{e}");
     assert!(
         e.contains("`TRIlonghh`") && e.contains("`BIClonghh`"),
