@@ -770,11 +770,14 @@ pub struct ReferenceRow {
     pub muscle: String,
     /// Moment arm, m.
     pub moment_arm: f64,
+    /// Musculotendon length, m, when the table has a length column.
+    pub length: Option<f64>,
 }
 
 /// Read a reference moment-arm CSV: `#` lines are comments, the first other line is the header
-/// with a `muscle` column, a `moment_arm_m` column and an angle column (the first whose name
-/// ends in `_deg`, else in `_rad`). Errors name the line.
+/// with a `muscle` column, a `moment_arm_m` column, an angle column (the first whose name
+/// ends in `_deg`, else in `_rad`) and optionally a musculotendon length column (`length_m`,
+/// else `mt_length_m` as `inspect --csv` writes it). Errors name the line.
 pub fn parse_moment_arm_reference(text: &str) -> Result<Vec<ReferenceRow>, String> {
     let mut lines = text
         .lines()
@@ -796,6 +799,7 @@ pub fn parse_moment_arm_reference(text: &str) -> Result<Vec<ReferenceRow>, Strin
             1.0,
         ),
     };
+    let length = find("length_m").or_else(|| find("mt_length_m"));
     let mut rows = Vec::new();
     for (ln, line) in lines {
         let f: Vec<&str> = line.split(',').map(str::trim).collect();
@@ -815,6 +819,7 @@ pub fn parse_moment_arm_reference(text: &str) -> Result<Vec<ReferenceRow>, Strin
                 .ok_or_else(|| format!("line {}: no muscle name", ln + 1))?
                 .to_string(),
             moment_arm: get(arm, "moment_arm_m")?,
+            length: length.map(|i| get(i, cols[i])).transpose()?,
         });
     }
     Ok(rows)
@@ -834,6 +839,17 @@ pub struct MomentArmComparison {
     pub at: f64,
     /// Largest |reference| moment arm, m (for a relative figure).
     pub max_reference: f64,
+    /// Largest |ours - reference| musculotendon length, m, and where it is (rad), when the
+    /// reference has lengths.
+    pub length: Option<(f64, f64)>,
+}
+
+impl MomentArmComparison {
+    /// The largest difference of either kind, m: what `inspect --tolerance` bounds.
+    pub fn worst(&self) -> f64 {
+        self.length
+            .map_or(self.max_difference, |(d, _)| d.max(self.max_difference))
+    }
 }
 
 /// Compare the moment arms of every muscle of `model` about coordinate `joint`, at the posture
@@ -864,6 +880,7 @@ pub fn compare_moment_arms(
             max_difference: 0.0,
             at: f64::NAN,
             max_reference: 0.0,
+            length: None,
         };
         for r in rows.iter().filter(|r| r.muscle == reference) {
             q[joint] = r.angle;
@@ -874,6 +891,13 @@ pub fn compare_moment_arms(
             if !(d <= cmp.max_difference) || cmp.at.is_nan() {
                 cmp.max_difference = d;
                 cmp.at = r.angle;
+            }
+            if let Some(l) = r.length {
+                // A NaN difference (never expected) wins, as for the moment arms.
+                let dl = (data.length(m) - l).abs();
+                if cmp.length.is_none_or(|(worst, _)| !(dl <= worst)) {
+                    cmp.length = Some((dl, r.angle));
+                }
             }
         }
         if cmp.points > 0 {

@@ -402,7 +402,7 @@ pub fn compile_urdf_mimic(
         subject: model_subject(&crate::subject::Subject {
             age: None,
             sex: None,
-            height: f64::NAN,
+            height: None,
             mass: None,
             length_scale: 1.0,
             mass_scale: 1.0,

@@ -65,8 +65,8 @@ pub struct Coordinate {
 pub struct Subject {
     pub age: Option<String>,
     pub sex: Option<String>,
-    /// Body height, m.
-    pub height: f64,
+    /// Body height, m; `None` when not given (JSON `null`; printed "height: not given").
+    pub height: Option<f64>,
     /// Body mass, kg, when known.
     pub mass: Option<f64>,
     /// k = height / reference height: every length was multiplied by it.
@@ -107,6 +107,49 @@ pub struct Model {
 impl Model {
     pub fn nq(&self) -> usize {
         self.coordinates.len()
+    }
+
+    /// Where every coordinate sits when nothing holds, tests, prescribes or sets it, rad or m:
+    /// 0 (neither the URDF nor the muscle file holds a default coordinate value yet). The one
+    /// place of that rule: protocols, `inspect`, `simulate` and `dynamics` start from it.
+    pub fn default_q(&self) -> Vec<f64> {
+        vec![0.0; self.nq()]
+    }
+
+    /// "gravity (0, -9.81, 0) m/s^2 (world frame)": the gravity in force, for headers.
+    pub fn gravity_text(&self) -> String {
+        let g = self.gravity;
+        format!("gravity ({}, {}, {}) m/s^2 (world frame)", g.x, g.y, g.z)
+    }
+
+    /// "shoulder = 0 deg, slide = 0 m" for coordinates `which` at `q` (degrees for revolute
+    /// ones, shortest round-trip digits); "none" when `which` is empty.
+    pub fn coordinates_text(&self, q: &[f64], which: &[usize]) -> String {
+        let parts: Vec<String> = which
+            .iter()
+            .filter_map(|&i| Some((self.coordinates.get(i)?, *q.get(i)?)))
+            .map(|(c, v)| {
+                if c.revolute {
+                    format!("{} = {} deg", c.name, v.to_degrees())
+                } else {
+                    format!("{} = {v} m", c.name)
+                }
+            })
+            .collect();
+        if parts.is_empty() {
+            "none".into()
+        } else {
+            parts.join(", ")
+        }
+    }
+
+    /// The header line of coordinates that sit at their default value ([`Model::default_q`]):
+    /// "coordinates at their default value (DOING): shoulder = 0 deg".
+    pub fn defaults_text(&self, which: &[usize], doing: &str) -> String {
+        format!(
+            "coordinates at their default value ({doing}): {}",
+            self.coordinates_text(&self.default_q(), which)
+        )
     }
 
     pub fn coordinate(&self, name: &str) -> Option<CoordinateId> {

@@ -105,10 +105,14 @@ pub fn scale_spec(
     // The sources as the simulator sees them; every problem of theirs is reported from here.
     let (original, _) = compile::compile_spec(spec, opts)?;
     let file = &spec.muscles.file;
-    let Some(rules) = &file.subjects else {
+    if file.subjects.is_none() && file.subject.is_some() {
         return Err(no_subject_rules(&spec.muscles.source));
-    };
-    let reference_height = rules.reference_height.value;
+    }
+    // The reference height the subject was resolved with (`subject::Reference`).
+    let reference_height = opts
+        .subject
+        .reference_height
+        .or(file.subjects.as_ref().map(|r| r.reference_height.value));
     let base_variant = opts.variant.clone().unwrap_or_else(|| "none".into());
     let base = subject::resolve(file, &opts.subject, Some(&base_variant), &opts.overrides)?;
     let kept = kept_variants(file, opts)?;
@@ -241,7 +245,7 @@ struct Header<'a> {
     urdf: &'a TextSource,
     muscles: &'a TextSource,
     subject: &'a Subject,
-    reference_height: f64,
+    reference_height: Option<f64>,
     overrides: &'a [Override],
     variant: Option<&'a str>,
     kept: Vec<&'a str>,
@@ -272,15 +276,23 @@ impl Header<'_> {
             .map(|m| format!(", body mass {m:?} kg"))
             .unwrap_or_default();
         out.push(format!(
-            "Subject: age group {}, sex {}, height {:?} m{mass}.",
+            "Subject: age group {}, sex {}, {}{mass}.",
             s.age.as_deref().unwrap_or("(none)"),
             s.sex.as_deref().unwrap_or("(none)"),
             s.height
+                .map(|h| format!("height {h:?} m"))
+                .unwrap_or_else(|| "height: not given".into())
         ));
-        out.push(format!(
-            "  Lengths scaled by k = {:?} / {:?} = {:?}; masses by {:?}; inertias by the mass ratio x k^2.",
-            s.height, self.reference_height, s.length_scale, s.mass_scale
-        ));
+        out.push(match (s.height, self.reference_height) {
+            (Some(h), Some(h0)) => format!(
+                "  Lengths scaled by k = {h:?} / {h0:?} = {:?}; masses by {:?}; inertias by the mass ratio x k^2.",
+                s.length_scale, s.mass_scale
+            ),
+            _ => format!(
+                "  No reference height: lengths unscaled (k = {:?}); masses by {:?}.",
+                s.length_scale, s.mass_scale
+            ),
+        });
         if self.overrides.is_empty() {
             out.push("Command-line overrides: none.".into());
         } else {
@@ -681,8 +693,8 @@ fn write_muscles(
     if let Some(x) = &s.sex {
         let _ = write!(rec, " sex=\"{}\"", attr(x));
     }
-    if s.height.is_finite() {
-        let _ = write!(rec, " height=\"{}\"", num(s.height));
+    if let Some(h) = s.height {
+        let _ = write!(rec, " height=\"{}\"", num(h));
     }
     if let Some(m) = s.mass.filter(|m| m.is_finite()) {
         let _ = write!(rec, " mass=\"{}\"", num(m));
@@ -943,6 +955,7 @@ mod tests {
                 sex: Some("m".into()),
                 height: Some(1.93),
                 mass: Some(91.0),
+                reference_height: None,
             },
         ] {
             let opts = LoadOptions {

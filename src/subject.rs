@@ -36,6 +36,10 @@ pub struct SubjectRequest {
     pub height: Option<f64>,
     /// Body mass, kg.
     pub mass: Option<f64>,
+    /// Body height the model's geometry and parameters are written for, m: replaces the
+    /// `<subjects reference_height>` of the file, and lets `height` scale a model without
+    /// `<subjects>`.
+    pub reference_height: Option<f64>,
 }
 
 impl SubjectRequest {
@@ -56,8 +60,9 @@ impl SubjectRequest {
 pub struct Subject {
     pub age: Option<String>,
     pub sex: Option<String>,
-    /// Body height, m.
-    pub height: f64,
+    /// Body height, m; `None` when not given (a model without `<subjects>` describes one
+    /// subject of unknown height).
+    pub height: Option<f64>,
     /// Body mass, kg, when known.
     pub mass: Option<f64>,
     /// k = height / reference height: every length is multiplied by it.
@@ -67,7 +72,7 @@ pub struct Subject {
 }
 
 impl Subject {
-    /// "young male, 1.75 m".
+    /// "young male 1.75 m"; "height: not given" in place of the height when it is unknown.
     pub fn label(&self) -> String {
         let mut parts = Vec::new();
         if let Some(a) = &self.age {
@@ -76,8 +81,16 @@ impl Subject {
         if let Some(s) = &self.sex {
             parts.push(s.clone());
         }
-        parts.push(format!("{:.2} m", self.height));
+        parts.push(height_text(self.height));
         parts.join(" ")
+    }
+}
+
+/// A height as every output prints it: "1.75 m", or "height: not given".
+pub fn height_text(height: Option<f64>) -> String {
+    match height {
+        Some(h) => format!("{h:.2} m"),
+        None => "height: not given".into(),
     }
 }
 
@@ -344,30 +357,79 @@ fn pick_group(
     Err(())
 }
 
+/// The subject the model's geometry and parameters are written for: `<subjects
+/// reference_height reference_mass mass_exponent>`, or `--reference-height` (which replaces the
+/// file's reference height, and is the only one of a model without `<subjects>`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    /// Body height of the reference subject, m; `None`: not given (no height scaling).
+    pub height: Option<f64>,
+    /// Body mass of the reference subject, kg.
+    pub mass: Option<f64>,
+    /// Masses scale by k^mass_exponent when no body mass is given.
+    pub mass_exponent: f64,
+}
+
+impl Reference {
+    /// The file's rules, with the request's reference height in place of the file's.
+    fn of(rules: &SubjectRules, request: &SubjectRequest) -> Self {
+        Reference {
+            height: request
+                .reference_height
+                .or(Some(rules.reference_height.value)),
+            mass: rules.reference_mass.as_ref().map(|m| m.value),
+            mass_exponent: rules.mass_exponent.value,
+        }
+    }
+}
+
+/// The scales of one subject: height (when known), k, body mass (when known), mass scale.
+pub type Scales = (Option<f64>, f64, Option<f64>, f64);
+
 /// Height, length scale k and mass scale of the subject: the requested height, else the sex's
-/// height, else the reference height; a requested body mass over the reference mass, else
-/// k^mass_exponent.
+/// height, else the reference height (else unknown, k = 1); a requested body mass over the
+/// reference mass, else k^mass_exponent. A height to scale to without a reference height is
+/// the error `no-reference-height`.
 pub fn subject_scales(
-    rules: &SubjectRules,
+    reference: &Reference,
     request: &SubjectRequest,
     sex_height: Option<f64>,
     file_name: &str,
     d: &mut Diagnostics,
-) -> Option<(f64, f64, Option<f64>, f64)> {
+) -> Option<Scales> {
     let err = |code: &'static str, msg: String| Diagnostic::error(code, None, msg);
-    let height = request
-        .height
-        .or(sex_height)
-        .unwrap_or(rules.reference_height.value);
-    if !(height > 0.0 && height.is_finite()) {
-        d.push(
-            err("bad-height", format!("height {height} m is not positive"))
-                .with_expected("a positive height in m"),
-        );
-        return None;
+    let asked = request.height.or(sex_height);
+    for h in [asked, reference.height].into_iter().flatten() {
+        if !(h > 0.0 && h.is_finite()) {
+            d.push(
+                err("bad-height", format!("height {h} m is not positive"))
+                    .with_expected("a positive height in m"),
+            );
+            return None;
+        }
     }
-    let k = height / rules.reference_height.value;
-    let (mass, mass_scale) = match (request.mass, &rules.reference_mass) {
+    let k = match (asked, reference.height) {
+        (Some(h), Some(h0)) => h / h0,
+        (Some(h), None) => {
+            d.push(
+                err(
+                    "no-reference-height",
+                    format!(
+                        "{file_name} gives no reference height (`<subjects reference_height>`), \
+                         so it cannot be scaled to a height of {h} m"
+                    ),
+                )
+                .with_hint(
+                    "give the height the model is written for with --reference-height H0 \
+                     (m), or add <subjects reference_height=\"H0\"> to the muscle file",
+                ),
+            );
+            return None;
+        }
+        (None, _) => 1.0,
+    };
+    let height = asked.or(reference.height);
+    let (mass, mass_scale) = match (request.mass, reference.mass) {
         (Some(m), _) if !(m > 0.0 && m.is_finite()) => {
             d.push(
                 err("bad-mass", format!("body mass {m} kg is not positive"))
@@ -375,7 +437,7 @@ pub fn subject_scales(
             );
             return None;
         }
-        (Some(m), Some(rm)) => (Some(m), m / rm.value),
+        (Some(m), Some(rm)) => (Some(m), m / rm),
         (Some(_), None) => {
             d.push(err(
                 "no-reference-mass",
@@ -384,11 +446,51 @@ pub fn subject_scales(
             return None;
         }
         (None, rm) => {
-            let s = k.powf(rules.mass_exponent.value);
-            (rm.as_ref().map(|rm| rm.value * s), s)
+            let s = k.powf(reference.mass_exponent);
+            (rm.map(|rm| rm * s), s)
         }
     };
     Some((height, k, mass, mass_scale))
+}
+
+/// A model without `<subjects>` and without a `<subject>` record is one subject of unknown
+/// height; `--height` with `--reference-height` scales it (masses by k^3), and an age group or
+/// sex is the error `no-subject-rules`.
+fn generic_subject(
+    file: &MuscleFile,
+    request: &SubjectRequest,
+    d: &mut Diagnostics,
+) -> Option<Subject> {
+    if request.age.is_some() || request.sex.is_some() {
+        d.push(
+            Diagnostic::error(
+                "no-subject-rules",
+                None,
+                format!(
+                    "{} has no subject rules (`<subjects>`): an age group or sex cannot be \
+                     applied to it",
+                    file.index.file()
+                ),
+            )
+            .with_hint("drop --age and --sex; --height with --reference-height scales any model"),
+        );
+        return None;
+    }
+    let reference = Reference {
+        height: request.reference_height,
+        mass: None,
+        mass_exponent: 3.0,
+    };
+    let (height, k, mass, mass_scale) =
+        subject_scales(&reference, request, None, file.index.file(), d)?;
+    Some(Subject {
+        age: None,
+        sex: None,
+        height,
+        mass,
+        length_scale: k,
+        mass_scale,
+    })
 }
 
 /// The subject of a file without rules (one written by `scale`): its record, unscaled; asking
@@ -424,7 +526,7 @@ fn recorded_subject(file: &MuscleFile, request: &SubjectRequest, d: &mut Diagnos
     Subject {
         age: rec.and_then(|s| s.age.clone()),
         sex: rec.and_then(|s| s.sex.clone()),
-        height: rec.and_then(|s| s.height).unwrap_or(f64::NAN),
+        height: rec.and_then(|s| s.height),
         mass: rec.and_then(|s| s.mass),
         length_scale: 1.0,
         mass_scale: 1.0,
@@ -468,7 +570,9 @@ fn apply_subject_rules(
     }
     let sex_height = sex.and_then(|g| g.height.as_ref().map(|h| h.value));
     let file_name = file.index.file().to_string();
-    let (height, k, mass, mass_scale) = subject_scales(rules, request, sex_height, &file_name, d)?;
+    let reference = Reference::of(rules, request);
+    let (height, k, mass, mass_scale) =
+        subject_scales(&reference, request, sex_height, &file_name, d)?;
     Some(Subject {
         age: age.map(|g| g.name.value.clone()),
         sex: sex.map(|g| g.name.value.clone()),
@@ -510,6 +614,9 @@ pub fn resolve(
     }
     let mut notes = Vec::new();
     let subject = match &file.subjects {
+        None if file.subject.is_none() => {
+            generic_subject(file, request, &mut d).ok_or_else(|| d.clone())?
+        }
         None => recorded_subject(file, request, &mut d),
         Some(rules) => {
             let s = apply_subject_rules(
@@ -659,24 +766,19 @@ mod tests {
     fn height_scales_lengths_and_masses() {
         let f = file();
         let rules = f.subjects.as_ref().unwrap();
+        let young = request("young", "male", None);
+        let reference = Reference::of(rules, &young);
         let mut d = Diagnostics::new();
-        let (h, k, mass, ms) = subject_scales(
-            rules,
-            &request("young", "male", None),
-            Some(1.62),
-            "m",
-            &mut d,
-        )
-        .unwrap();
-        assert_eq!((h, k), (1.62, 1.62 / 1.75));
+        let (h, k, mass, ms) = subject_scales(&reference, &young, Some(1.62), "m", &mut d).unwrap();
+        assert_eq!((h, k), (Some(1.62), 1.62 / 1.75));
         assert_eq!(ms, k.powf(3.0));
         assert_eq!(mass, Some(75.16 * k.powf(3.0)));
         let with_mass = SubjectRequest {
             mass: Some(60.0),
             ..request("young", "male", Some(1.9))
         };
-        let (h, _, mass, ms) = subject_scales(rules, &with_mass, None, "m", &mut d).unwrap();
-        assert_eq!((h, mass, ms), (1.9, Some(60.0), 60.0 / 75.16));
+        let (h, _, mass, ms) = subject_scales(&reference, &with_mass, None, "m", &mut d).unwrap();
+        assert_eq!((h, mass, ms), (Some(1.9), Some(60.0), 60.0 / 75.16));
         let r = resolve(&f, &request("young", "female", None), Some("none"), &[]).unwrap();
         assert_eq!(soleus(&r).l0, 0.030 * (1.62 / 1.75));
         assert_eq!(soleus(&r).tendon_slack, TendonSlack::Ratio(8.8));

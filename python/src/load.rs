@@ -48,6 +48,7 @@ impl Request {
                 sex: self.sex.clone(),
                 height: self.height,
                 mass: self.mass,
+                reference_height: None,
             },
             variant: self.variant.clone(),
             ..Default::default()

@@ -72,7 +72,11 @@ impl From<LoadError> for CliError {
 
 impl SubjectArgs {
     pub fn request(&self) -> Result<SubjectRequest, CliError> {
-        for (name, v) in [("--height", self.height), ("--mass", self.mass)] {
+        for (name, v) in [
+            ("--height", self.height),
+            ("--reference-height", self.reference_height),
+            ("--mass", self.mass),
+        ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(CliError::Usage(format!(
@@ -81,7 +85,11 @@ impl SubjectArgs {
                 }
             }
         }
-        if let Some(h) = self.height {
+        for (name, h) in [
+            ("--height", self.height),
+            ("--reference-height", self.reference_height),
+        ] {
+            let Some(h) = h else { continue };
             let (lo, hi) = limits::SUBJECT_HEIGHT_M;
             if !(lo..=hi).contains(&h) {
                 let hint = [(100.0, "centimetres"), (1000.0, "millimetres")]
@@ -90,7 +98,7 @@ impl SubjectArgs {
                     .map(|(k, unit)| format!(" (in {unit}? did you mean {} m?)", h / k))
                     .unwrap_or_default();
                 return Err(CliError::Usage(format!(
-                    "--height {h} is not a plausible body height: --height is in metres, from {lo} to {hi}{hint}"
+                    "{name} {h} is not a plausible body height: {name} is in metres, from {lo} to {hi}{hint}"
                 )));
             }
         }
@@ -112,6 +120,7 @@ impl SubjectArgs {
             sex: self.sex.clone(),
             height: self.height,
             mass: self.mass,
+            reference_height: self.reference_height,
         })
     }
 }
@@ -191,6 +200,19 @@ pub fn parse_joint_list(
     what: &str,
 ) -> Result<Vec<f64>, CliError> {
     values::parse_joint_list(text, names, what).map_err(CliError::Usage)
+}
+
+/// The coordinates a `joint=value,...` list (`--q`, `--posture`; already checked by
+/// [`parse_joint_list`]) does not name: they sit at their default value.
+pub fn not_named(model: &Model, list: Option<&str>) -> Vec<usize> {
+    let named: Vec<&str> = list
+        .unwrap_or("")
+        .split(',')
+        .map(|item| item.split_once('=').map_or(item, |(n, _)| n).trim())
+        .collect();
+    (0..model.nq())
+        .filter(|&i| !named.contains(&model.coordinates[i].name.as_str()))
+        .collect()
 }
 
 pub fn parse_assignment<'a>(item: &'a str, what: &str) -> Result<(&'a str, f64), CliError> {

@@ -11,7 +11,7 @@ use musclesim::model::dynamics as model_dynamics;
 use musclesim::model::{fwd_position, fwd_velocity, Data, Model};
 use musclesim::spec::Sources;
 
-use super::args::{load_urdf_or_model, parse_joint_list, parse_vector3, CliError};
+use super::args::{load_urdf_or_model, not_named, parse_joint_list, parse_vector3, CliError};
 use super::SubjectArgs;
 
 pub struct Options {
@@ -140,10 +140,12 @@ fn to_json(model: &Model, data: &Data, s: &State, r: &Results) -> Value {
     out
 }
 
-fn print_text(model: &Model, data: &Data, r: &Results) {
+fn print_text(model: &Model, data: &Data, r: &Results, at_default: &[usize]) {
     let names = model.coordinate_names();
     println!("joints: {}", names.join(", "));
     println!("{}", model.coupling_note);
+    println!("{}", model.gravity_text());
+    println!("{}", model.defaults_text(at_default, "not given by --q"));
     println!("links (world position, m):");
     for (i, b) in model.tree.bodies().iter().enumerate() {
         let p = &data.kinematics().world_pose[i].translation;
@@ -213,8 +215,13 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
         refuse_dependent(&model, text, flag)?;
         parse_joint_list(text, &names, flag)
     };
+    let mut q = list(o.q.as_deref(), "--q")?;
+    let default = model.default_q();
+    for i in not_named(&model, o.q.as_deref()) {
+        q[i] = default[i];
+    }
     let s = State {
-        q: list(o.q.as_deref(), "--q")?,
+        q,
         v: list(o.v.as_deref(), "--v")?,
         a: list(o.a.as_deref(), "--a")?,
         tau: list(o.tau.as_deref(), "--tau")?,
@@ -227,7 +234,7 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
         let out = to_json(&model, &data, &s, &r);
         println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
     } else {
-        print_text(&model, &data, &r);
+        print_text(&model, &data, &r, &not_named(&model, o.q.as_deref()));
     }
     Ok(0)
 }

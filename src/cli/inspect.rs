@@ -1,7 +1,8 @@
 //! `musclesim inspect URDF MUSCLES`: the model as a person wants to see it (the body tree, each
 //! muscle's resolved parameters, and per muscle over a joint's range: musculotendon length,
 //! moment arm, fiber length at rest and at full activation, maximum isometric moment), as a
-//! table, CSV and SVG; `--compare` checks the moment arms against a reference table;
+//! table, CSV and SVG; `--compare` checks the moment arms and lengths against a reference table
+//! (`--tolerance` makes it a test: exit 1 beyond it);
 //! `--path-svg` draws the paths at one posture (points, tangent points, surfaces).
 
 use std::collections::BTreeMap;
@@ -19,7 +20,7 @@ use musclesim::report::csv as rcsv;
 use musclesim::report::output::write_file;
 use musclesim::spec::Sources;
 
-use super::args::{load_model, load_options, parse_joint_list, CliError};
+use super::args::{load_model, load_options, not_named, parse_joint_list, CliError};
 use super::{ModelArgs, SubjectArgs};
 
 #[derive(Args, Debug)]
@@ -51,10 +52,15 @@ pub struct InspectArgs {
     /// Write an SVG plot of the moment arms and maximum isometric moments versus angle.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-    /// A reference moment-arm CSV (`muscle`, `moment_arm_m` and an angle column `..._deg`):
-    /// print the largest difference per muscle.
+    /// A reference moment-arm CSV (`muscle`, `moment_arm_m`, an angle column `..._deg` or
+    /// `..._rad`, optionally a length column `length_m` or `mt_length_m`): print the largest
+    /// differences of moment arm and length per muscle.
     #[arg(long, value_name = "FILE")]
     pub compare: Option<PathBuf>,
+    /// With --compare: exit 1 when any moment arm or length differs from the reference by more
+    /// than this many metres (0 within it).
+    #[arg(long, value_name = "METRES", requires = "compare")]
+    pub tolerance: Option<f64>,
     /// Reference names of our muscles, `ours=theirs,...` (default: the same name).
     #[arg(long, value_name = "LIST")]
     pub map: Option<String>,
@@ -113,15 +119,18 @@ fn body_tree(model: &Model, out: &mut String) {
 
 fn muscles(model: &Model, out: &mut String) {
     let s = &model.subject;
-    let _ =
-        writeln!(
+    let _ = writeln!(
         out,
-        "\nMuscles ({}), for the subject: age {}, sex {}, height {:.3} m{}, length scale {:.4}{}:",
+        "\nMuscles ({}), for the subject: age {}, sex {}, {}{}, length scale {:.4}{}:",
         model.muscles.len(),
         s.age.as_deref().unwrap_or("-"),
         s.sex.as_deref().unwrap_or("-"),
-        s.height,
-        s.mass.map(|m| format!(", mass {m:.2} kg")).unwrap_or_default(),
+        s.height
+            .map(|h| format!("height {h:.3} m"))
+            .unwrap_or_else(|| "height: not given".into()),
+        s.mass
+            .map(|m| format!(", mass {m:.2} kg"))
+            .unwrap_or_default(),
         s.length_scale,
         model
             .variant
@@ -246,13 +255,23 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
             a.step_deg
         )));
     }
+    if let Some(t) = a.tolerance.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(CliError::Usage(format!(
+            "--tolerance must be a non-negative number of metres, found {t}"
+        )));
+    }
     let opts = load_options(&a.subject, &a.model)?;
     let model = load_model(sources, &a.muscles, Some(&a.urdf), &opts)?;
     let mut inputs = vec![a.urdf.clone(), a.muscles.clone()];
     inputs.extend(a.compare.clone());
     inputs.extend(model.sources.iter().map(|s| PathBuf::from(&s.path)));
     let names = model.coordinate_names();
-    let posture = parse_joint_list(a.posture.as_deref(), &names, "--posture")?;
+    let mut posture = parse_joint_list(a.posture.as_deref(), &names, "--posture")?;
+    let at_default = not_named(&model, a.posture.as_deref());
+    let default = model.default_q();
+    for &i in &at_default {
+        posture[i] = default[i];
+    }
     let map = parse_map(a.map.as_deref())?;
     for ours in map.keys() {
         if model.muscle(ours).is_none() {
@@ -271,6 +290,21 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
 
     let mut out = String::new();
     let _ = writeln!(out, "Model `{}`", model.name);
+    let _ = writeln!(
+        out,
+        "{} (the sweeps are kinematic: it acts on none of them)",
+        model.gravity_text()
+    );
+    let others: Vec<usize> = at_default
+        .iter()
+        .copied()
+        .filter(|c| Some(*c) != joint)
+        .collect();
+    let _ = writeln!(
+        out,
+        "{}",
+        model.defaults_text(&others, "not swept, not given by --posture")
+    );
     body_tree(&model, &mut out);
     muscles(&model, &mut out);
 
@@ -291,9 +325,13 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
         &angles(plan.from, plan.to, a.step_deg),
     )?;
     plan.write_table(&mut out, &table);
-    let reference = match &a.compare {
-        Some(path) => Some(plan.compare(&mut out, sources, path, &map)?),
-        None => None,
+    let (reference, verdict) = match &a.compare {
+        Some(path) => {
+            let (rows, cmp) = plan.compare(&mut out, sources, path, &map)?;
+            let verdict = a.tolerance.map(|t| tolerance_verdict(&cmp, t, &mut out));
+            (Some(rows), verdict)
+        }
+        None => (None, None),
     };
     print!("{out}");
 
@@ -306,7 +344,30 @@ pub fn run(sources: &Sources, a: InspectArgs) -> Result<i32, CliError> {
         write(path, svg.as_bytes(), &inputs)?;
         eprintln!("wrote {}", path.display());
     }
-    Ok(0)
+    Ok(if verdict == Some(false) { 1 } else { 0 })
+}
+
+/// `--tolerance`: one line saying whether every compared moment arm and length lies within
+/// `tolerance` m of the reference, naming the worst muscle; `false` beyond it, and when no
+/// muscle was compared (nothing was shown to agree).
+fn tolerance_verdict(cmp: &[check::MomentArmComparison], tolerance: f64, out: &mut String) -> bool {
+    let worst = cmp.iter().max_by(|a, b| a.worst().total_cmp(&b.worst()));
+    let Some(w) = worst else {
+        let _ = writeln!(
+            out,
+            "beyond the tolerance of {tolerance:e} m: no muscle of the model is in the reference"
+        );
+        return false;
+    };
+    let within = w.worst() <= tolerance;
+    let _ = writeln!(
+        out,
+        "{} the tolerance of {tolerance:e} m: largest difference {:.3e} m ({})",
+        if within { "within" } else { "beyond" },
+        w.worst(),
+        w.muscle
+    );
+    within
 }
 
 /// The revolute joint to sweep: `--joint`, else the first revolute joint a muscle crosses
@@ -457,26 +518,32 @@ impl<'m> Plan<'m> {
         sources: &Sources,
         path: &Path,
         map: &BTreeMap<String, String>,
-    ) -> Result<Vec<check::ReferenceRow>, CliError> {
+    ) -> Result<(Vec<check::ReferenceRow>, Vec<check::MomentArmComparison>), CliError> {
         let model = self.model;
         let text = sources.read(path).map_err(CliError::from_read)?.text;
         let rows = check::parse_moment_arm_reference(&text)
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         let cmp = check::compare_moment_arms(model, self.joint, &self.posture, &rows, map)
             .map_err(|e| CliError::Failed(e.to_string()))?;
+        let lengths = rows.iter().any(|r| r.length.is_some());
         let _ = writeln!(
             out,
-            "\nMoment arms about {} against {} (largest |ours - reference|):",
+            "\nMoment arms{} about {} against {} (largest |ours - reference|):",
+            if lengths { " and lengths" } else { "" },
             self.jname,
             path.display()
         );
-        let _ = writeln!(
+        let _ = write!(
             out,
             "  {:<24} {:<24} {:>6} {:>14} {:>10} {:>12}",
             "muscle", "reference", "points", "max diff m", "at deg", "max |ref| m"
         );
+        if lengths {
+            let _ = write!(out, " {:>14} {:>10}", "length diff m", "at deg");
+        }
+        out.push('\n');
         for c in &cmp {
-            let _ = writeln!(
+            let _ = write!(
                 out,
                 "  {:<24} {:<24} {:>6} {:>14.3e} {:>10.1} {:>12.5}",
                 c.muscle,
@@ -486,6 +553,10 @@ impl<'m> Plan<'m> {
                 c.at.to_degrees(),
                 c.max_reference
             );
+            if let Some((d, at)) = c.length {
+                let _ = write!(out, " {:>14.3e} {:>10.1}", d, at.to_degrees());
+            }
+            out.push('\n');
         }
         let missing: Vec<&str> = model
             .muscles
@@ -500,7 +571,7 @@ impl<'m> Plan<'m> {
                 missing.join(", ")
             );
         }
-        Ok(rows)
+        Ok((rows, cmp))
     }
 
     /// `--csv`: the sweep table, one row per angle and muscle.

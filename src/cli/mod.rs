@@ -43,6 +43,10 @@ pub struct SubjectArgs {
     /// Body mass in kg (default: scaled from the reference mass by height^3).
     #[arg(long)]
     pub mass: Option<f64>,
+    /// Body height in m the model is written for (default: the muscle file's `<subjects
+    /// reference_height>`): with --height, scales any model, also one without `<subjects>`.
+    #[arg(long, value_name = "H0")]
+    pub reference_height: Option<f64>,
 }
 
 /// Model variant and overrides.
@@ -269,7 +273,7 @@ pub struct DynamicsArgs {
 pub struct ScaleArgs {
     /// The source URDF.
     urdf: PathBuf,
-    /// The source muscle file (with subject rules).
+    /// The source muscle file (its subject rules, if any, pick the age group and sex).
     muscles: PathBuf,
     #[command(flatten)]
     subject: SubjectArgs,

@@ -82,7 +82,7 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let outcome =
         protocol::run_study(&model, &study, &ropts).map_err(|e| CliError::Failed(e.to_string()))?;
     let header = provenance(&model, &input, &study, &ropts);
-    print_outcome(&input.name, &model, &outcome, o.json);
+    print_outcome(&input.name, &model, &study, &outcome, o.json);
     if let Some(dir) = &o.out {
         write_outcome(dir, &inputs, &header, &outcome)?;
     }
@@ -157,6 +157,8 @@ fn provenance(
         "variant {}",
         model.variant.as_deref().unwrap_or("none")
     ));
+    header.push(model.gravity_text());
+    header.push(model.defaults_text(&study.at_default(model), "neither held nor tested"));
     let integ = &study.integrator;
     header.push(format!(
         "integrator {:?} rtol {:e} atol {:e}",
@@ -196,11 +198,20 @@ fn outcomes_csv(header: &[String], outcome: &Outcome) -> String {
 }
 
 /// The outcomes on stdout, as JSON or as a table.
-fn print_outcome(name: &str, model: &Model, outcome: &Outcome, json: bool) {
+fn print_outcome(name: &str, model: &Model, study: &Study, outcome: &Outcome, json: bool) {
+    let at_default = study.at_default(model);
     if json {
+        let q = model.default_q();
+        let defaults: serde_json::Map<String, serde_json::Value> = at_default
+            .iter()
+            .map(|&c| (model.coordinates[c].name.clone(), q[c].into()))
+            .collect();
+        let g = model.gravity;
         let v = serde_json::json!({
             "subject": model.subject,
             "variant": model.variant,
+            "gravity": [g.x, g.y, g.z],
+            "coordinates_at_default": defaults,
             "values": outcome.values,
             "run": outcome.stats,
         });
@@ -208,6 +219,11 @@ fn print_outcome(name: &str, model: &Model, outcome: &Outcome, json: bool) {
         return;
     }
     println!("{} ({}):", name, model.subject.label());
+    println!("  {}", model.gravity_text());
+    println!(
+        "  {}",
+        model.defaults_text(&at_default, "neither held nor tested")
+    );
     for (k, v) in &outcome.values {
         println!("  {k:<55} {v:.6}");
     }

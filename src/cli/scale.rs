@@ -1,5 +1,6 @@
-//! `musclesim scale URDF MUSCLES --age A --sex S [--height H] [--mass M] --out DIR`: write the
-//! URDF and the muscle file of one subject with every parameter resolved.
+//! `musclesim scale URDF MUSCLES [--age A] [--sex S] [--height H [--reference-height H0]]
+//! [--mass M] --out DIR`: write the URDF and the muscle file of one subject with every parameter
+//! resolved.
 
 use std::path::PathBuf;
 
@@ -25,12 +26,6 @@ pub struct Options {
 }
 
 pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
-    if o.subject.age.is_none() || o.subject.sex.is_none() {
-        return Err(CliError::Usage(
-            "scale needs the subject: give both --age and --sex (for example --age old --sex female)"
-                .into(),
-        ));
-    }
     let opts = load_options(
         &o.subject,
         &ModelArgs {
@@ -56,6 +51,7 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     }
     // Each file read and parsed once; every compilation of the sources takes this parse.
     let spec = ModelSpec::read(sources, &o.muscles, Some(&o.urdf))?;
+    needs_subject(&spec, &o.subject)?;
     let files = scale_spec(&spec, &opts, &urdf_name).map_err(CliError::Invalid)?;
 
     let inputs = [o.urdf.clone(), o.muscles.clone()];
@@ -91,4 +87,39 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
         );
     }
     Ok(0)
+}
+
+/// The subject must be said, not left to the file's defaults: `--age` when the model has age
+/// groups, `--sex` when it has sexes, and `--height` when it has neither (a model without
+/// `<subjects>` is scaled to a height only).
+fn needs_subject(spec: &ModelSpec, s: &SubjectArgs) -> Result<(), CliError> {
+    let rules = spec.muscles.file.subjects.as_ref();
+    let ages = rules.is_some_and(|r| !r.ages.is_empty());
+    let sexes = rules.is_some_and(|r| !r.sexes.is_empty());
+    let mut missing = Vec::new();
+    if ages && s.age.is_none() {
+        missing.push("--age");
+    }
+    if sexes && s.sex.is_none() {
+        missing.push("--sex");
+    }
+    // A scaled file (a `<subject>` record) and --age/--sex on a model without rules are the
+    // library's `no-subject-rules` (exit 1).
+    let record = spec.muscles.file.subject.is_some();
+    if !ages && !sexes && !record && s.height.is_none() && s.age.is_none() && s.sex.is_none() {
+        missing.push("--height");
+    }
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(CliError::Usage(format!(
+        "scale needs the subject: give {} ({})",
+        missing.join(" and "),
+        if ages || sexes {
+            "for example --age old --sex female: the model's subject rules define them"
+        } else {
+            "the model has no age or sex rules: --height H, with --reference-height H0 unless \
+             the file gives <subjects reference_height>"
+        }
+    )))
 }

@@ -160,7 +160,11 @@ fn parse_ramp(s: &str) -> Result<(&str, Motion), CliError> {
 /// Every joint's motion: free from 0 unless `--lock`ed or `--prescribe`d. A second setting of
 /// one joint is a usage error naming both, never a silent last-one-wins.
 fn locks_and_ramps(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
-    let mut motions = vec![Motion::Free { q0: 0.0, v0: 0.0 }; model.nq()];
+    let mut motions: Vec<Motion> = model
+        .default_q()
+        .into_iter()
+        .map(|q0| Motion::Free { q0, v0: 0.0 })
+        .collect();
     let mut motion_by: Vec<Option<String>> = vec![None; model.nq()];
     let mut claim = |i: usize, given: String| -> Result<(), CliError> {
         if let Some(first) = &motion_by[i] {
@@ -273,6 +277,25 @@ fn excitations(
     Ok(out)
 }
 
+/// The coordinates no `--q0`, `--lock` or `--prescribe` names: they start at their default
+/// value (the arguments were checked when the motions were built).
+fn at_default(model: &Model, a: &SimulateArgs) -> Vec<usize> {
+    let mut named: Vec<String> = Vec::new();
+    for s in a.q0.iter().chain(&a.lock) {
+        if let Ok(list) = musclesim::values::parse_assignments(s, "--q0") {
+            named.extend(list.into_iter().map(|(j, _)| j.to_string()));
+        }
+    }
+    for s in &a.prescribe {
+        if let Ok((j, _)) = parse_ramp(s) {
+            named.push(j.to_string());
+        }
+    }
+    (0..model.nq())
+        .filter(|&i| !named.iter().any(|n| n == &model.coordinates[i].name))
+        .collect()
+}
+
 /// The output file's header lines: command, inputs, subject, integrator, units.
 fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
     let mut header = vec![format!("musclesim {VERSION} simulate")];
@@ -287,6 +310,11 @@ fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
         ));
     }
     header.push(model.coupling_note.clone());
+    header.push(model.gravity_text());
+    header.push(model.defaults_text(
+        &at_default(model, a),
+        "at t = 0: no --q0, --lock or --prescribe",
+    ));
     header.push(format!(
         "integrator dopri5 rtol {:e} atol {:e}; {} steps, {} derivative evaluations",
         a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations

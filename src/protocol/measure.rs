@@ -33,9 +33,9 @@ pub struct Context<'a> {
 }
 
 impl Context<'_> {
-    /// The held coordinates (zero where nothing holds them).
+    /// The held coordinates (the default value, [`Model::default_q`], where nothing holds them).
     pub fn base_q(&self) -> Vec<f64> {
-        let mut q = vec![0.0; self.model.nq()];
+        let mut q = self.model.default_q();
         for (c, v) in &self.study.holds {
             q[*c] = *v;
         }

@@ -26,6 +26,19 @@ pub struct Study {
     pub integrator: IntegratorSpec,
 }
 
+impl Study {
+    /// The coordinates no hold and no direction names: they sit at their default value
+    /// ([`Model::default_q`]) in every run of the file.
+    pub fn at_default(&self, model: &Model) -> Vec<usize> {
+        (0..model.nq())
+            .filter(|c| {
+                !self.holds.iter().any(|(h, _)| h == c)
+                    && !self.directions.iter().any(|d| d.coordinate == *c)
+            })
+            .collect()
+    }
+}
+
 /// Check that every joint and muscle a protocol file names exists in the model.
 pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics), Diagnostics> {
     let mut d = Diagnostics::new();

@@ -330,7 +330,7 @@ fn moment_arm_chart(rep: &Reproduction, f: &MomentArmsFigure) -> Result<Charts, 
         rep.labels.angle_axis(name),
         y_title,
     );
-    let mut q = vec![0.0; model.nq()];
+    let mut q = model.default_q();
     for (name, v) in &rep.holds {
         if let Some(c) = model.coordinate(name) {
             q[c.0] = *v;

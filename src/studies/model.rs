@@ -370,6 +370,7 @@ fn subject_request(s: &study::SubjectSpec) -> SubjectRequest {
         sex: s.sex.as_ref().map(|a| a.value.clone()),
         height: s.height.as_ref().map(|h| h.value),
         mass: s.mass.as_ref().map(|m| m.value),
+        reference_height: None,
     }
 }
 

@@ -192,7 +192,10 @@ pub fn elasticity_csv(m: &StudyModel) -> Result<Option<String>, StudyError> {
         })?;
         crate::compile::compile_spec(&spec, &opts)?
     };
-    let base = (model.subject.height, model.subject.mass.unwrap_or(f64::NAN));
+    let base = (
+        model.subject.height.unwrap_or(f64::NAN),
+        model.subject.mass.unwrap_or(f64::NAN),
+    );
     let rows: Vec<Vec<String>> = e
         .parameters
         .par_iter()

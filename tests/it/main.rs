@@ -5,6 +5,7 @@ mod coupling;
 mod faults;
 mod formats;
 mod fuzz_regressions;
+mod generic;
 mod geometry;
 mod golden_cells;
 mod import;

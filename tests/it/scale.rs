@@ -106,7 +106,7 @@ fn young_female_hand_values() {
     assert!((df.params().tendon_slack - 2.4 * 0.09 * 1.62 / 1.75).abs() < 1e-15);
     assert_eq!(df.params().tau_deact, 0.050);
     assert_eq!(m.subject.sex.as_deref(), Some("female"));
-    assert_eq!(m.subject.height, 1.62);
+    assert_eq!(m.subject.height, Some(1.62));
 }
 
 #[test]
