@@ -25,6 +25,16 @@ pub const MAX_SIMULATIONS_PER_PROTOCOL: usize = 10_000;
 /// Most samples of an excitation table (`simulate --excitation muscle=file.csv`).
 pub const MAX_EXCITATION_SAMPLES: usize = 1_000_000;
 
+/// Most rows of a recorded motion (`simulate --prescribe COORD=FILE`).
+pub const MAX_MOTION_ROWS: usize = 1_000_000;
+
+/// Most columns of a recorded motion's label line (an OpenSim states file of a full-body model
+/// has a few hundred).
+pub const MAX_MOTION_COLUMNS: usize = 10_000;
+
+/// Longest line of a recorded motion, bytes.
+pub const MAX_LINE_BYTES: usize = 1024 * 1024;
+
 /// Plausible body height of a subject (`--height`), m: outside it the value is refused (175 is
 /// centimetres, not a 175 m subject).
 pub const SUBJECT_HEIGHT_M: (f64, f64) = (0.4, 2.8);

@@ -12,11 +12,15 @@
 //! | a                     | muscle         | 1               |
 //! | L^M / L0              | compliant muscle | 1 (normalised, for error control) |
 //!
-//! Each coordinate is free (integrated), locked at a value, or prescribed as a ramp in time.
+//! Each coordinate is free (integrated), locked at a value, or prescribed: a ramp in time or a
+//! recorded motion through a cubic spline.
 //! Locked and prescribed coordinates have known accelerations; hybrid dynamics gives the free
 //! accelerations and the generalised forces that hold the others (the dynamometer's reaction).
 
+use std::sync::Arc;
+
 use crate::dynamics::{DynamicsError, HybridInput};
+use crate::geometry::function::{Function, FunctionError};
 use crate::integrate::{
     AbsoluteTolerance, ErrorNorm, IntegrateError, Integrator, Method, NonFiniteQuantity,
     ObserverAction, OdeSystem, Settings, Span, Stats, StepView,
@@ -36,6 +40,9 @@ pub enum Motion {
     /// Moves from `from` towards `to` at constant `speed` (> 0) starting at t = 0, then stays at
     /// `to`.
     Ramp { from: f64, to: f64, speed: f64 },
+    /// Follows a function of time (a recorded motion through a C2 cubic spline, built by
+    /// [`Motion::spline`]): q = f(t), v = f'(t), a = f''(t).
+    Spline(Arc<Function>),
 }
 
 impl Motion {
@@ -55,7 +62,21 @@ impl Motion {
                     (to, 0.0, 0.0)
                 }
             }
+            Motion::Spline(ref f) => {
+                let v = f.eval(t);
+                (v.value, v.d1, v.d2)
+            }
         }
+    }
+
+    /// A recorded motion: samples `q` (rad or m) at times `t` (s, strictly increasing, at
+    /// least four) interpolated by the cubic spline of Forsythe, Malcolm & Moler (1977, Sec.
+    /// 4.4; [`Function::SimmSpline`], the one cubic spline of `geometry::function`): C2, with
+    /// the third derivative at each end matched to that of the cubic through the four end
+    /// samples, so it reproduces any cubic exactly and converges as O(h^4) in q, O(h^3) in v
+    /// and O(h^2) in a. Beyond the samples it is linear; callers refuse runs that leave them.
+    pub fn spline(t: &[f64], q: &[f64]) -> Result<Motion, FunctionError> {
+        Ok(Motion::Spline(Arc::new(Function::simm_spline(t, q)?)))
     }
 
     fn breakpoints(&self) -> Vec<f64> {
@@ -905,6 +926,90 @@ impl OdeSystem for Simulator<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The recorded-motion spline (Forsythe, Malcolm & Moler's end conditions) reproduces a
+    /// cubic exactly in q, v and a at interior points, on uneven samples.
+    #[test]
+    fn spline_motion_reproduces_a_cubic() {
+        let f = |t: f64| {
+            (
+                1.0 - 2.0 * t + 0.5 * t * t - 0.3 * t * t * t,
+                -2.0 + t - 0.9 * t * t,
+                1.0 - 1.8 * t,
+            )
+        };
+        let t = [0.0, 0.1, 0.35, 0.4, 0.7, 1.0, 1.2];
+        let q: Vec<f64> = t.iter().map(|t| f(*t).0).collect();
+        let m = Motion::spline(&t, &q).unwrap();
+        for i in 0..=120 {
+            let s = i as f64 * 0.01;
+            let (q, v, a) = m.at(s);
+            let (qe, ve, ae) = f(s);
+            assert!(
+                (q - qe).abs() < 1e-12 && (v - ve).abs() < 1e-11 && (a - ae).abs() < 1e-9,
+                "{s}: {q} {v} {a} vs {qe} {ve} {ae}"
+            );
+        }
+    }
+
+    /// q, v and a are continuous at every knot (C2), while the third derivative jumps.
+    #[test]
+    fn spline_motion_is_c2_at_the_knots() {
+        let t: Vec<f64> = (0..12).map(|i| i as f64 * 0.1).collect();
+        let q: Vec<f64> = t
+            .iter()
+            .map(|t| (3.0 * t).sin() + (t * 7.0).cos().powi(3))
+            .collect();
+        let m = Motion::spline(&t, &q).unwrap();
+        let eps = 1e-9;
+        let mut jump3: f64 = 0.0;
+        for k in &t[1..t.len() - 1] {
+            let (l, r) = (m.at(k - eps), m.at(k + eps));
+            // Across 2 eps, q moves by 2 eps v and v by 2 eps a; a jump in a would be O(1).
+            let dq = r.0 - l.0 - 2.0 * eps * l.1;
+            let dv = r.1 - l.1 - 2.0 * eps * l.2;
+            assert!(
+                dq.abs() < 1e-12 && dv.abs() < 1e-10 && (r.2 - l.2).abs() < 1e-4,
+                "{k}: {l:?} {r:?}"
+            );
+            let third = |s: f64| (m.at(s + 1e-4).2 - m.at(s).2) / 1e-4;
+            jump3 = jump3.max((third(k + 2e-4) - third(k - 3e-4)).abs());
+        }
+        // A cubic spline is not C3: a real jump is seen, so the test can fail.
+        assert!(jump3 > 1.0, "{jump3}");
+    }
+
+    /// On sin(t) over [0, 2], halving the sample step divides the largest error of q by 16,
+    /// of v by 8 and of a by 4 (O(h^4), O(h^3), O(h^2)), within 15 %.
+    #[test]
+    fn spline_motion_converges_at_fourth_order_on_sin() {
+        let errors = |n: usize| {
+            let h = 2.0 / n as f64;
+            let t: Vec<f64> = (0..=n).map(|i| i as f64 * h).collect();
+            let q: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+            let m = Motion::spline(&t, &q).unwrap();
+            let mut e = [0.0f64; 3];
+            for i in 0..=4000 {
+                let s = i as f64 * 2.0 / 4000.0;
+                let (q, v, a) = m.at(s);
+                e[0] = e[0].max((q - s.sin()).abs());
+                e[1] = e[1].max((v - s.cos()).abs());
+                e[2] = e[2].max((a + s.sin()).abs());
+            }
+            e
+        };
+        let (coarse, fine) = (errors(40), errors(80));
+        for (k, order) in [4.0, 3.0, 2.0].iter().enumerate() {
+            let ratio = coarse[k] / fine[k];
+            let want = 2f64.powf(*order);
+            assert!(
+                (ratio / want - 1.0).abs() < 0.15,
+                "derivative {k}: ratio {ratio}, want {want} ({coarse:?} {fine:?})"
+            );
+        }
+        // The error of q is below h^4 max|d4 sin| = h^4 (h = 0.025).
+        assert!(fine[0] < 0.025f64.powi(4), "{fine:?}");
+    }
 
     /// A caller's function is evaluated as given and adds no breakpoint; a clone is the same
     /// function (equal), another function with the same values is not.

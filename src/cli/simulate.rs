@@ -12,6 +12,7 @@ use musclesim::report::output::write_file;
 use musclesim::report::tables::VERSION;
 use musclesim::report::timeseries::{record_outputs, GridSampler};
 use musclesim::simulate::{ExcitationFn, Motion, RunConfig, Simulator};
+use musclesim::spec::motion::{parse_motion, MotionFormat};
 use musclesim::spec::Sources;
 
 use super::args::{
@@ -37,8 +38,14 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
     pub lock: Vec<String>,
     /// Prescribe a constant-speed ramp, `joint=start:end:speed` (speed > 0, rad/s or m/s;
-    /// `deg` suffixes convert), held at `end` afterwards.
-    #[arg(long, value_name = "JOINT=START:END:SPEED", allow_hyphen_values = true)]
+    /// `deg` suffixes convert), held at `end` afterwards; or a recorded motion,
+    /// `joint=FILE[:COLUMN]` (`.mot`/`.sto`/`.csv`; the column named as the joint unless
+    /// given), through a C2 cubic spline, covering 0 to --t-end.
+    #[arg(
+        long,
+        value_name = "JOINT=START:END:SPEED|JOINT=FILE[:COLUMN]",
+        allow_hyphen_values = true
+    )]
     pub prescribe: Vec<String>,
     /// A muscle's excitation: `muscle=0.5` (constant) or `muscle=file.csv` (two columns,
     /// time in s and excitation in [0, 1], increasing times, linear between samples).
@@ -157,9 +164,86 @@ fn parse_ramp(s: &str) -> Result<(&str, Motion), CliError> {
     Ok((j.trim(), Motion::Ramp { from, to, speed }))
 }
 
+/// What `--prescribe joint=...` gives: a ramp, or a motion file with its optional column.
+enum Prescription<'a> {
+    Ramp(Motion),
+    File {
+        path: &'a str,
+        column: Option<&'a str>,
+    },
+}
+
+/// `joint=FILE` or `joint=FILE:COLUMN` (FILE ending in `.mot`, `.sto` or `.csv`), else
+/// `joint=start:end:speed`.
+fn parse_prescription(s: &str) -> Result<(&str, Prescription<'_>), CliError> {
+    if let Some((j, rest)) = s.split_once('=') {
+        let rest = rest.trim();
+        if MotionFormat::of_path(Path::new(rest)).is_some() {
+            let file = Prescription::File {
+                path: rest,
+                column: None,
+            };
+            return Ok((j.trim(), file));
+        }
+        if let Some((path, column)) = rest.rsplit_once(':') {
+            if MotionFormat::of_path(Path::new(path)).is_some() && !column.trim().is_empty() {
+                let column = Some(column.trim());
+                return Ok((j.trim(), Prescription::File { path, column }));
+            }
+        }
+    }
+    let (j, ramp) = parse_ramp(s)?;
+    Ok((j, Prescription::Ramp(ramp)))
+}
+
+/// The recorded motion of coordinate `i` from `path` (`column`, else the coordinate's name, or
+/// for CSV its name with `_deg`), covering 0 to --t-end, in rad or m.
+fn recorded_motion(
+    sources: &Sources,
+    model: &Model,
+    i: usize,
+    (path, column): (&str, Option<&str>),
+    t_end: f64,
+) -> Result<Motion, CliError> {
+    let p = Path::new(path);
+    let format = MotionFormat::of_path(p).expect("checked by parse_prescription");
+    let src = sources.read(p).map_err(CliError::from_read)?;
+    let coord = &model.coordinates[i];
+    let candidates = match column {
+        Some(c) => vec![c.to_string()],
+        None if format == MotionFormat::Csv => {
+            vec![coord.name.clone(), format!("{}_deg", coord.name)]
+        }
+        None => vec![coord.name.clone()],
+    };
+    let series =
+        parse_motion(&src.text, &src.name, format, &candidates).map_err(CliError::Invalid)?;
+    let one = |d| CliError::Invalid(musclesim::diagnostics::Diagnostics(vec![d]));
+    series
+        .check_covers(t_end, "the simulation (--t-end)")
+        .map_err(one)?;
+    // Degrees are converted for rotations; OpenSim's inDegrees leaves translations in metres.
+    let scale = match (series.in_degrees, coord.revolute) {
+        (true, true) => std::f64::consts::PI / 180.0,
+        (true, false) if format == MotionFormat::Csv => {
+            return Err(usage(format!(
+                "--prescribe {}={path}: column `{}` is in degrees but `{}` is a translation (m)",
+                coord.name, series.column, coord.name
+            )))
+        }
+        _ => 1.0,
+    };
+    let q: Vec<f64> = series.values.iter().map(|v| v * scale).collect();
+    Motion::spline(&series.t, &q).map_err(|e| CliError::Failed(e.to_string()))
+}
+
 /// Every joint's motion: free from 0 unless `--lock`ed or `--prescribe`d. A second setting of
 /// one joint is a usage error naming both, never a silent last-one-wins.
-fn locks_and_ramps(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
+fn locks_and_ramps(
+    sources: &Sources,
+    a: &SimulateArgs,
+    model: &Model,
+) -> Result<Vec<Motion>, CliError> {
     let mut motions: Vec<Motion> = model
         .default_q()
         .into_iter()
@@ -185,17 +269,22 @@ fn locks_and_ramps(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliEr
         }
     }
     for s in &a.prescribe {
-        let (j, ramp) = parse_ramp(s)?;
+        let (j, p) = parse_prescription(s)?;
         let i = joint_index(model, j, "--prescribe")?;
         claim(i, format!("--prescribe {s}"))?;
-        motions[i] = ramp;
+        motions[i] = match p {
+            Prescription::Ramp(ramp) => ramp,
+            Prescription::File { path, column } => {
+                recorded_motion(sources, model, i, (path, column), a.t_end)?
+            }
+        };
     }
     Ok(motions)
 }
 
 /// The motions with the `--q0` / `--v0` of the free joints.
-fn motions(a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
-    let mut motions = locks_and_ramps(a, model)?;
+fn motions(sources: &Sources, a: &SimulateArgs, model: &Model) -> Result<Vec<Motion>, CliError> {
+    let mut motions = locks_and_ramps(sources, a, model)?;
     for (flag, list, is_q) in [("--q0", &a.q0, true), ("--v0", &a.v0, false)] {
         let mut seen: Vec<Option<&str>> = vec![None; model.nq()];
         for s in list {
@@ -287,7 +376,7 @@ fn at_default(model: &Model, a: &SimulateArgs) -> Vec<usize> {
         }
     }
     for s in &a.prescribe {
-        if let Ok((j, _)) = parse_ramp(s) {
+        if let Ok((j, _)) = parse_prescription(s) {
             named.push(j.to_string());
         }
     }
@@ -315,6 +404,9 @@ fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
         &at_default(model, a),
         "at t = 0: no --q0, --lock or --prescribe",
     ));
+    for p in &a.prescribe {
+        header.push(format!("prescribe {p}"));
+    }
     header.push(format!(
         "integrator dopri5 rtol {:e} atol {:e}; {} steps, {} derivative evaluations",
         a.rtol, a.atol, stats.accepted_steps, stats.rhs_evaluations
@@ -323,8 +415,8 @@ fn header(model: &Model, a: &SimulateArgs, stats: &Stats) -> Vec<String> {
     header
 }
 
-/// The files the output must never replace: the URDF, the muscle file, every source and every
-/// excitation CSV.
+/// The files the output must never replace: the URDF, the muscle file, every source, every
+/// excitation CSV and every motion file.
 fn inputs(model: &Model, a: &SimulateArgs) -> Vec<PathBuf> {
     let mut inputs = vec![a.urdf.clone()];
     inputs.extend(a.muscles.clone());
@@ -335,6 +427,14 @@ fn inputs(model: &Model, a: &SimulateArgs) -> Vec<PathBuf> {
             .filter_map(|s| s.split_once('=').map(|(_, v)| v))
             .filter(|v| v.parse::<f64>().is_err())
             .map(PathBuf::from),
+    );
+    inputs.extend(
+        a.prescribe
+            .iter()
+            .filter_map(|s| match parse_prescription(s) {
+                Ok((_, Prescription::File { path, .. })) => Some(PathBuf::from(path)),
+                _ => None,
+            }),
     );
     inputs
 }
@@ -349,7 +449,7 @@ pub fn run(sources: &Sources, a: SimulateArgs) -> Result<i32, CliError> {
     let opts: LoadOptions = load_options(&a.subject, &a.model)?;
     let model: Model = load_urdf_or_model(sources, &a.urdf, a.muscles.as_deref(), &opts, gravity)?;
     let mut cfg = RunConfig::new(&model, a.t_end);
-    cfg.motions = motions(&a, &model)?;
+    cfg.motions = motions(sources, &a, &model)?;
     cfg.excitations = excitations(sources, &a, &model)?;
     cfg.integrator.rtol = a.rtol;
     cfg.integrator.atol = a.atol;

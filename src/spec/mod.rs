@@ -24,6 +24,7 @@
 pub mod coupling;
 pub mod format;
 pub mod function;
+pub mod motion;
 pub mod muscles;
 pub mod params;
 pub mod protocols;
