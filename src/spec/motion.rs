@@ -142,7 +142,10 @@ fn clip(s: &str) -> String {
 #[derive(Default)]
 struct StorageHeader {
     ended: bool,
+    /// The value of `inDegrees`, once read.
     in_degrees: Option<bool>,
+    /// An `inDegrees=` line was seen (a bad value is reported there, not again as missing).
+    said: bool,
 }
 
 /// The reader's state: the file's index, the diagnostics so far and the samples.
@@ -227,7 +230,7 @@ impl<'a> Reader<'a> {
         let t = line.trim();
         if t == "endheader" {
             self.storage.ended = true;
-            if self.storage.in_degrees.is_none() {
+            if !self.storage.said {
                 self.error(
                     "missing-in-degrees",
                     (offset_in(line, start, t), t.len()),
@@ -241,6 +244,7 @@ impl<'a> Reader<'a> {
         let Some(v) = t.strip_prefix("inDegrees=") else {
             return;
         };
+        self.storage.said = true;
         match v.trim() {
             "yes" => self.storage.in_degrees = Some(true),
             "no" => self.storage.in_degrees = Some(false),
@@ -373,8 +377,8 @@ impl<'a> Reader<'a> {
             }
             if t - last < MIN_TIME_STEP {
                 let m =
-                    format!("time {t} is less than {MIN_TIME_STEP} s after the previous {last}");
-                let e = format!("a time step of at least {MIN_TIME_STEP} s");
+                    format!("time {t} is less than {MIN_TIME_STEP:e} s after the previous {last}");
+                let e = format!("a time step of at least {MIN_TIME_STEP:e} s");
                 self.error("time-step-too-small", (f[0].0, f[0].1.len()), m, e);
                 return;
             }

@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use musclesim::compile::{load_files, LoadError, LoadOptions};
 use musclesim::diagnostics::Diagnostic;
 use musclesim::protocol::prepare;
-use musclesim::spec::protocols;
+use musclesim::spec::{motion, protocols};
 use musclesim::studies::{StudyError, StudyModel};
 use musclesim::subject::SubjectRequest;
 
@@ -44,12 +44,18 @@ fn data(dir: &str) -> PathBuf {
         .join(dir)
 }
 
-/// The `.xml` cases of a corpus folder, sorted, without the files named in `skip`.
+/// The cases of a corpus folder (`.xml`, or for `motion_bad` `.mot`, `.sto` and `.csv`),
+/// sorted, without the files named in `skip`.
 fn cases(dir: &str, skip: &[&str]) -> Vec<PathBuf> {
+    let exts: &[&str] = if dir == "motion_bad" {
+        &["mot", "sto", "csv"]
+    } else {
+        &["xml"]
+    };
     let mut v: Vec<PathBuf> = std::fs::read_dir(data(dir))
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+        .filter(|p| p.extension().is_some_and(|e| exts.iter().any(|x| e == *x)))
         .filter(|p| {
             let name = p.file_name().unwrap().to_string_lossy();
             !skip.contains(&name.as_ref())
@@ -355,6 +361,37 @@ fn run_study(path: &Path) -> Got {
 #[test]
 fn bad_study_files_give_the_expected_diagnostics() {
     check_corpus("study_bad", &[], 20, run_study);
+}
+
+/// A recorded motion of `tests/data/motion_bad/` read as `simulate --prescribe
+/// ankle_r=FILE --t-end 0.5` reads it (the column `ankle_r`, for CSV also `ankle_r_deg`) must
+/// fail in `spec::motion::parse_motion` or in its range check.
+fn run_motion(path: &Path) -> Got {
+    let text = std::fs::read_to_string(path).unwrap();
+    let name = path.display().to_string();
+    catching(|| {
+        let mut got = Got::default();
+        let format = motion::MotionFormat::of_path(path).expect("a motion file");
+        let candidates = ["ankle_r".to_string(), "ankle_r_deg".to_string()];
+        let n = if format == motion::MotionFormat::Csv {
+            2
+        } else {
+            1
+        };
+        match motion::parse_motion(&text, &name, format, &candidates[..n]) {
+            Ok(series) => match series.check_covers(0.5, "the simulation (--t-end)") {
+                Ok(()) => got.loaded(),
+                Err(d) => got.add([d]),
+            },
+            Err(d) => got.add(d.0),
+        }
+        got
+    })
+}
+
+#[test]
+fn bad_motion_files_give_the_expected_diagnostics() {
+    check_corpus("motion_bad", &[], 15, run_motion);
 }
 
 #[test]

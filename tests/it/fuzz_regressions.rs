@@ -182,6 +182,36 @@ fn excitation_csv_case(text: &str) {
     }
 }
 
+/// The `motion` target: the first byte picks CSV (`c`) or storage; a parsed series is long
+/// enough, increasing and finite, and its spline is finite at and between the samples.
+fn motion_case(text: &str) {
+    use musclesim::simulate::Motion;
+    use musclesim::spec::motion::{parse_motion, MotionFormat, MIN_ROWS, MIN_TIME_STEP};
+    let (format, body) = match text.strip_prefix('c') {
+        Some(rest) => (MotionFormat::Csv, rest),
+        None => (MotionFormat::Storage, text.get(1..).unwrap_or("")),
+    };
+    let columns = ["q".to_string(), "q_deg".to_string()];
+    let s = match parse_motion(body, "motion", format, &columns) {
+        Ok(s) => s,
+        Err(e) => {
+            assert!(e.has_errors());
+            return;
+        }
+    };
+    assert!(s.t.len() >= MIN_ROWS && s.t.len() == s.values.len());
+    assert!(s.t.windows(2).all(|w| w[1] - w[0] >= MIN_TIME_STEP));
+    let m = Motion::spline(&s.t, &s.values).expect("a valid series makes a spline");
+    let mids = s.t.windows(2).map(|w| 0.5 * (w[0] + w[1]));
+    for p in s.t.iter().copied().chain(mids) {
+        let (q, v, a) = m.at(p);
+        assert!(
+            q.is_finite() && v.is_finite() && a.is_finite(),
+            "at {p}: {q} {v} {a}"
+        );
+    }
+}
+
 /// Run `case` on every input of `target`; fail naming each input that panicked.
 fn replay(target: &str, case: fn(&str)) {
     let files = inputs(target);
@@ -221,6 +251,11 @@ fn protocols_inputs_keep_the_target_checks() {
 #[test]
 fn values_inputs_keep_the_target_checks() {
     replay("values", values_case);
+}
+
+#[test]
+fn motion_inputs_keep_the_target_checks() {
+    replay("motion", motion_case);
 }
 
 #[test]

@@ -23,6 +23,7 @@ mod paper_file;
 mod param_table;
 mod paths;
 mod pinocchio;
+mod prescribe;
 mod properties;
 mod reference;
 mod report_labels;
