@@ -211,8 +211,11 @@ pub fn parse_motion(
             }
         } else if format == MotionFormat::Storage && !r.storage.ended {
             r.header_line(start, line);
-        } else if !(t.is_empty() || comment) && !r.label_line(start, line, candidates) {
-            return Err(r.d);
+        } else if !(t.is_empty() || comment) {
+            // Without the labels no row can be read: stop at a bad label line.
+            if !r.label_line(start, line, candidates) {
+                return Err(r.d);
+            }
         }
     }
     r.finish(text.len())
