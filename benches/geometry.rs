@@ -2,6 +2,9 @@
 //! one position stage (`model::fwd_position`) of arm26 in our formats
 //! (tests/data/opensim_models/arm26/muscles_cylinders.xml: 6 muscles, its two cylinders; the
 //! ellipsoid path wraps left out until ellipsoid wrapping exists) at a posture where TRI engages.
+//! `musclesim export` (issue 14: under 20 ms): parse + compile + write of models/thelen2003
+//! (`--variant opensim`), and of gait2392's right leg imported in-process (`--side r
+//! --weld-base`, 46 muscles).
 //! Run with `cargo bench --bench geometry -- --noplot`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -63,5 +66,66 @@ fn position_stage(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench, position_stage);
+fn spec(urdf: (&str, String), muscles: String) -> Option<musclesim::spec::ModelSpec> {
+    use musclesim::compile::TextSource;
+    musclesim::spec::ModelSpec::parse(
+        TextSource {
+            name: urdf.0.into(),
+            text: urdf.1,
+        },
+        TextSource {
+            name: "muscles.xml".into(),
+            text: muscles,
+        },
+    )
+    .ok()
+}
+
+/// gait2392's right leg, imported as `import --side r --weld-base` does.
+fn gait2392_leg() -> Option<musclesim::spec::ModelSpec> {
+    use musclesim::import::{import, ImportOptions, Provenance, Selection};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/opensim_models/gait2392_thelen2003muscle.osim");
+    let text = std::fs::read_to_string(path).ok()?;
+    let osim = musclesim::osim::parse("gait2392.osim", &text).ok()?;
+    let imported = import(
+        &osim,
+        &ImportOptions {
+            selection: Selection::Side('r'),
+            locks: Vec::new(),
+            weld_base: true,
+            provenance: Provenance {
+                file_name: "gait2392.osim".into(),
+                sha256: "0".into(),
+                musclesim_version: "bench".into(),
+            },
+        },
+    )
+    .ok()?;
+    spec((&imported.urdf_name, imported.urdf), imported.muscles)
+}
+
+fn export(c: &mut Criterion) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/thelen2003");
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).ok();
+    let opts = musclesim::compile::LoadOptions {
+        variant: Some("opensim".into()),
+        ..Default::default()
+    };
+    if let (Some(u), Some(m)) = (read("ankle.urdf"), read("muscles.xml")) {
+        if let Some(s) = spec(("ankle.urdf", u), m) {
+            c.bench_function("export thelen2003 (compile + write, 4 muscles)", |b| {
+                b.iter(|| musclesim::export::export_spec(black_box(&s), &opts))
+            });
+        }
+    }
+    if let Some(s) = gait2392_leg() {
+        let opts = musclesim::compile::LoadOptions::default();
+        c.bench_function("export gait2392 leg (compile + write, 46 muscles)", |b| {
+            b.iter(|| musclesim::export::export_spec(black_box(&s), &opts))
+        });
+    }
+}
+
+criterion_group!(benches, bench, position_stage, export);
 criterion_main!(benches);

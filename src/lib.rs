@@ -33,6 +33,7 @@ pub mod check;
 pub mod compile;
 pub mod diagnostics;
 pub mod dynamics;
+pub mod export;
 pub mod geometry;
 pub mod import;
 pub mod integrate;

@@ -3,6 +3,7 @@
 mod args;
 mod cohort;
 mod dynamics;
+mod export;
 mod import;
 mod inspect;
 mod merge;
@@ -150,6 +151,11 @@ pub enum Command {
     /// Convert an OpenSim 4 model (.osim) into a URDF, a muscle file and IMPORT.md (every
     /// source element: exact, approximated or dropped).
     Import(import::ImportArgs),
+    /// Write one subject as an OpenSim 4 model (.osim): bodies, joints, couplings, gravity,
+    /// Thelen2003Muscles with the resolved parameters, paths and wrap surfaces. Subject rules
+    /// and variants are not carried; a setting Thelen2003Muscle cannot hold is refused
+    /// (`not-representable`) or warned (`not-exported`).
+    Export(export::ExportArgs),
 }
 
 /// The arguments of `musclesim validate`.
@@ -325,6 +331,7 @@ pub fn run_with(cli: Cli, sources: &Sources) -> Result<i32, CliError> {
         Command::Merge { shards, out } => merge::run(&shards, &out),
         Command::Scale(a) => scale::run(sources, a.into()),
         Command::Import(a) => import::run(sources, a),
+        Command::Export(a) => export::run(sources, a),
     }
 }
 

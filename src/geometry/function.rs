@@ -138,6 +138,13 @@ pub struct PiecewiseLinear {
     slope: Vec<f64>,
 }
 
+impl PiecewiseLinear {
+    /// The knots (x, y) as given to [`Function::piecewise_linear`] (a writer prints them back).
+    pub fn knots(&self) -> (&[f64], &[f64]) {
+        (&self.x, &self.y)
+    }
+}
+
 /// Knots and per-knot cubic coefficients: on \[x_k, x_{k+1}\], with dx = x - x_k,
 /// f = y_k + dx (b_k + dx (c_k + dx d_k)).
 #[derive(Clone, Debug, PartialEq)]
@@ -147,6 +154,13 @@ pub struct CubicSpline {
     b: Vec<f64>,
     c: Vec<f64>,
     d: Vec<f64>,
+}
+
+impl CubicSpline {
+    /// The knots (x, y) the spline was built from (a writer prints them back).
+    pub fn knots(&self) -> (&[f64], &[f64]) {
+        (&self.x, &self.y)
+    }
 }
 
 fn check_finite(kind: &'static str, what: &'static str, v: &[f64]) -> Result<(), FunctionError> {

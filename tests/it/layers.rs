@@ -38,6 +38,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("reproduce", 7),
     ("scale", 7),
     ("import", 7),
+    ("export", 7),
     // 8. Output: tables, CSV, JSON, figures.
     ("report", 8),
     ("plot", 8),

@@ -1,0 +1,491 @@
+//! `musclesim export` (issue 14): the round trip `import(export(M, S))` compiles to the model M
+//! for subject S (every parameter and setting to 1e-12 relative; body masses, centres and
+//! inertias, gravity; every muscle's length and moment arms and every body's pose over a
+//! posture grid to 1e-12 m), compared by body, coordinate and muscle name, for
+//! models/thelen2003 (default variant, `--variant opensim`, an old female), arm26 in our
+//! formats (cylinder wraps) and gait2392's right leg imported with `--weld-base` (couplings,
+//! conditional and moving points); the refusals and warnings of what Thelen2003Muscle cannot
+//! hold; musclesim's own lengths and moment arms against OpenSim 4.6 on the exported ankle
+//! (tests/data/opensim/export/, tools/opensim_export_fixtures.py); the CLI's output rule and
+//! byte determinism.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use musclesim::compile::{compile, compile_spec, LoadOptions, TextSource};
+use musclesim::export::export_spec;
+use musclesim::import::{import, ImportOptions, Provenance, Selection};
+use musclesim::model::{fwd_position, Data, Model};
+use musclesim::spec::ModelSpec;
+use musclesim::subject::SubjectRequest;
+
+use super::cli::{run, text};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn source(path: &Path) -> TextSource {
+    TextSource {
+        name: path.file_name().unwrap().to_string_lossy().to_string(),
+        text: std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    }
+}
+
+fn spec_of(urdf: &Path, muscles: &Path) -> ModelSpec {
+    ModelSpec::parse(source(urdf), source(muscles)).unwrap_or_else(|d| panic!("{d}"))
+}
+
+fn ankle() -> ModelSpec {
+    let d = root().join("models/thelen2003");
+    spec_of(&d.join("ankle.urdf"), &d.join("muscles.xml"))
+}
+
+fn variant(v: &str) -> LoadOptions {
+    LoadOptions {
+        variant: Some(v.into()),
+        ..Default::default()
+    }
+}
+
+/// The model of `spec` for `opts`, and the model its exported `.osim` imports into.
+fn round_trip(spec: &ModelSpec, opts: &LoadOptions) -> (Model, Model, String) {
+    let (original, _) = compile_spec(spec, opts).unwrap_or_else(|d| panic!("{d}"));
+    let exported = export_spec(spec, opts).unwrap_or_else(|d| panic!("{d}"));
+    let back = import_text(&exported.text);
+    (original, back, exported.text)
+}
+
+fn import_text(osim_text: &str) -> Model {
+    let osim = musclesim::osim::parse("exported.osim", osim_text).unwrap_or_else(|d| panic!("{d}"));
+    let imported = import(
+        &osim,
+        &ImportOptions {
+            selection: Selection::All,
+            locks: Vec::new(),
+            weld_base: false,
+            provenance: Provenance {
+                file_name: "exported.osim".into(),
+                sha256: "0".into(),
+                musclesim_version: "test".into(),
+            },
+        },
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    let (m, _) = compile(
+        &TextSource {
+            name: imported.urdf_name.clone(),
+            text: imported.urdf.clone(),
+        },
+        &TextSource {
+            name: "muscles.xml".into(),
+            text: imported.muscles.clone(),
+        },
+        &LoadOptions::default(),
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    m
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+}
+
+/// Every parameter and setting of every muscle, by name (relative difference).
+fn worst_parameter(a: &Model, b: &Model) -> f64 {
+    assert_eq!(a.muscles.len(), b.muscles.len());
+    let mut worst: f64 = 0.0;
+    for u in &a.muscles {
+        let m = &u.muscle;
+        let v = &b.muscles[b.muscle(&m.name).unwrap_or_else(|| panic!("{}", m.name)).0].muscle;
+        let (p, q) = (m.params(), v.params());
+        for (x, y) in [
+            (p.f0, q.f0),
+            (p.l0, q.l0),
+            (p.tendon_slack, q.tendon_slack),
+            (p.pennation, q.pennation),
+            (p.vmax, q.vmax),
+            (p.tau_act, q.tau_act),
+            (p.tau_deact, q.tau_deact),
+            (p.eps0_muscle, q.eps0_muscle),
+            (p.flen, q.flen),
+            (p.k_pe, q.k_pe),
+            (p.gamma, q.gamma),
+            (p.a_f, q.a_f),
+            (p.eps0_tendon, q.eps0_tendon),
+            (p.f_toe, q.f_toe),
+            (p.k_toe, q.k_toe),
+        ] {
+            worst = worst.max(rel(x, y));
+        }
+        let (s, t) = (m.settings(), v.settings());
+        assert_eq!(s.pennation_model, t.pennation_model, "{}", m.name);
+        assert_eq!(s.tendon_model, t.tendon_model, "{}", m.name);
+        assert_eq!(
+            s.passive_force_below_optimal, t.passive_force_below_optimal,
+            "{}",
+            m.name
+        );
+        for (x, y) in [
+            (s.minimum_activation, t.minimum_activation),
+            (s.fv_extrapolation_threshold, t.fv_extrapolation_threshold),
+            (s.fv_activation_floor, t.fv_activation_floor),
+            (s.minimum_fiber_length_ratio, t.minimum_fiber_length_ratio),
+            (s.maximum_pennation, t.maximum_pennation),
+            (s.initial_activation, t.initial_activation),
+            (s.equilibrium_tolerance, t.equilibrium_tolerance),
+        ] {
+            // Zero stays zero exactly (minimum_activation 0 of the default variant).
+            worst = worst.max(if x == 0.0 && y == 0.0 { 0.0 } else { rel(x, y) });
+        }
+    }
+    worst
+}
+
+/// Masses, mass centres and inertias of every body of `a`, by name, and gravity (absolute,
+/// kg, m, kg m^2, m/s^2).
+fn worst_body(a: &Model, b: &Model) -> f64 {
+    let mut worst = (a.gravity - b.gravity).norm();
+    for x in a.tree.bodies() {
+        let y = &b.tree.bodies()[b.body(&x.name).unwrap_or_else(|| panic!("{}", x.name))];
+        worst = worst
+            .max((x.mass - y.mass).abs())
+            .max((x.com - y.com).norm())
+            .max((x.inertia_com - y.inertia_com).abs().max());
+    }
+    worst
+}
+
+/// Coordinates by name: same kind and limits (relative).
+fn worst_coordinate(a: &Model, b: &Model) -> f64 {
+    assert_eq!(a.coordinates.len(), b.coordinates.len());
+    let mut worst: f64 = 0.0;
+    for c in &a.coordinates {
+        let d = &b.coordinates[b
+            .coordinate(&c.name)
+            .unwrap_or_else(|| panic!("{}", c.name))
+            .0];
+        assert_eq!(c.revolute, d.revolute, "{}", c.name);
+        let (x, y) = (c.limits.unwrap(), d.limits.unwrap());
+        worst = worst.max(rel(x.0, y.0)).max(rel(x.1, y.1));
+    }
+    worst
+}
+
+/// Postures of a Kronecker sequence inside the coordinates' limits (frac((k + 1) sqrt(p_i))).
+fn postures(a: &Model, n: usize) -> Vec<Vec<f64>> {
+    const PRIMES: [f64; 12] = [2., 3., 5., 7., 11., 13., 17., 19., 23., 29., 31., 37.];
+    (0..n)
+        .map(|k| {
+            a.coordinates
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let (lo, hi) = c.limits.unwrap();
+                    let t = ((k + 1) as f64 * PRIMES[i % 12].sqrt()).fract();
+                    lo + (hi - lo) * t
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Over the postures: the largest |length difference|, |moment-arm difference| (m) and body
+/// origin distance (m), by muscle, coordinate and body name.
+fn worst_geometry(a: &Model, b: &Model, grid: &[Vec<f64>]) -> (f64, f64, f64) {
+    let (mut da, mut db) = (Data::new(a), Data::new(b));
+    let to_b: Vec<usize> = a
+        .coordinates
+        .iter()
+        .map(|c| b.coordinate(&c.name).unwrap().0)
+        .collect();
+    let (mut wl, mut wr, mut wp): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for q in grid {
+        let mut qb = vec![0.0; b.nq()];
+        for (i, &j) in to_b.iter().enumerate() {
+            qb[j] = q[i];
+        }
+        fwd_position(a, q, &mut da).unwrap();
+        fwd_position(b, &qb, &mut db).unwrap();
+        for (i, u) in a.muscles.iter().enumerate() {
+            let k = b.muscle(&u.muscle.name).unwrap().0;
+            wl = wl.max((da.length(i) - db.length(k)).abs());
+            for (c, &j) in to_b.iter().enumerate() {
+                wr = wr.max((da.arm(i, c) - db.arm(k, j)).abs());
+            }
+        }
+        let (pa, pb) = (&da.kinematics().world_pose, &db.kinematics().world_pose);
+        for (i, x) in a.tree.bodies().iter().enumerate() {
+            let k = b.body(&x.name).unwrap();
+            let d = pa[i].translation.vector - pb[k].translation.vector;
+            let r = (pa[i].rotation.to_rotation_matrix().matrix()
+                - pb[k].rotation.to_rotation_matrix().matrix())
+            .abs()
+            .max();
+            wp = wp.max(d.norm()).max(r);
+        }
+    }
+    (wl, wr, wp)
+}
+
+fn assert_same(spec: &ModelSpec, opts: &LoadOptions, n: usize, what: &str) -> String {
+    let (a, b, text) = round_trip(spec, opts);
+    let p = worst_parameter(&a, &b);
+    let body = worst_body(&a, &b);
+    let c = worst_coordinate(&a, &b);
+    let (l, r, pose) = worst_geometry(&a, &b, &postures(&a, n));
+    eprintln!(
+        "{what}: parameters {p:e} rel, bodies {body:e}, limits {c:e} rel, lengths {l:e} m, \
+         moment arms {r:e} m, poses {pose:e} over {n} postures"
+    );
+    assert!(p <= 1e-12, "{what}: parameter {p:e}");
+    assert!(body <= 1e-12, "{what}: body {body:e}");
+    assert!(c <= 1e-12, "{what}: limits {c:e}");
+    assert!(l <= 1e-12, "{what}: length {l:e} m");
+    assert!(r <= 1e-12, "{what}: moment arm {r:e} m");
+    assert!(pose <= 1e-12, "{what}: pose {pose:e}");
+    text
+}
+
+#[test]
+fn thelen2003_round_trips_default_opensim_and_old_female() {
+    let spec = ankle();
+    assert_same(&spec, &LoadOptions::default(), 400, "thelen2003 default");
+    assert_same(&spec, &variant("opensim"), 400, "thelen2003 opensim");
+    let old_female = LoadOptions {
+        subject: SubjectRequest::new("old", "female"),
+        ..variant("opensim")
+    };
+    let text = assert_same(&spec, &old_female, 400, "thelen2003 old female");
+    assert!(text.contains("old female"), "the subject is named");
+    assert!(text.contains("Subject rules (age, sex, height, mass) are not carried"));
+    assert!(text.contains("Variants are not carried"));
+}
+
+#[test]
+fn arm26_with_cylinders_round_trips() {
+    let d = root().join("tests/data/opensim_models/arm26");
+    let spec = spec_of(&d.join("arm26.urdf"), &d.join("muscles_cylinders.xml"));
+    let (a, _, _) = round_trip(&spec, &LoadOptions::default());
+    assert!(a.muscles.iter().any(|u| !u.path.wraps.is_empty()));
+    assert_same(&spec, &LoadOptions::default(), 300, "arm26 cylinders");
+}
+
+#[test]
+fn imported_gait2392_leg_round_trips_with_couplings_and_moving_points() {
+    let dir = std::env::temp_dir().join(format!("musclesim-export-gait-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = run(&[
+        "import",
+        "tests/data/opensim_models/gait2392_thelen2003muscle.osim",
+        "--side",
+        "r",
+        "--weld-base",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let spec = spec_of(&dir.join("3DGaitModel2392.urdf"), &dir.join("muscles.xml"));
+    let (a, _, _) = round_trip(&spec, &LoadOptions::default());
+    assert!(
+        !a.couplings.is_empty(),
+        "the knee translations are couplings"
+    );
+    assert!(a
+        .muscles
+        .iter()
+        .any(|u| u.path.points.iter().any(|p| p.moving.is_some())));
+    assert!(a
+        .muscles
+        .iter()
+        .any(|u| u.path.points.iter().any(|p| p.condition.is_some())));
+    assert_same(&spec, &LoadOptions::default(), 300, "gait2392 leg");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn export_is_byte_deterministic() {
+    let spec = ankle();
+    let a = export_spec(&spec, &variant("opensim")).unwrap();
+    let b = export_spec(&ankle(), &variant("opensim")).unwrap();
+    assert_eq!(a.text, b.text);
+    assert!(
+        !a.text.contains(&*root().to_string_lossy()),
+        "no absolute path"
+    );
+}
+
+#[test]
+fn fixed_pennation_and_printed_passive_force_are_refused_with_a_set_hint() {
+    let spec = ankle();
+    let e = export_spec(&spec, &variant("literal")).unwrap_err();
+    let d: Vec<_> = e.iter().filter(|d| d.code == "not-representable").collect();
+    assert_eq!(d.len(), 4, "one per muscle: {e}");
+    assert!(d[0].message.contains("pennation_model"), "{}", d[0].message);
+    assert!(d[0]
+        .hint
+        .as_deref()
+        .unwrap()
+        .contains("--set pennation_model=constant_thickness"));
+    let o = LoadOptions::default()
+        .with_sets(&["passive_force_below_optimal=as_printed".into()])
+        .unwrap();
+    let e = export_spec(&spec, &o).unwrap_err();
+    assert!(e.iter().any(
+        |d| d.code == "not-representable" && d.message.contains("passive_force_below_optimal")
+    ));
+    let o = LoadOptions::default()
+        .with_sets(&["k_toe=2.5".into()])
+        .unwrap();
+    let e = export_spec(&spec, &o).unwrap_err();
+    assert!(e
+        .iter()
+        .any(|d| d.code == "not-representable" && d.message.contains("k_toe")));
+}
+
+#[test]
+fn regularisations_without_a_property_are_warned_and_written_without() {
+    let spec = ankle();
+    let o = variant("opensim")
+        .with_sets(&["fv_activation_floor=0.01".into()])
+        .unwrap();
+    let e = export_spec(&spec, &o).unwrap();
+    let w: Vec<_> = e
+        .warnings
+        .iter()
+        .filter(|d| d.code == "not-exported")
+        .collect();
+    assert_eq!(w.len(), 4, "one per muscle");
+    assert!(w[0].message.contains("fv_activation_floor"));
+    // Read back, the floor is the importer's 0.001.
+    let back = import_text(&e.text);
+    assert_eq!(back.muscles[0].muscle.settings().fv_activation_floor, 0.001);
+    // The default variant's minimum activation 0 is written, with OpenSim's refusal named.
+    let e = export_spec(&spec, &LoadOptions::default()).unwrap();
+    let w: Vec<_> = e
+        .warnings
+        .iter()
+        .filter(|d| d.code == "opensim-refuses")
+        .collect();
+    assert_eq!(w.len(), 1);
+    assert!(w[0].message.contains("minimum_activation"));
+    let e = export_spec(&spec, &variant("opensim")).unwrap();
+    assert!(!e.warnings.iter().any(|d| d.code == "opensim-refuses"));
+}
+
+/// OpenSim 4.6's lengths and moment arms on the exported ankle (tools/opensim_export_fixtures.py)
+/// against musclesim's own on the same model (1e-6 m).
+#[test]
+fn exported_ankle_matches_opensim_lengths_and_moment_arms() {
+    let path = root().join("tests/data/opensim/export/thelen2003_opensim.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let cols: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<BTreeMap<&str, &str>> = lines
+        .map(|l| cols.iter().copied().zip(l.split(',')).collect())
+        .collect();
+    let (model, _) = compile_spec(&ankle(), &variant("opensim")).unwrap();
+    let mut data = Data::new(&model);
+    let (knee, ank) = (
+        model.coordinate("knee_r").unwrap().0,
+        model.coordinate("ankle_r").unwrap().0,
+    );
+    let postures: std::collections::BTreeSet<&str> = rows.iter().map(|r| r["posture"]).collect();
+    assert!(postures.len() >= 20, "{} postures", postures.len());
+    // OpenSim keeps a ConditionalPathPoint active up to 1e-5 beyond its range
+    // (`conditional_points_are_active_within_1e5_rad_beyond_their_range` in opensim_fixtures);
+    // musclesim's `path::Condition::active` takes the range exactly. knee_r = -45 deg is
+    // 1.6e-7 rad below the gastrocnemius point's -0.785398: there OpenSim's path has the point
+    // and ours does not. Those rows are a known, measured departure; every other row 1e-6 m.
+    let (mut wl, mut wr): (f64, f64) = (0.0, 0.0);
+    let (mut band_rows, mut band_worst) = (0, 0.0_f64);
+    for r in &rows {
+        let mut q = vec![0.0; model.nq()];
+        q[knee] = r["knee_r"].parse().unwrap();
+        q[ank] = r["ankle_r"].parse().unwrap();
+        fwd_position(&model, &q, &mut data).unwrap();
+        let m = model.muscle(r["muscle"]).unwrap().0;
+        let f = |c: &str| -> f64 { r[c].parse().unwrap() };
+        let in_band = model.muscles[m].path.points.iter().any(|p| {
+            p.condition.as_ref().is_some_and(|c| {
+                let v = q[c.coordinate];
+                (v < c.min && v >= c.min - 1e-5) || (v > c.max && v <= c.max + 1e-5)
+            })
+        });
+        let dl = (data.length(m) - f("length_m")).abs();
+        let dr = (data.arm(m, ank) - f("arm_ankle_r_m"))
+            .abs()
+            .max((data.arm(m, knee) - f("arm_knee_r_m")).abs());
+        if in_band {
+            band_rows += 1;
+            band_worst = band_worst.max(dl);
+            assert!(
+                dl > 1e-4,
+                "{}: the point's absence shows ({dl:e} m)",
+                r["posture"]
+            );
+            continue;
+        }
+        wl = wl.max(dl);
+        wr = wr.max(dr);
+    }
+    eprintln!(
+        "exported ankle vs OpenSim 4.6: length {wl:e} m, moment arm {wr:e} m; {band_rows} rows in \
+         OpenSim's 1e-5 conditional band, length up to {band_worst:e} m"
+    );
+    assert!(wl < 1e-6, "length {wl:e} m");
+    assert!(wr < 1e-6, "moment arm {wr:e} m");
+    assert_eq!(
+        band_rows, 7,
+        "gastrocnemius at knee -45 deg, 7 ankle angles"
+    );
+    assert!(band_worst < 5e-4, "{band_worst:e} m");
+}
+
+#[test]
+fn cli_export_writes_once_refuses_a_foreign_file_and_notes_what_is_not_carried() {
+    let dir = std::env::temp_dir().join(format!("musclesim-export-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("ankle.osim");
+    let args = |out: &Path| {
+        vec![
+            "export".to_string(),
+            "models/thelen2003/ankle.urdf".into(),
+            "models/thelen2003/muscles.xml".into(),
+            "--variant".into(),
+            "opensim".into(),
+            "--out".into(),
+            out.to_string_lossy().to_string(),
+        ]
+    };
+    let call = |a: &[String]| run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = call(&args(&out));
+    assert!(o.status.success(), "{}", text(&o));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("note: Subject rules"), "{stderr}");
+    assert!(
+        stderr.contains("note: Variants are not carried"),
+        "{stderr}"
+    );
+    let first = std::fs::read(&out).unwrap();
+    // Again over its own file: allowed, same bytes.
+    let o = call(&args(&out));
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read(&out).unwrap(), first);
+    // Over a file musclesim did not write: exit 2, the file untouched.
+    let foreign = dir.join("mine.osim");
+    std::fs::write(&foreign, "user data").unwrap();
+    let o = call(&args(&foreign));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert_eq!(std::fs::read_to_string(&foreign).unwrap(), "user data");
+    // A refusal writes nothing: exit 1.
+    let refused = dir.join("literal.osim");
+    let mut a = args(&refused);
+    a[4] = "literal".into();
+    let o = call(&a);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("not-representable"), "{}", text(&o));
+    assert!(!refused.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
