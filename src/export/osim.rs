@@ -463,7 +463,7 @@ fn joint(out: &mut String, model: &Model, i: usize, b: &Body) {
         &format!("<socket_child_frame>{}</socket_child_frame>", esc(&cf)),
     );
     if !matches!(b.joint, JointKind::Fixed) {
-        coordinate(out, model, b);
+        coordinate(out, b);
     }
     line(out, 5, "<frames>");
     offset_frame(out, &pf, &frame_path(model, parent), &b.placement);
@@ -482,10 +482,11 @@ fn joint(out: &mut String, model: &Model, i: usize, b: &Body) {
     line(out, 4, &format!("</{class}>"));
 }
 
-fn coordinate(out: &mut String, model: &Model, b: &Body) {
-    let limits = b.limits;
-    let (lo, hi) = limits.unwrap_or((-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI));
-    let _ = model;
+fn coordinate(out: &mut String, b: &Body) {
+    // An unlimited (continuous) joint gets +-2 pi, unclamped (a `not-exported` warning).
+    let (lo, hi) = b
+        .limits
+        .unwrap_or((-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI));
     line(out, 5, "<coordinates>");
     line(
         out,
