@@ -78,6 +78,9 @@ class Model:
     @property
     def variant(self) -> Optional[str]:
         """The variant applied."""
+    def export_osim(self, path: Optional[str] = None) -> Dict[str, Any]:
+        """This subject as an OpenSim 4 ``.osim``, as ``musclesim export`` writes it: ``osim``
+        (the text), ``warnings``, ``notes`` and, with ``path``, ``written``."""
     @property
     def gravity(self) -> _Array:
         """Gravity, m/s^2, world frame."""

@@ -1,17 +1,21 @@
 //! `musclesim.import_osim`: an OpenSim 4 model to a URDF, a muscle file and IMPORT.md, on the
-//! library's `osim` reader and `import` converter (the path of `musclesim import`).
+//! library's `osim` reader and `import` converter (the path of `musclesim import`); and
+//! `Model.export_osim`: the model's subject as an OpenSim 4 `.osim`, on the library's `export`
+//! writer (the path of `musclesim export`).
 
 use std::path::PathBuf;
 
+use musclesim::export::export_spec;
 use musclesim::import::{import, ImportOptions, Provenance, Selection};
 use musclesim::report::output::write_file_set;
-use musclesim::spec::Sources;
+use musclesim::spec::{ModelSpec, Sources};
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{model_error, read_error};
+use crate::errors::{diagnostics, model_error, read_error};
 use crate::kwargs::Kwargs;
+use crate::load::{Files, Request};
 
 /// Which muscles to keep: `muscles` (names) or `side` (`"r"` or `"l"`), not both; default all.
 fn selection(muscles: Option<Vec<String>>, side: Option<String>) -> PyResult<Selection> {
@@ -99,6 +103,58 @@ pub fn _import_osim<'py>(
         ];
         let written = write_file_set(&dir, &set, std::slice::from_ref(&model))
             .map_err(|e| PyOSError::new_err(e.to_string()))?;
+        d.set_item("written", written)?;
+    }
+    Ok(d)
+}
+
+/// `Model.export_osim(path=None)`: the `.osim` text `musclesim export` writes for the files and
+/// options the model was loaded with (`osim`), the export's warnings (`warnings`, Diagnostic),
+/// the notes on what is not carried (`notes`: subject rules, variants) and, with `path`, the
+/// written file (`written`; the file-set rule in its folder, never over the model's inputs or a
+/// file musclesim did not write).
+pub fn export_osim<'py>(
+    py: Python<'py>,
+    files: &Files,
+    request: &Request,
+    path: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = request.options(py)?;
+    let exported = py
+        .detach(|| {
+            let spec = ModelSpec::parse(files.urdf.clone(), files.muscles.clone())?;
+            export_spec(&spec, &opts)
+        })
+        .map_err(|d| model_error(py, &d))?;
+    let d = PyDict::new(py);
+    d.set_item("osim", &exported.text)?;
+    d.set_item("warnings", diagnostics(&exported.warnings))?;
+    d.set_item("notes", &exported.notes)?;
+    if let Some(path) = path {
+        // As `musclesim export --out`: a UTF-8 name ending in `.osim`.
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .filter(|n| n.len() > ".osim".len() && n.ends_with(".osim"))
+            .map(str::to_string)
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "path `{}` must name a file ending in `.osim`",
+                    path.display()
+                ))
+            })?;
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let inputs = [
+            PathBuf::from(&files.urdf.name),
+            PathBuf::from(&files.muscles.name),
+        ];
+        let written = write_file_set(&dir, &[(name.as_str(), exported.text.as_bytes())], &inputs)
+            .map_err(|e| PyOSError::new_err(e.to_string()))?;
+        // Paths as str, as import_osim and scale give them.
+        let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
         d.set_item("written", written)?;
     }
     Ok(d)

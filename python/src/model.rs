@@ -192,6 +192,20 @@ impl PyModel {
         self.model.variant.as_deref()
     }
 
+    /// This subject as an OpenSim 4 model, as `musclesim export` writes it: a dict with `osim`
+    /// (the text), `warnings` (Diagnostic: what is exported approximately), `notes` (what is
+    /// not carried: subject rules, variants) and, with `path`, `written`. Raises `ModelError`
+    /// for what Thelen2003Muscle cannot hold (`not-representable`), `OSError` for a path the
+    /// output rule refuses.
+    #[pyo3(signature = (path=None))]
+    fn export_osim<'py>(
+        &self,
+        py: Python<'py>,
+        path: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        crate::convert::export_osim(py, &self.files, &self.request, path)
+    }
+
     /// Gravity, m/s^2, in the world frame.
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
