@@ -846,9 +846,14 @@ pub struct MomentArmComparison {
 
 impl MomentArmComparison {
     /// The largest difference of either kind, m: what `inspect --tolerance` bounds.
+    /// A NaN of either kind is the worst (`f64::max` would drop it).
     pub fn worst(&self) -> f64 {
-        self.length
-            .map_or(self.max_difference, |(d, _)| d.max(self.max_difference))
+        let l = self.length.map_or(0.0, |(d, _)| d);
+        if l.is_nan() || self.max_difference.is_nan() {
+            f64::NAN
+        } else {
+            l.max(self.max_difference)
+        }
     }
 }
 
@@ -888,14 +893,18 @@ pub fn compare_moment_arms(
             let d = (data.arm(m, joint) - r.moment_arm).abs();
             cmp.points += 1;
             cmp.max_reference = cmp.max_reference.max(r.moment_arm.abs());
-            if !(d <= cmp.max_difference) || cmp.at.is_nan() {
+            // A NaN difference (never expected) wins and stays.
+            if !cmp.max_difference.is_nan() && (!(d <= cmp.max_difference) || cmp.at.is_nan()) {
                 cmp.max_difference = d;
                 cmp.at = r.angle;
             }
             if let Some(l) = r.length {
                 // A NaN difference (never expected) wins, as for the moment arms.
                 let dl = (data.length(m) - l).abs();
-                if cmp.length.is_none_or(|(worst, _)| !(dl <= worst)) {
+                if cmp
+                    .length
+                    .is_none_or(|(worst, _)| !worst.is_nan() && !(dl <= worst))
+                {
                     cmp.length = Some((dl, r.angle));
                 }
             }
@@ -905,6 +914,31 @@ pub fn compare_moment_arms(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod comparison_tests {
+    use super::MomentArmComparison;
+
+    /// A NaN difference is the worst, so `inspect --tolerance` never calls it within.
+    #[test]
+    fn a_nan_difference_is_the_worst() {
+        let mut c = MomentArmComparison {
+            muscle: "m".into(),
+            reference: "m".into(),
+            points: 2,
+            max_difference: 1e-3,
+            at: 0.0,
+            max_reference: 0.05,
+            length: Some((f64::NAN, 0.1)),
+        };
+        assert!(c.worst().is_nan());
+        assert!(!(c.worst() <= 1.0));
+        c.length = Some((2e-3, 0.1));
+        assert_eq!(c.worst(), 2e-3);
+        c.max_difference = f64::NAN;
+        assert!(c.worst().is_nan());
+    }
 }
 
 #[cfg(test)]

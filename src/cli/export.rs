@@ -30,13 +30,20 @@ pub struct ExportArgs {
 
 pub fn run(sources: &Sources, a: ExportArgs) -> Result<i32, CliError> {
     let opts = load_options(&a.subject, &a.model)?;
+    // A UTF-8 name ending in `.osim`: the file-set rule then cannot confuse it with the
+    // folder's manifest or with what `import` or `scale` wrote there (a URDF, muscles.xml,
+    // IMPORT.md), and the name written is the name asked for.
     let name = a
         .out
         .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .filter(|n| !n.is_empty())
+        .and_then(|n| n.to_str())
+        .filter(|n| n.len() > ".osim".len() && n.ends_with(".osim"))
+        .map(str::to_string)
         .ok_or_else(|| {
-            CliError::Usage(format!("--out `{}` does not name a file", a.out.display()))
+            CliError::Usage(format!(
+                "--out `{}` must name a file ending in `.osim` (UTF-8)",
+                a.out.display()
+            ))
         })?;
     let dir = match a.out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),

@@ -206,7 +206,11 @@ fn recorded_motion(
     t_end: f64,
 ) -> Result<Motion, CliError> {
     let p = Path::new(path);
-    let format = MotionFormat::of_path(p).expect("checked by parse_prescription");
+    let format = MotionFormat::of_path(p).ok_or_else(|| {
+        usage(format!(
+            "--prescribe: `{path}` is not a .mot, .sto or .csv file"
+        ))
+    })?;
     let src = sources.read(p).map_err(CliError::from_read)?;
     let coord = &model.coordinates[i];
     let candidates = match column {

@@ -154,6 +154,7 @@ pub fn export_model(model: &Model, provenance: &Provenance) -> Result<Exported, 
         check_muscle(&unit.muscle, &mut d);
     }
     check_minimum_activation(model, &mut d);
+    check_moving_points(model, &mut d);
     for c in &model.coordinates {
         if c.limits.is_none() {
             d.push(Diagnostic::warning(
@@ -341,6 +342,41 @@ fn check_muscle(m: &Muscle, d: &mut Diagnostics) {
 
 /// Every body, joint, muscle and surface name OpenSim accepts, and no clash with the ground
 /// or the root's weld joint.
+/// OpenSim 4's MovingPathPoint takes one coordinate for its three axes (its
+/// `extendConnectToModel` refuses x, y and z sockets naming different coordinates); ours may
+/// give each axis its own. One coordinate (constant axes aside) is written on every axis; two
+/// or more are refused.
+fn check_moving_points(model: &Model, d: &mut Diagnostics) {
+    for u in &model.muscles {
+        for (k, pt) in u.path.points.iter().enumerate() {
+            let Some(mp) = &pt.moving else { continue };
+            let mut named: Vec<usize> = mp.axes.iter().filter_map(|a| a.coordinate).collect();
+            named.sort_unstable();
+            named.dedup();
+            if named.len() > 1 {
+                let names: Vec<&str> = named
+                    .iter()
+                    .map(|c| model.coordinates[*c].name.as_str())
+                    .collect();
+                d.push(
+                    Diagnostic::error(
+                        "not-representable",
+                        None,
+                        format!(
+                            "muscle `{}`: moving point {} takes the coordinates {}, and an \
+                             OpenSim MovingPathPoint takes one for all three axes",
+                            u.muscle.name,
+                            k + 1,
+                            names.join(", ")
+                        ),
+                    )
+                    .with_expected("the axes of a moving point on one coordinate"),
+                );
+            }
+        }
+    }
+}
+
 fn check_names(model: &Model, d: &mut Diagnostics) {
     let bodies = model.tree.bodies();
     let mut names: Vec<(&str, &str)> = Vec::new();

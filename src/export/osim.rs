@@ -66,10 +66,16 @@ fn esc(s: &str) -> String {
 
 /// OpenSim's body-fixed X-Y-Z angles (a, b, c) of R = Rx(a) Ry(b) Rz(c): R\[0,2\] = sin b,
 /// R\[1,2\] = -sin a cos b, R\[2,2\] = cos a cos b, R\[0,1\] = -cos b sin c, R\[0,0\] = cos b cos c.
+/// At gimbal lock (cos b = 0, where those four entries are round-off) only a ± c is defined:
+/// c = 0 and a from R\[2,1\] = sin a, R\[1,1\] = cos a, which hold for b = +pi/2 and -pi/2 alike.
 pub fn body_xyz(q: &UnitQuaternion<f64>) -> [f64; 3] {
     let r: Rotation3<f64> = q.to_rotation_matrix();
     let m = r.matrix();
-    let b = m[(0, 2)].clamp(-1.0, 1.0).asin();
+    let cb = m[(0, 0)].hypot(m[(0, 1)]);
+    let b = m[(0, 2)].atan2(cb);
+    if cb < 1e-9 {
+        return [m[(2, 1)].atan2(m[(1, 1)]), b, 0.0];
+    }
     let a = (-m[(1, 2)]).atan2(m[(2, 2)]);
     let c = (-m[(0, 1)]).atan2(m[(0, 0)]);
     [a, b, c]
@@ -713,8 +719,12 @@ fn path_point(out: &mut String, model: &Model, name: &str, pt: &PathPoint) {
     if let Some(mp) = &pt.moving {
         line(out, 8, &format!("<MovingPathPoint name=\"{name}\">"));
         line(out, 9, &frame);
-        for (a, tag) in mp.axes.iter().zip(["x", "y", "z"]) {
-            if let Some(c) = a.coordinate {
+        // OpenSim takes one coordinate for the three axes (`check_moving_points` refused
+        // two): every axis names it, and an axis of ours that names none (its function at 0)
+        // is written as that constant.
+        let common = mp.axes.iter().find_map(|a| a.coordinate);
+        if let Some(c) = common {
+            for tag in ["x", "y", "z"] {
                 line(
                     out,
                     9,
@@ -727,8 +737,10 @@ fn path_point(out: &mut String, model: &Model, name: &str, pt: &PathPoint) {
         }
         for (a, tag) in mp.axes.iter().zip(["x", "y", "z"]) {
             line(out, 9, &format!("<{tag}_location>"));
-            // The subject's length scale multiplies the function (1: the function itself).
-            let f = if a.scale == 1.0 {
+            let f = if a.coordinate.is_none() && common.is_some() {
+                Function::Constant(a.scale * a.function.eval(0.0).value)
+            } else if a.scale == 1.0 {
+                // The subject's length scale multiplies the function (1: the function itself).
                 a.function.clone()
             } else {
                 Function::Multiplier {
@@ -736,7 +748,6 @@ fn path_point(out: &mut String, model: &Model, name: &str, pt: &PathPoint) {
                     inner: Box::new(a.function.clone()),
                 }
             };
-            // A constant axis names no coordinate: OpenSim evaluates it at 0.
             function_xml(out, 10, &f, None);
             line(out, 9, &format!("</{tag}_location>"));
         }

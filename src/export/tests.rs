@@ -27,6 +27,30 @@ fn body_fixed_angles_rebuild_the_rotation() {
     }
 }
 
+/// At and next to gimbal lock (R\[0,2\] = +-1: a URDF `rpy="+-pi/2 p +-pi/2"`) the angles still
+/// rebuild the rotation (the first version took a and c from round-off there: 0.72 off).
+#[test]
+fn body_fixed_angles_rebuild_the_rotation_at_gimbal_lock() {
+    use std::f64::consts::FRAC_PI_2;
+    for (roll, pitch, yaw) in [
+        (FRAC_PI_2, 0.77, FRAC_PI_2),
+        (FRAC_PI_2, 0.3, FRAC_PI_2),
+        (-FRAC_PI_2, -0.5, FRAC_PI_2),
+        (-FRAC_PI_2, 0.0, -FRAC_PI_2),
+        (0.4, FRAC_PI_2, 0.0),
+        (0.4, -FRAC_PI_2, 1.1),
+        (0.4, FRAC_PI_2 - 1e-10, 1.1),
+        (0.4, FRAC_PI_2 - 1e-7, -2.0),
+    ] {
+        let q = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+        let back = crate::import::chain::body_xyz(body_xyz(&q));
+        let d = (q.to_rotation_matrix().matrix() - back.to_rotation_matrix().matrix())
+            .abs()
+            .max();
+        assert!(d < 1e-9, "rpy ({roll}, {pitch}, {yaw}): {d:e}");
+    }
+}
+
 /// Each function kind written and read back by the `.osim` reader evaluates the same.
 #[test]
 fn every_function_kind_reads_back_the_same() {

@@ -458,7 +458,21 @@ pub fn write_file_set(
     }
     let mut manifest = read_manifest(dir)?;
     let mut paths = Vec::new();
-    for (name, _) in files {
+    for (k, (name, _)) in files.iter().enumerate() {
+        // The manifest is the set's own record, and two files of one set cannot share a name:
+        // either would make the set's last write replace an earlier one.
+        if *name == MANIFEST {
+            return Err(err(
+                &dir.join(name),
+                format!("`{MANIFEST}` is musclesim's record of the folder: choose another name"),
+            ));
+        }
+        if files[..k].iter().any(|(n, _)| n == name) {
+            return Err(err(
+                &dir.join(name),
+                "two outputs of one command have this name",
+            ));
+        }
         let p = inside(dir, name)?;
         check_not_input(&p, inputs)?;
         match fs::symlink_metadata(&p) {
@@ -719,6 +733,20 @@ mod tests {
         // No staging folders are left behind.
         let left: Vec<_> = fs::read_dir(&base).unwrap().collect();
         assert_eq!(left.len(), 1);
+        fs::remove_dir_all(&base).unwrap();
+    }
+
+    /// A set never writes over its own manifest, nor one name twice (the second write would
+    /// replace the first and the command still report both).
+    #[test]
+    fn file_set_refuses_the_manifest_name_and_a_name_twice() {
+        let base = base("set-names");
+        let e = write_file_set(&base, &[(MANIFEST, b"x".as_slice())], &[]).unwrap_err();
+        assert!(e.to_string().contains("record of the folder"), "{e}");
+        let e =
+            write_file_set(&base, &[("a.txt", b"1".as_slice()), ("a.txt", b"2")], &[]).unwrap_err();
+        assert!(e.to_string().contains("two outputs"), "{e}");
+        assert!(!base.join("a.txt").exists() && !base.join(MANIFEST).exists());
         fs::remove_dir_all(&base).unwrap();
     }
 

@@ -205,7 +205,7 @@ pub fn parse_motion(
         if !r.labels.is_empty() {
             if !(t.is_empty() || comment) {
                 r.row(start, line);
-                if r.d.len() >= MAX_ERRORS || r.series.t.len() > MAX_MOTION_ROWS {
+                if r.series.t.len() > MAX_MOTION_ROWS {
                     return Err(r.d);
                 }
             }
@@ -216,6 +216,11 @@ pub fn parse_motion(
             if !r.label_line(start, line, candidates) {
                 return Err(r.d);
             }
+        }
+        // After every line, header lines included: a file of bad lines gives at most
+        // MAX_ERRORS diagnostics, never one per line of a 64 MiB file.
+        if r.d.len() >= MAX_ERRORS {
+            return Err(r.d);
         }
     }
     r.finish(text.len())
@@ -247,6 +252,16 @@ impl<'a> Reader<'a> {
         let Some(v) = t.strip_prefix("inDegrees=") else {
             return;
         };
+        if self.storage.said {
+            // A second unit line is never resolved by taking the last one.
+            self.error(
+                "duplicate-in-degrees",
+                (offset_in(line, start, t), t.len()),
+                "a second `inDegrees=` line".into(),
+                "one `inDegrees=yes` or `inDegrees=no` line".into(),
+            );
+            return;
+        }
         self.storage.said = true;
         match v.trim() {
             "yes" => self.storage.in_degrees = Some(true),
@@ -471,6 +486,17 @@ mod tests {
 
     const MOT: &str = "walk\nversion=1\nnRows=4\nnColumns=3\ninDegrees=yes\nendheader\n\
                        time\tknee\tankle\n0\t10\t1\n0.1\t20\t2\n0.2\t30\t3\n0.3\t40\t4\n";
+
+    /// A header of bad lines stops at MAX_ERRORS diagnostics (the cap once held for data rows
+    /// only: a 64 MiB file of `inDegrees=x` lines made one diagnostic per line).
+    #[test]
+    fn header_errors_are_capped() {
+        let text = "walk\n".to_string() + &"inDegrees=x\n".repeat(10_000) + "endheader\n";
+        let d =
+            parse_motion(&text, "walk.mot", MotionFormat::Storage, &names(&["knee"])).unwrap_err();
+        assert!(d.0.len() <= MAX_ERRORS, "{} diagnostics", d.0.len());
+        assert!(d.0.len() >= 2, "{} diagnostics", d.0.len());
+    }
 
     #[test]
     fn storage_file_reads_the_named_column_in_degrees() {

@@ -487,5 +487,70 @@ fn cli_export_writes_once_refuses_a_foreign_file_and_notes_what_is_not_carried()
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("not-representable"), "{}", text(&o));
     assert!(!refused.exists());
+    // Only a `.osim` name: never the folder's manifest or another command's file (review).
+    for name in [".musclesim-files", "IMPORT.md", "ankle.urdf", ".osim"] {
+        let o = call(&args(&dir.join(name)));
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", text(&o));
+        assert!(
+            text(&o).contains("ending in `.osim`"),
+            "{name}: {}",
+            text(&o)
+        );
+    }
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        first,
+        "the earlier export is untouched"
+    );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An OpenSim MovingPathPoint takes one coordinate for its three axes (its
+/// `extendConnectToModel` refuses others): a constant axis of ours is written on the point's
+/// coordinate as a constant (the round trip keeps every length), and axes on two coordinates
+/// are refused (review of the first version, which wrote sockets only where an axis had one).
+#[test]
+fn moving_points_take_one_coordinate_for_their_three_axes() {
+    let dir = root().join("tests/data/muscles_bad");
+    let base = std::fs::read_to_string(dir.join("moving_missing_axis.xml")).unwrap();
+    let with_z = |z: &str| {
+        base.replace(
+            "<y><constant value=\"-0.3\"/></y>",
+            &format!("<y><constant value=\"-0.3\"/></y>{z}"),
+        )
+    };
+    let spec = |text: String| {
+        ModelSpec::parse(
+            source(&dir.join("ankle.urdf")),
+            TextSource {
+                name: "moving.xml".into(),
+                text,
+            },
+        )
+        .unwrap_or_else(|d| panic!("{d}"))
+    };
+    // z constant: exported with the knee on every axis, and the same lengths come back.
+    let one = spec(with_z("<z><constant value=\"0.004\"/></z>"));
+    let text = assert_same(
+        &one,
+        &LoadOptions::default(),
+        50,
+        "moving point, constant axes",
+    );
+    assert_eq!(text.matches("<socket_x_coordinate>").count(), 1, "{text}");
+    for tag in ["x", "y", "z"] {
+        let socket =
+            format!("<socket_{tag}_coordinate>/jointset/knee_r/knee_r</socket_{tag}_coordinate>");
+        assert!(text.contains(&socket), "{tag}: {text}");
+    }
+    // z on the ankle while x is on the knee: refused.
+    let two = spec(with_z(
+        "<z coordinate=\"ankle_r\"><linear slope=\"0.001\" intercept=\"0\"/></z>",
+    ));
+    let e = export_spec(&two, &LoadOptions::default()).unwrap_err();
+    assert!(
+        e.iter().any(|d| d.code == "not-representable"
+            && (d.message.contains("knee_r, ankle_r") || d.message.contains("ankle_r, knee_r"))),
+        "{e}"
+    );
 }
