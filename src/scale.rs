@@ -299,7 +299,7 @@ impl Header<'_> {
             let list: Vec<String> = self
                 .overrides
                 .iter()
-                .map(|o| format!("{}={}", override_name(&o.target), o.value))
+                .map(|o| format!("{}={}", o.target.name(), o.value))
                 .collect();
             out.push(format!(
                 "Command-line overrides (applied to the values below): {}.",
@@ -330,21 +330,6 @@ impl Header<'_> {
     }
 }
 
-/// `minimum_activation`, `f0`, `soleus.f0`.
-fn override_name(t: &OverrideTarget) -> String {
-    match t {
-        OverrideTarget::Setting(s) => s.name().to_string(),
-        OverrideTarget::Param {
-            muscle: None,
-            param,
-        } => param.name().to_string(),
-        OverrideTarget::Param {
-            muscle: Some(m),
-            param,
-        } => format!("{m}.{}", param.name()),
-    }
-}
-
 /// A number in Rust's shortest form that parses back to the same `f64`.
 fn num(v: f64) -> String {
     format!("{v:?}")
@@ -354,23 +339,9 @@ fn vec3(v: &[f64; 3]) -> String {
     format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
 }
 
-/// Text escaped for a double-quoted XML attribute value.
+/// Text escaped for a double-quoted XML attribute value (the one escape, `spec::xml`).
 fn attr(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\n' => out.push_str("&#10;"),
-            '\r' => out.push_str("&#13;"),
-            '\t' => out.push_str("&#9;"),
-            _ => out.push(c),
-        }
-    }
-    out
+    crate::spec::xml::escape(s)
 }
 
 /// An XML comment holding `lines` (`--` cannot appear inside a comment: it is split).

@@ -53,7 +53,6 @@ use crate::compile::{self, sha256_hex, LoadOptions};
 use crate::diagnostics::{Diagnostic, Diagnostics};
 use crate::model::Model;
 use crate::muscle::{Muscle, PassiveForceBelowOptimal, PennationModel};
-use crate::spec::params::OverrideTarget;
 use crate::spec::ModelSpec;
 
 /// OpenSim's fixed toe-region constants (Thelen2003Muscle has no property for them).
@@ -118,7 +117,7 @@ pub fn export_spec(spec: &ModelSpec, opts: &LoadOptions) -> Result<Exported, Dia
         overrides: opts
             .overrides
             .iter()
-            .map(|o| format!("{}={}", override_name(&o.target), o.value))
+            .map(|o| format!("{}={}", o.target.name(), o.value))
             .collect(),
         had_rules: file.subjects.is_some(),
         had_variants: !file.variants.is_empty(),
@@ -129,21 +128,6 @@ pub fn export_spec(spec: &ModelSpec, opts: &LoadOptions) -> Result<Exported, Dia
         warnings,
         ..exported
     })
-}
-
-/// `minimum_activation`, `f0`, `soleus.f0`.
-fn override_name(t: &OverrideTarget) -> String {
-    match t {
-        OverrideTarget::Setting(s) => s.name().to_string(),
-        OverrideTarget::Param {
-            muscle: None,
-            param,
-        } => param.name().to_string(),
-        OverrideTarget::Param {
-            muscle: Some(m),
-            param,
-        } => format!("{m}.{}", param.name()),
-    }
 }
 
 /// Write a compiled model as a `.osim` (see the module docs for the mapping and refusals).

@@ -48,20 +48,9 @@ fn vec3(v: &Vector3<f64>) -> String {
     nums(&[v.x, v.y, v.z])
 }
 
-/// Text escaped for XML element content and attributes.
+/// Text escaped for XML element content and attributes (the one escape, `spec::xml`).
 fn esc(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            _ => out.push(c),
-        }
-    }
-    out
+    crate::spec::xml::escape(s)
 }
 
 /// OpenSim's body-fixed X-Y-Z angles (a, b, c) of R = Rx(a) Ry(b) Rz(c): R\[0,2\] = sin b,

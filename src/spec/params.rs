@@ -16,6 +16,23 @@ pub enum OverrideTarget {
     },
 }
 
+impl OverrideTarget {
+    /// The name as written: `minimum_activation`, `f0`, `soleus.f0`.
+    pub fn name(&self) -> String {
+        match self {
+            OverrideTarget::Setting(s) => s.name().to_string(),
+            OverrideTarget::Param {
+                muscle: None,
+                param,
+            } => param.name().to_string(),
+            OverrideTarget::Param {
+                muscle: Some(m),
+                param,
+            } => format!("{m}.{}", param.name()),
+        }
+    }
+}
+
 /// What to say where `tendon_slack` is used as a parameter name: the absolute slack length is
 /// a `<muscle>` attribute only (README, "Muscle file").
 pub const TENDON_SLACK_NOTE: &str = "`tendon_slack` (m) is a `<muscle>` attribute only; \

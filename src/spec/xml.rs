@@ -964,6 +964,28 @@ fn next_char(src: &str, p: usize) -> char {
     src[p..].chars().next().unwrap_or(' ')
 }
 
+/// Text escaped for XML element content and a double-quoted attribute value (`&`, `<`, `>`,
+/// both quotes, and line breaks and tabs as character references, which attribute-value
+/// normalisation would otherwise turn into spaces): the one escape of the files musclesim
+/// writes (`scale`, `export`).
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            '\t' => out.push_str("&#9;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
