@@ -28,6 +28,7 @@ __all__ = [
     "Outcomes",
     "SimulationError",
     "SimulationResult",
+    "export_osim",
     "import_osim",
     "load",
     "reproduce",
@@ -290,3 +291,36 @@ def import_osim(
     if "written" in raw:
         raw["written"] = [_os.fspath(p) for p in raw["written"]]
     return raw
+
+
+def export_osim(
+    urdf: PathLike,
+    muscles: PathLike,
+    out: Optional[PathLike] = None,
+    *,
+    age: Optional[str] = None,
+    sex: Optional[str] = None,
+    height: Optional[float] = None,
+    mass: Optional[float] = None,
+    variant: Optional[str] = None,
+    overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
+    overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
+) -> Dict[str, Any]:
+    """Write one subject of a model as an OpenSim 4 ``.osim``, as ``musclesim export`` does:
+    :func:`load` with these options, then :meth:`Model.export_osim`. Returns a dict with
+    ``osim`` (the text), ``warnings`` (Diagnostic: what is exported approximately), ``notes``
+    (what is not carried: subject rules, variants) and, when ``out`` (a ``.osim`` path) is
+    given, ``written``. Raises ``ModelError`` for what Thelen2003Muscle cannot hold
+    (``not-representable``) and ``OSError`` for an ``out`` the output rule refuses."""
+    model = load(
+        urdf,
+        muscles,
+        age=age,
+        sex=sex,
+        height=height,
+        mass=mass,
+        variant=variant,
+        overrides=overrides,
+        overrides_after=overrides_after,
+    )
+    return model.export_osim(None if out is None else _os.fspath(out))

@@ -45,3 +45,11 @@ def test_export_osim_takes_only_an_osim_name(tmp_path):
         with pytest.raises(ValueError, match="ending in `.osim`"):
             m.export_osim(tmp_path / name)
     assert not any(tmp_path.iterdir())
+
+
+def test_module_export_osim_is_load_then_export(tmp_path):
+    ours = musclesim.export_osim(URDF, MUSCLES, tmp_path / "a.osim", age="old", sex="female",
+                                 variant="opensim")
+    m = musclesim.load(URDF, MUSCLES, age="old", sex="female", variant="opensim")
+    assert ours["osim"] == m.export_osim()["osim"]
+    assert (tmp_path / "a.osim").read_text() == ours["osim"]
