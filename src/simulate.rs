@@ -632,10 +632,7 @@ impl<'m> Simulator<'m> {
                 Some(a) => a[m],
                 // The file's initial activation, raised to the activation floor (the
                 // default 0 gives the floor, as before initial_activation existed).
-                None => {
-                    let s = unit.muscle.settings();
-                    s.initial_activation.max(s.minimum_activation)
-                }
+                None => unit.muscle.settings().starting_activation(),
             };
             let off = self.layout.muscle_offset[m];
             y[off] = a0;

@@ -25,6 +25,20 @@ Lengths: `Muscle.getLength` after `Model.realizePosition`. Moment arms:
 `Muscle.computeMomentArm(state, coordinate)` (OpenSim's MomentArmSolver; positive when the
 muscle shortens as the coordinate grows). The ankle has no wraps, so OpenSim's moment arm is
 -dL/dq of its length. Deterministic: same OpenSim, same musclesim, same bytes.
+
+Also writes tests/data/opensim/export/thelen2003_opensim_rapid_isometric_pf.csv: the rapid
+isometric plantarflexion of models/thelen2003/protocols.xml run by OpenSim's forward simulation
+on the same exported file (issue 14 "Agreement": export --variant opensim ... its rapid isometric
+plantarflexion agrees with ours to 0.1 % of the peak). Every coordinate locked (Coordinate
+default_locked) at the protocol's posture: knee_r at its `<hold>` -20 deg, ankle_r at the test
+angle +5 deg. Agonists: the muscles whose computeMomentArm about ankle_r at that posture is
+negative (the direction's sign, -1; the protocol's sign rule, decided here from OpenSim's own
+arms), excitation u(t) = 1 - exp(-t / 0.040); every other muscle 0.05 u(t) (PrescribedController,
+ExpressionBasedFunction). Initial state: initSystem (the file's default_activation 0, which
+Thelen2003Muscle clamps to its minimum_activation 0.01), then Model.equilibrateMuscles.
+Manager RungeKuttaMerson at accuracy 1e-9 (re-run at 1e-10: the header gives the difference),
+output every 1 ms to 1 s. moment_nm = sum_i r_i F_i (N m), r_i = computeMomentArm about ankle_r
+on an unlocked copy of the state (constant: nothing moves), F_i = getTendonForce.
 """
 import math
 import os
@@ -39,6 +53,15 @@ BINARY = os.path.join(ROOT, "target", "release", "musclesim")
 OUT = os.path.join(ROOT, "tests", "data", "opensim", "export", "thelen2003_opensim.csv")
 KNEE_DEG = [0.0, -20.0, -45.0, -90.0]
 ANKLE_DEG = [-40.0, -30.0, -15.0, 0.0, 10.0, 20.0, 30.0]
+ISO_OUT = os.path.join(ROOT, "tests", "data", "opensim", "export",
+                       "thelen2003_opensim_rapid_isometric_pf.csv")
+ISO_POSTURE_DEG = {"knee_r": -20.0, "ankle_r": 5.0}
+ISO_SIGN = -1.0
+ISO_TAU = 0.040
+ISO_ANTAGONIST = 0.05
+ISO_T = 1.0
+ISO_DT = 0.001
+ISO_ACCURACY = (1e-9, 1e-10)
 
 
 def export(folder):
@@ -105,5 +128,77 @@ def main():
     print(f"wrote {OUT}: {k} postures x {muscles.getSize()} muscles")
 
 
+def iso_run(path, accuracy):
+    """The rapid isometric plantarflexion on the exported file (see the module docs)."""
+    probe = osim.Model(path)
+    pstate = probe.initSystem()
+    for c, deg in ISO_POSTURE_DEG.items():
+        probe.getCoordinateSet().get(c).setValue(pstate, math.radians(deg), False)
+    probe.realizePosition(pstate)
+    ankle_p = probe.getCoordinateSet().get("ankle_r")
+    pm = probe.getMuscles()
+    names = [pm.get(i).getName() for i in range(pm.getSize())]
+    arms = [pm.get(i).computeMomentArm(pstate, ankle_p) for i in range(pm.getSize())]
+    agonists = [n for n, a in zip(names, arms) if a * ISO_SIGN > 0]
+    model = osim.Model(path)
+    cs = model.getCoordinateSet()
+    for c, deg in ISO_POSTURE_DEG.items():
+        cs.get(c).setDefaultValue(math.radians(deg))
+        cs.get(c).setDefaultLocked(True)
+    ctrl = osim.PrescribedController()
+    ctrl.setName("excitations")
+    for n in names:
+        expr = f"1 - exp(-x / {ISO_TAU})"
+        if n not in agonists:
+            expr = f"{ISO_ANTAGONIST} * ({expr})"
+        ctrl.addActuator(model.getMuscles().get(n))
+        ctrl.prescribeControlForActuator(n, osim.ExpressionBasedFunction(expr, ["x"]))
+    model.addController(ctrl)
+    model.finalizeConnections()
+    state = model.initSystem()
+    muscles = [osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(n)) for n in names]
+    model.equilibrateMuscles(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorMethod(osim.Manager.IntegratorMethod_RungeKuttaMerson)
+    manager.setIntegratorAccuracy(accuracy)
+    state.setTime(0.0)
+    manager.initialize(state)
+    rows = []
+    for i in range(int(round(ISO_T / ISO_DT)) + 1):
+        s = state if i == 0 else manager.integrate(i * ISO_DT)
+        model.realizeDynamics(s)
+        forces = [m.getTendonForce(s) for m in muscles]
+        row = [s.getTime(), sum(a * f for a, f in zip(arms, forces))]
+        rows.append(row + forces)
+    return names, agonists, arms, rows
+
+
+def fixture_isometric():
+    with tempfile.TemporaryDirectory() as folder:
+        path = export(folder)
+        (names, agonists, arms, rows), (_, _, _, check) = (
+            iso_run(path, a) for a in ISO_ACCURACY)
+    peak = max(abs(r[1]) for r in rows)
+    dm = max(abs(a[1] - b[1]) for a, b in zip(rows, check))
+    cols = ["t", "moment_nm"] + [f"{n}.tendon_force_n" for n in names]
+    with open(ISO_OUT, "w") as f:
+        f.write(
+            "# OpenSim %s forward simulation on `musclesim export models/thelen2003 --variant opensim`\n"
+            "# (default subject), written by tools/opensim_export_fixtures.py (see its docs): the\n"
+            "# rapid isometric plantarflexion of models/thelen2003/protocols.xml, knee_r -20 deg and\n"
+            "# ankle_r +5 deg locked; agonists (computeMomentArm about ankle_r < 0): %s, u(t) =\n"
+            "# 1 - exp(-t / %r); the others 0.05 u(t). Moment arms about ankle_r (m): %s.\n"
+            "# RungeKuttaMerson accuracy %r; re-run at %r: max |d moment| = %r N m (peak %r N m).\n"
+            "# Values to 10 significant digits (%%.10g; the agreement asked is 0.1 %% of the peak).\n"
+            % (osim.GetVersion(), " ".join(agonists), ISO_TAU,
+               " ".join(f"{n}={a!r}" for n, a in zip(names, arms)),
+               ISO_ACCURACY[0], ISO_ACCURACY[1], dm, peak))
+        f.write(",".join(cols) + "\n")
+        for r in rows:
+            f.write(",".join("%.10g" % x for x in r) + "\n")
+    print(f"wrote {ISO_OUT}: peak {peak:.6f} N m, accuracy re-run max diff {dm:.3e} N m")
+
+
 if __name__ == "__main__":
     main()
+    fixture_isometric()

@@ -19,7 +19,7 @@
 //! | `minimum_activation`            | `minimum_activation`            | 1    |
 //! | `fv_extrapolation_threshold`    | `fv_linear_extrap_threshold`    | 1    |
 //! | `maximum_pennation_deg`         | `maximum_pennation_angle`       | rad  |
-//! | `initial_activation`            | `default_activation`            | 1    |
+//! | `initial_activation`, raised to `minimum_activation` (`MuscleSettings::starting_activation`) | `default_activation` | 1 |
 //! | `tendon_model` rigid            | `ignore_tendon_compliance` true | -    |
 //!
 //! What Thelen2003Muscle cannot hold (the decision, [`check_muscle`]): a setting that changes a

@@ -685,7 +685,7 @@ fn muscle(out: &mut String, model: &Model, u: &crate::model::MuscleUnit) {
         5,
         &format!(
             "<default_activation>{}</default_activation>",
-            num(s.initial_activation)
+            num(s.starting_activation())
         ),
     );
     line(

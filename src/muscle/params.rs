@@ -153,6 +153,16 @@ impl Default for MuscleSettings {
 }
 
 impl MuscleSettings {
+    /// The activation a run starts from where the caller gives none (dimensionless): the
+    /// file's `initial_activation` raised to `minimum_activation`, the floor every activation
+    /// is clamped to. The one owner of that rule: the simulator starts here, and export writes
+    /// it as OpenSim's `default_activation` (OpenSim integrates its activation state from the
+    /// value as written and only clamps what it reports, so a `default_activation` below the
+    /// floor would start OpenSim's run lower than ours).
+    pub fn starting_activation(&self) -> f64 {
+        self.initial_activation.max(self.minimum_activation)
+    }
+
     /// OpenSim 4.6 `Thelen2003Muscle` defaults: minimum activation 0.01 (activation clamped to
     /// [0.01, 1], excitation to [0, 1]), constant thickness, compliant tendon,
     /// fv extrapolation above 0.95 F_len a f_l, maximum pennation acos(0.1), passive force zero

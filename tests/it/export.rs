@@ -132,7 +132,9 @@ fn worst_parameter(a: &Model, b: &Model) -> f64 {
             (s.fv_activation_floor, t.fv_activation_floor),
             (s.minimum_fiber_length_ratio, t.minimum_fiber_length_ratio),
             (s.maximum_pennation, t.maximum_pennation),
-            (s.initial_activation, t.initial_activation),
+            // The activation a run starts from: export writes the floored value as OpenSim's
+            // default_activation (OpenSim integrates from the value as written).
+            (s.starting_activation(), t.starting_activation()),
             (s.equilibrium_tolerance, t.equilibrium_tolerance),
         ] {
             // Zero stays zero exactly (minimum_activation 0 of the default variant).
@@ -553,4 +555,66 @@ fn moving_points_take_one_coordinate_for_their_three_axes() {
             && (d.message.contains("knee_r, ankle_r") || d.message.contains("ankle_r, knee_r"))),
         "{e}"
     );
+}
+
+/// Issue 14 "Agreement": `export --variant opensim` of models/thelen2003 loads in OpenSim 4.6 and
+/// its rapid isometric plantarflexion (OpenSim's forward simulation on the exported file,
+/// tools/opensim_export_fixtures.py) agrees with musclesim's run of the shipped protocol on the
+/// shipped model to 0.1 % of the peak, over the whole 1 s on the 1 ms grid.
+#[test]
+fn exported_ankle_rapid_isometric_plantarflexion_matches_opensims_forward_simulation() {
+    use musclesim::protocol::{prepare, run_study, RunOptions};
+    let path = root().join("tests/data/opensim/export/thelen2003_opensim_rapid_isometric_pf.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let cols: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| cols.iter().position(|c| *c == name).unwrap();
+    let (ti, mi) = (col("t"), col("moment_nm"));
+    let theirs: Vec<(f64, f64)> = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[ti], v[mi])
+        })
+        .collect();
+    let (model, _) = compile_spec(&ankle(), &variant("opensim")).unwrap();
+    let protocols = root().join("models/thelen2003/protocols.xml");
+    let ptext = std::fs::read_to_string(&protocols).unwrap();
+    let (file, _) = musclesim::spec::protocols::parse("protocols.xml", &ptext)
+        .unwrap_or_else(|d| panic!("{d}"));
+    let (study, _) = prepare(&model, &file).unwrap_or_else(|d| panic!("{d}"));
+    let opts = RunOptions {
+        protocol: Some("rapid_isometric".into()),
+        ..RunOptions::default()
+    };
+    let out = run_study(&model, &study, &opts).expect("runs");
+    let series = out
+        .series
+        .iter()
+        .find(|(k, _)| k.as_str() == "rapid_isometric.pf")
+        .map(|(_, s)| s)
+        .unwrap_or_else(|| panic!("series: {:?}", out.series.keys().collect::<Vec<_>>()));
+    let t = series.column("time_s").unwrap();
+    let tau = series.column("torque_nm").unwrap();
+    assert_eq!(t.len(), theirs.len(), "the same 1 ms grid");
+    let peak = theirs.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+    assert!(peak > 100.0, "a real plantarflexion: {peak} N m");
+    // `torque_nm` is the net moment in the direction's sense: pf has sign="-1" in
+    // protocols.xml, OpenSim's moment is about +ankle_r (dorsiflexion).
+    assert!(ptext.contains(r#"<direction name="pf" label="plantarflexion" joint="ankle_r" joint_label="ankle" sign="-1"/>"#));
+    let (mut worst, mut at) = (0.0f64, 0.0);
+    for ((ti, ours), (tt, m)) in t.iter().zip(tau).zip(&theirs) {
+        assert!((ti - tt).abs() < 1e-9, "time {ti} vs {tt}");
+        let e = (ours + m).abs() / peak;
+        if e > worst {
+            (worst, at) = (e, *ti);
+        }
+    }
+    eprintln!(
+        "exported ankle rapid isometric PF vs OpenSim 4.6: largest difference {worst:.2e} of the \
+         peak {peak:.4} N m, at t = {at:.3} s"
+    );
+    // The issue asks 0.1 %; measured 8.4e-6 of the peak. The guard is 1e-4 because the bug it
+    // found (default_activation written below the activation floor: OpenSim's run started from
+    // activation 0, ours from 0.01) cost 8.2e-4, under 0.1 %.
+    assert!(worst < 1e-4, "{:.4} % of the peak", 100.0 * worst);
 }
