@@ -127,5 +127,40 @@ fn export(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, position_stage, export);
+/// `musclesim import` without its file writes: read the .osim text (positioned XML reader),
+/// hash it for the provenance, and build the URDF, the muscle file and the report. Issue 14
+/// asks for gait2392 (92 muscles) under 50 ms.
+fn import_bench(c: &mut Criterion) {
+    use musclesim::import::{import, ImportOptions, Provenance, Selection};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/opensim_models/gait2392_thelen2003muscle.osim");
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return;
+    };
+    let run = |text: &str| {
+        let osim = musclesim::osim::parse("gait2392.osim", text).ok()?;
+        import(
+            &osim,
+            &ImportOptions {
+                selection: Selection::All,
+                locks: Vec::new(),
+                weld_base: true,
+                provenance: Provenance {
+                    file_name: "gait2392.osim".into(),
+                    sha256: musclesim::compile::sha256_hex(text),
+                    musclesim_version: "bench".into(),
+                },
+            },
+        )
+        .ok()
+    };
+    let n = run(&text).map(|i| i.muscles.matches("<muscle ").count());
+    assert_eq!(n, Some(92), "gait2392 imports whole with --weld-base");
+    c.bench_function(
+        "import gait2392 (parse + sha256 + import, 92 muscles)",
+        |b| b.iter(|| run(black_box(&text))),
+    );
+}
+
+criterion_group!(benches, bench, position_stage, export, import_bench);
 criterion_main!(benches);
