@@ -74,6 +74,7 @@ pub struct Imported {
 pub fn import(o: &Osim, options: &ImportOptions) -> Result<Imported, Diagnostics> {
     let mut d = Diagnostics::new();
     let kept_muscles = select_muscles(o, &options.selection, &mut d);
+    refuse_unheld_settings(o, &kept_muscles, &mut d);
     let mut fixed = locks(o, &options.locks, &mut d);
     check_base(o, options.weld_base, &mut fixed, &mut d);
     if d.has_errors() {
@@ -162,6 +163,33 @@ fn select_muscles(o: &Osim, selection: &Selection, d: &mut Diagnostics) -> Vec<u
             out.sort_unstable();
             out.dedup();
             out
+        }
+    }
+}
+
+/// What a kept muscle sets that musclesim's muscle cannot hold: `ignore_activation_dynamics`
+/// true (OpenSim then takes activation equal to the excitation; musclesim integrates Thelen's
+/// activation dynamics, Eq. 1, for every muscle), a positioned refusal rather than a muscle that
+/// silently responds more slowly than in OpenSim.
+fn refuse_unheld_settings(o: &Osim, kept: &[usize], d: &mut Diagnostics) {
+    for m in kept.iter().map(|&i| &o.muscles[i]) {
+        if let Some(span) = &m.ignore_activation_dynamics {
+            d.push(
+                Diagnostic::error(
+                    "unsupported-setting",
+                    Some(span.clone()),
+                    format!(
+                        "muscle `{}` sets ignore_activation_dynamics true (activation = \
+                         excitation): musclesim integrates the activation dynamics of every \
+                         muscle (Thelen 2003, Eq. 1)",
+                        m.name
+                    ),
+                )
+                .with_hint(
+                    "set it false in the file (the muscle then lags its excitation by \
+                     activation_time_constant), or leave the muscle out with --muscles",
+                ),
+            );
         }
     }
 }
