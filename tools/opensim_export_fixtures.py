@@ -39,6 +39,16 @@ Thelen2003Muscle clamps to its minimum_activation 0.01), then Model.equilibrateM
 Manager RungeKuttaMerson at accuracy 1e-9 (re-run at 1e-10: the header gives the difference),
 output every 1 ms to 1 s. moment_nm = sum_i r_i F_i (N m), r_i = computeMomentArm about ankle_r
 on an unlocked copy of the state (constant: nothing moves), F_i = getTendonForce.
+
+And tests/data/opensim/export/gait2392_leg_opensim.csv: the right leg of
+gait2392_thelen2003muscle as `musclesim import --side r --weld-base` writes it (46 muscles,
+the knee's spline translations as couplings, conditional and moving points), exported again by
+`musclesim export` (couplings as CoordinateCouplerConstraints on coordinates of their own), loaded
+by OpenSim: every muscle's length and its moment arms about hip_flexion_r, knee_angle_r and
+ankle_angle_r at LEG_POSTURES postures drawn uniformly within the ranges of the independent
+coordinates (numpy default_rng(LEG_SEED)); each dependent coordinate is set from its coupler's
+function before realizePosition. Values to 10 significant digits; the postures (full
+precision) in gait2392_leg_opensim_postures.csv.
 """
 import math
 import os
@@ -46,6 +56,7 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
 import opensim as osim
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -53,6 +64,12 @@ BINARY = os.path.join(ROOT, "target", "release", "musclesim")
 OUT = os.path.join(ROOT, "tests", "data", "opensim", "export", "thelen2003_opensim.csv")
 KNEE_DEG = [0.0, -20.0, -45.0, -90.0]
 ANKLE_DEG = [-40.0, -30.0, -15.0, 0.0, 10.0, 20.0, 30.0]
+LEG_OUT = os.path.join(ROOT, "tests", "data", "opensim", "export", "gait2392_leg_opensim.csv")
+LEG_POSTURES_OUT = LEG_OUT.replace(".csv", "_postures.csv")
+LEG_SOURCE = "tests/data/opensim_models/gait2392_thelen2003muscle.osim"
+LEG_POSTURES = 24
+LEG_SEED = 2392
+LEG_ARMS = ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
 ISO_OUT = os.path.join(ROOT, "tests", "data", "opensim", "export",
                        "thelen2003_opensim_rapid_isometric_pf.csv")
 ISO_POSTURE_DEG = {"knee_r": -20.0, "ankle_r": 5.0}
@@ -126,6 +143,80 @@ def main():
         for r in rows:
             f.write("%d,%r,%r,%s,%r,%r,%r\n" % r)
     print(f"wrote {OUT}: {k} postures x {muscles.getSize()} muscles")
+
+
+def export_leg(folder):
+    """`musclesim import --side r --weld-base` of gait2392, then `musclesim export` of it."""
+    imported = os.path.join(folder, "imported")
+    subprocess.run([BINARY, "import", LEG_SOURCE, "--side", "r", "--weld-base", "--out",
+                    imported], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    urdf = [f for f in os.listdir(imported) if f.endswith(".urdf")]
+    assert len(urdf) == 1, urdf
+    path = os.path.join(folder, "gait2392_leg.osim")
+    subprocess.run([BINARY, "export", os.path.join(imported, urdf[0]),
+                    os.path.join(imported, "muscles.xml"), "--out", path], cwd=ROOT, check=True,
+                   stderr=subprocess.DEVNULL)
+    return path
+
+
+def leg_couplers(model):
+    cs = model.getConstraintSet()
+    out = []
+    for i in range(cs.getSize()):
+        c = osim.CoordinateCouplerConstraint.safeDownCast(cs.get(i))
+        if c is None:
+            continue
+        ind = c.getIndependentCoordinateNames()
+        assert ind.getSize() == 1, c.getName()
+        scale = float(c.getPropertyByName("scale_factor").toString())
+        out.append((c.getDependentCoordinateName(), ind.get(0), c.getFunction(), scale))
+    return out
+
+
+def fixture_leg():
+    with tempfile.TemporaryDirectory() as folder:
+        model = osim.Model(export_leg(folder))
+        state = model.initSystem()
+    cs = model.getCoordinateSet()
+    couplers = leg_couplers(model)
+    dependent = {c[0] for c in couplers}
+    free = [cs.get(i).getName() for i in range(cs.getSize())
+            if cs.get(i).getName() not in dependent]
+    rng = np.random.default_rng(LEG_SEED)
+    muscles = model.getMuscles()
+    rows, postures = [], []
+    for k in range(LEG_POSTURES):
+        q = {c: float(rng.uniform(cs.get(c).getRangeMin(), cs.get(c).getRangeMax())) for c in free}
+        for c, v in q.items():
+            cs.get(c).setValue(state, v, False)
+        for dep, ind, f, scale in couplers:
+            cs.get(dep).setValue(state, scale * f.calcValue(osim.Vector(1, q[ind])), False)
+        model.realizePosition(state)
+        for i in range(muscles.getSize()):
+            m = muscles.get(i)
+            rows.append([k, m.getName(), m.getLength(state)]
+                        + [m.computeMomentArm(state, cs.get(c)) for c in LEG_ARMS])
+        postures.append([k] + [q[c] for c in free])
+    with open(LEG_OUT, "w") as f:
+        f.write(
+            "# OpenSim %s on `musclesim import %s --side r --weld-base` exported by\n"
+            "# `musclesim export`, written by tools/opensim_export_fixtures.py (see its docs):\n"
+            "# %d postures uniform in the independent coordinates' ranges (default_rng(%d)), the\n"
+            "# dependent ones from their couplers. Muscle.getLength (m); Muscle.computeMomentArm (m)\n"
+            "# about %s; the postures in gait2392_leg_opensim_postures.csv. 10 significant digits.\n"
+            % (osim.GetVersion(), LEG_SOURCE, LEG_POSTURES, LEG_SEED, ", ".join(LEG_ARMS)))
+        f.write(",".join(["posture", "muscle", "length_m"] + [f"arm_{c}_m" for c in LEG_ARMS])
+                + "\n")
+        for r in rows:
+            f.write(",".join(x if isinstance(x, str) else "%.10g" % x for x in r) + "\n")
+    with open(LEG_POSTURES_OUT, "w") as f:
+        f.write("# The postures of gait2392_leg_opensim.csv: each independent coordinate (rad or m),\n"
+                "# as OpenSim's Coordinate.getValue after setValue (full precision, repr).\n")
+        f.write(",".join(["posture"] + free) + "\n")
+        for p in postures:
+            f.write(",".join([str(p[0])] + [repr(x) for x in p[1:]]) + "\n")
+    print(f"wrote {LEG_OUT}: {LEG_POSTURES} postures x {muscles.getSize()} muscles, "
+          f"independent coordinates {' '.join(free)}")
 
 
 def iso_run(path, accuracy):
@@ -202,3 +293,4 @@ def fixture_isometric():
 if __name__ == "__main__":
     main()
     fixture_isometric()
+    fixture_leg()

@@ -618,3 +618,79 @@ fn exported_ankle_rapid_isometric_plantarflexion_matches_opensims_forward_simula
     // activation 0, ours from 0.01) cost 8.2e-4, under 0.1 %.
     assert!(worst < 1e-4, "{:.4} % of the peak", 100.0 * worst);
 }
+
+/// Rows of a fixture CSV (`#` lines are comments) as column -> text.
+fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let cols: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    lines
+        .map(|l| {
+            cols.iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+/// OpenSim 4.6 on the export of the imported gait2392 right leg (couplings as
+/// CoordinateCouplerConstraints, moving and conditional points; tools/opensim_export_fixtures.py)
+/// against musclesim on the imported leg itself: every muscle's length and its moment arms about
+/// the hip, knee and ankle flexion at 24 random postures, to the geometry issue's 1e-6 m /
+/// 1e-5 m (no wraps on this leg).
+#[test]
+fn exported_gait2392_leg_matches_opensim_lengths_and_moment_arms() {
+    let dir = std::env::temp_dir().join(format!("musclesim-export-leg-os-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = run(&[
+        "import",
+        "tests/data/opensim_models/gait2392_thelen2003muscle.osim",
+        "--side",
+        "r",
+        "--weld-base",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let spec = spec_of(&dir.join("3DGaitModel2392.urdf"), &dir.join("muscles.xml"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (model, _) = compile_spec(&spec, &LoadOptions::default()).unwrap();
+    let fixtures = root().join("tests/data/opensim/export");
+    let postures = csv_rows(&fixtures.join("gait2392_leg_opensim_postures.csv"));
+    let rows = csv_rows(&fixtures.join("gait2392_leg_opensim.csv"));
+    assert_eq!(postures.len(), 24);
+    assert_eq!(
+        rows.len(),
+        24 * model.muscles.len(),
+        "every muscle at every posture"
+    );
+    let mut data = Data::new(&model);
+    let arms = ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
+        .map(|c| (c, model.coordinate(c).unwrap_or_else(|| panic!("{c}")).0));
+    let (mut wl, mut wr): (f64, f64) = (0.0, 0.0);
+    for p in &postures {
+        let mut q = model.default_q();
+        for (c, v) in p.iter().filter(|(c, _)| *c != "posture") {
+            let j = model.coordinate(c).unwrap_or_else(|| panic!("{c}")).0;
+            q[j] = v.parse().unwrap();
+        }
+        fwd_position(&model, &q, &mut data).unwrap();
+        for r in rows.iter().filter(|r| r["posture"] == p["posture"]) {
+            let m = model.muscle(&r["muscle"]).unwrap().0;
+            let f = |c: &str| -> f64 { r[c].parse().unwrap() };
+            wl = wl.max((data.length(m) - f("length_m")).abs());
+            for (c, j) in &arms {
+                wr = wr.max((data.arm(m, *j) - f(&format!("arm_{c}_m"))).abs());
+            }
+        }
+    }
+    eprintln!("exported gait2392 leg vs OpenSim 4.6: length {wl:e} m, moment arm {wr:e} m");
+    assert!(wl < 1e-6, "length {wl:e} m");
+    assert!(wr < 1e-5, "moment arm {wr:e} m");
+}
