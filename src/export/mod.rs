@@ -50,9 +50,10 @@
 mod osim;
 
 use crate::compile::{self, sha256_hex, LoadOptions};
-use crate::diagnostics::{Diagnostic, Diagnostics};
+use crate::diagnostics::{Diagnostic, Diagnostics, Span};
 use crate::model::Model;
 use crate::muscle::{Muscle, PassiveForceBelowOptimal, PennationModel};
+use crate::spec::params::OverrideTarget;
 use crate::spec::ModelSpec;
 
 /// OpenSim's fixed toe-region constants (Thelen2003Muscle has no property for them).
@@ -122,7 +123,7 @@ pub fn export_spec(spec: &ModelSpec, opts: &LoadOptions) -> Result<Exported, Dia
         had_rules: file.subjects.is_some(),
         had_variants: !file.variants.is_empty(),
     };
-    let exported = export_model(&model, &provenance)?;
+    let exported = export_located(&model, &provenance, &locator(spec, opts))?;
     warnings.extend(exported.warnings.clone());
     Ok(Exported {
         warnings,
@@ -130,12 +131,96 @@ pub fn export_spec(spec: &ModelSpec, opts: &LoadOptions) -> Result<Exported, Dia
     })
 }
 
+/// Where the value of a setting or parameter a refusal names came from, for muscle `muscle`:
+/// the span (None for the command line) and a phrase naming the source.
+type Locate<'a> = dyn Fn(&str, &str) -> Option<(Option<Span>, String)> + 'a;
+
+/// The last source that gives `name` for a muscle, in the order the loader applies them: the
+/// muscle file's `<settings>`/`<defaults>`, the muscle's own element, the chosen (or default)
+/// variant's `<set>`s, then `--set`/`--set-after`. Subject rules change parameters of the
+/// Thelen model, not the settings and toe constants export refuses, so they are not searched.
+fn locator<'a>(
+    spec: &'a ModelSpec,
+    opts: &'a LoadOptions,
+) -> impl Fn(&str, &str) -> Option<(Option<Span>, String)> + 'a {
+    let file = &spec.muscles.file;
+    let chosen = opts
+        .variant
+        .clone()
+        .or_else(|| file.default_variant.as_ref().map(|v| v.value.clone()));
+    let sets: &[crate::spec::muscles::Override] = file
+        .variants
+        .iter()
+        .find(|v| Some(&v.name.value) == chosen.as_ref())
+        .map(|v| &v.sets[..])
+        .unwrap_or(&[]);
+    move |name: &str, muscle: &str| {
+        let mut found: Option<(Option<Span>, String)> = None;
+        let model_level = file
+            .settings
+            .iter()
+            .find(|(k, _)| k.name() == name)
+            .map(|(_, v)| v.span.clone())
+            .or_else(|| {
+                file.defaults
+                    .iter()
+                    .find(|(k, _)| k.name() == name)
+                    .map(|(_, v)| v.span.clone())
+            });
+        if let Some(span) = model_level {
+            found = Some((Some(span), "the muscle file".into()));
+        }
+        if let Some(m) = file.muscles.iter().find(|m| m.name.value == muscle) {
+            let own = m
+                .settings
+                .iter()
+                .find(|(k, _)| k.name() == name)
+                .map(|(_, v)| v.span.clone())
+                .or_else(|| {
+                    m.params
+                        .iter()
+                        .find(|(k, _)| k.name() == name)
+                        .map(|(_, v)| v.span.clone())
+                });
+            if let Some(span) = own {
+                found = Some((Some(span), format!("muscle `{muscle}`'s element")));
+            }
+        }
+        for o in sets.iter().chain(&opts.overrides) {
+            let hit = match &o.target {
+                OverrideTarget::Setting(s) => s.name() == name,
+                OverrideTarget::Param { muscle: m, param } => {
+                    param.name() == name && m.as_deref().is_none_or(|m| m == muscle)
+                }
+            };
+            if hit {
+                let origin = if o.origin.is_empty() {
+                    format!("variant `{}`", chosen.as_deref().unwrap_or(""))
+                } else {
+                    o.origin.clone()
+                };
+                found = Some((o.span.clone(), origin));
+            }
+        }
+        found
+    }
+}
+
 /// Write a compiled model as a `.osim` (see the module docs for the mapping and refusals).
 pub fn export_model(model: &Model, provenance: &Provenance) -> Result<Exported, Diagnostics> {
+    export_located(model, provenance, &|_, _| None)
+}
+
+/// [`export_model`], with refusals positioned where the refused value was given.
+fn export_located(
+    model: &Model,
+    provenance: &Provenance,
+    locate: &Locate,
+) -> Result<Exported, Diagnostics> {
     let mut d = Diagnostics::new();
     check_names(model, &mut d);
     for unit in &model.muscles {
-        check_muscle(&unit.muscle, &mut d);
+        check_muscle(&unit.muscle, locate, &mut d);
     }
     check_minimum_activation(model, &mut d);
     check_moving_points(model, &mut d);
@@ -241,15 +326,20 @@ fn check_minimum_activation(model: &Model, d: &mut Diagnostics) {
 
 /// `not-representable` (a force curve OpenSim's Thelen2003Muscle cannot hold) and
 /// `not-exported` (a regularisation written without).
-fn check_muscle(m: &Muscle, d: &mut Diagnostics) {
+fn check_muscle(m: &Muscle, locate: &Locate, d: &mut Diagnostics) {
     let s = m.settings();
     let p = m.params();
     let refuse = |d: &mut Diagnostics, what: String, set: &str| {
+        let name = set.split('=').next().unwrap_or(set);
+        let (span, origin) = match locate(name, &m.name) {
+            Some((span, origin)) => (span, format!(" (given by {origin})")),
+            None => (None, String::new()),
+        };
         d.push(
             Diagnostic::error(
                 "not-representable",
-                None,
-                format!("muscle `{}`: {what}", m.name),
+                span,
+                format!("muscle `{}`: {what}{origin}", m.name),
             )
             .with_expected("a setting OpenSim's Thelen2003Muscle holds")
             .with_hint(format!(

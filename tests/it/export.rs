@@ -329,13 +329,43 @@ fn fixed_pennation_and_printed_passive_force_are_refused_with_a_set_hint() {
         .as_deref()
         .unwrap()
         .contains("--set pennation_model=constant_thickness"));
+    // Positioned where the refused value was given: the literal variant's <set> (line 92 of
+    // models/thelen2003/muscles.xml), each muscle's refusal at that one element.
+    let line = spec
+        .muscles
+        .source
+        .text
+        .lines()
+        .position(|l| l.contains(r#"<set name="pennation_model" value="fixed_angle"/>"#))
+        .unwrap()
+        + 1;
+    for x in &d {
+        let span = x.span.as_ref().unwrap_or_else(|| panic!("positioned: {x}"));
+        assert_eq!(span.line as usize, line, "{x}");
+        assert!(
+            x.message.contains("given by variant `literal`"),
+            "{}",
+            x.message
+        );
+    }
     let o = LoadOptions::default()
         .with_sets(&["passive_force_below_optimal=as_printed".into()])
         .unwrap();
     let e = export_spec(&spec, &o).unwrap_err();
-    assert!(e.iter().any(
-        |d| d.code == "not-representable" && d.message.contains("passive_force_below_optimal")
-    ));
+    let x = e
+        .iter()
+        .find(|d| {
+            d.code == "not-representable" && d.message.contains("passive_force_below_optimal")
+        })
+        .unwrap_or_else(|| panic!("{e}"));
+    // The command line has no position; the message names the flag.
+    assert!(x.span.is_none());
+    assert!(
+        x.message
+            .contains("given by --set passive_force_below_optimal"),
+        "{}",
+        x.message
+    );
     let o = LoadOptions::default()
         .with_sets(&["k_toe=2.5".into()])
         .unwrap();
