@@ -53,6 +53,7 @@ use crate::spec::muscles::{self as muscle_spec, MuscleFile, MuscleSpec, Override
 use crate::spec::params::{OverrideTarget, Param, Setting};
 use crate::spec::urdf::UrdfIndex;
 use crate::spec::{ModelSpec, UrdfSpec};
+use crate::subject::SubjectRequest;
 use crate::subject::{self, Resolved, Subject};
 
 /// The two files written for one subject.
@@ -66,6 +67,31 @@ pub struct ScaledFiles {
     pub subject: Subject,
     /// The variants kept in the muscle file (empty when a variant was applied).
     pub variants: Vec<String>,
+}
+
+/// What the subject of a `scale` must say, not leave to the file's defaults, and is missing from
+/// `req`: `"age"` when the model has age groups, `"sex"` when it has sexes, and `"height"` when
+/// it has neither (a model without `<subjects>` is scaled to a height only). A scaled file (a
+/// `<subject>` record) and an age or sex on a model without rules are [`scale_spec`]'s
+/// `no-subject-rules`, so they are not reported here. The one owner of this rule: the CLI's
+/// `scale` and Python's `musclesim.scale` word its answer as flags or keywords.
+pub fn missing_subject(file: &MuscleFile, req: &SubjectRequest) -> Vec<&'static str> {
+    let rules = file.subjects.as_ref();
+    let ages = rules.is_some_and(|r| !r.ages.is_empty());
+    let sexes = rules.is_some_and(|r| !r.sexes.is_empty());
+    let mut missing = Vec::new();
+    if ages && req.age.is_none() {
+        missing.push("age");
+    }
+    if sexes && req.sex.is_none() {
+        missing.push("sex");
+    }
+    let record = file.subject.is_some();
+    if !ages && !sexes && !record && req.height.is_none() && req.age.is_none() && req.sex.is_none()
+    {
+        missing.push("height");
+    }
+    missing
 }
 
 /// Write the URDF and the muscle file of the subject `opts` asks for, from the two texts:

@@ -54,6 +54,7 @@ def load(
     sex: Optional[str] = None,
     height: Optional[float] = None,
     mass: Optional[float] = None,
+    reference_height: Optional[float] = None,
     variant: Optional[str] = None,
     overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
     overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
@@ -69,6 +70,9 @@ def load(
         ``"male"``, ``"female"``).
     height, mass:
         Body height in m and mass in kg (defaults from the file's rules).
+    reference_height:
+        The height in m the file's values describe, for scaling a model whose muscle file has
+        no ``<subjects reference_height>`` to ``height`` (``--reference-height``).
     variant:
         A named variant of the muscle file (``"none"``: the file as written; default: the
         file's default variant).
@@ -93,6 +97,7 @@ def load(
             sex=sex,
             height=height,
             mass=mass,
+            reference_height=reference_height,
             variant=variant,
             overrides=None if overrides is None else dict(overrides),
             overrides_after=None if overrides_after is None else dict(overrides_after),
@@ -141,6 +146,7 @@ def run(
     sex: Optional[str] = None,
     height: Optional[float] = None,
     mass: Optional[float] = None,
+    reference_height: Optional[float] = None,
     variant: Optional[str] = None,
     overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
     overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
@@ -163,6 +169,7 @@ def run(
             sex=sex,
             height=height,
             mass=mass,
+            reference_height=reference_height,
             variant=variant,
             overrides=None if overrides is None else dict(overrides),
             overrides_after=None if overrides_after is None else dict(overrides_after),
@@ -200,6 +207,7 @@ def validate(
     sex: Optional[str] = None,
     height: Optional[float] = None,
     mass: Optional[float] = None,
+    reference_height: Optional[float] = None,
     variant: Optional[str] = None,
     overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
     overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
@@ -217,6 +225,7 @@ def validate(
             sex=sex,
             height=height,
             mass=mass,
+            reference_height=reference_height,
             variant=variant,
             overrides=None if overrides is None else dict(overrides),
             overrides_after=None if overrides_after is None else dict(overrides_after),
@@ -229,17 +238,22 @@ def scale(
     muscles: PathLike,
     out: PathLike,
     *,
-    age: str,
-    sex: str,
+    age: Optional[str] = None,
+    sex: Optional[str] = None,
     height: Optional[float] = None,
     mass: Optional[float] = None,
+    reference_height: Optional[float] = None,
     variant: Optional[str] = None,
     overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
     overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
 ) -> List[str]:
     """Write the URDF and the muscle file of one subject, every parameter resolved, into the
     folder ``out`` (as ``musclesim scale``): returns the two written paths. The written files
-    load without subject options and simulate exactly like the subject built in memory."""
+    load without subject options and simulate exactly like the subject built in memory.
+
+    The subject must be said: ``age`` and ``sex`` where the file's rules define them; on a
+    model without age or sex rules, ``height`` (with ``reference_height`` unless the file
+    gives ``<subjects reference_height>``). A missing one is a ``ValueError`` naming it."""
     written = _musclesim.scale(
         urdf,
         muscles,
@@ -249,6 +263,7 @@ def scale(
             sex=sex,
             height=height,
             mass=mass,
+            reference_height=reference_height,
             variant=variant,
             overrides=None if overrides is None else dict(overrides),
             overrides_after=None if overrides_after is None else dict(overrides_after),
@@ -302,6 +317,7 @@ def export_osim(
     sex: Optional[str] = None,
     height: Optional[float] = None,
     mass: Optional[float] = None,
+    reference_height: Optional[float] = None,
     variant: Optional[str] = None,
     overrides: Optional[Mapping[str, Union[float, str, bool]]] = None,
     overrides_after: Optional[Mapping[str, Union[float, str, bool]]] = None,
@@ -319,6 +335,7 @@ def export_osim(
         sex=sex,
         height=height,
         mass=mass,
+        reference_height=reference_height,
         variant=variant,
         overrides=overrides,
         overrides_after=overrides_after,

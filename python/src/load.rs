@@ -23,6 +23,9 @@ pub struct Request {
     pub height: Option<f64>,
     /// kg.
     pub mass: Option<f64>,
+    /// m: the height the file's values describe (`--reference-height`), for a model without
+    /// `<subjects reference_height>`.
+    pub reference_height: Option<f64>,
     pub variant: Option<String>,
     /// `name=value` before the subject rules (`--set`).
     pub overrides: Vec<String>,
@@ -33,7 +36,11 @@ pub struct Request {
 impl Request {
     /// The library's load options (every override parsed; a bad one is a `ModelError`).
     pub fn options(&self, py: Python<'_>) -> PyResult<LoadOptions> {
-        for (name, v) in [("height", self.height), ("mass", self.mass)] {
+        for (name, v) in [
+            ("height", self.height),
+            ("mass", self.mass),
+            ("reference_height", self.reference_height),
+        ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(PyValueError::new_err(format!(
@@ -48,7 +55,7 @@ impl Request {
                 sex: self.sex.clone(),
                 height: self.height,
                 mass: self.mass,
-                reference_height: None,
+                reference_height: self.reference_height,
             },
             variant: self.variant.clone(),
             ..Default::default()

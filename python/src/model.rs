@@ -58,6 +58,7 @@ pub fn request(kw: &mut Kwargs<'_>) -> PyResult<Request> {
         sex: kw.get("sex")?,
         height: kw.get("height")?,
         mass: kw.get("mass")?,
+        reference_height: kw.get("reference_height")?,
         variant: kw.get("variant")?,
         overrides: overrides(kw.dict("overrides")?.as_ref())?,
         overrides_after: overrides(kw.dict("overrides_after")?.as_ref())?,
@@ -93,12 +94,14 @@ pub fn _model_from_state(
             Option<String>,
             Option<f64>,
             Option<f64>,
+            Option<f64>,
             Option<String>,
         ),
         (Vec<String>, Vec<String>),
     ),
 ) -> PyResult<PyModel> {
-    let ((un, ut, mn, mt), (age, sex, height, mass, variant), (before, after)) = state;
+    let ((un, ut, mn, mt), (age, sex, height, mass, reference_height, variant), (before, after)) =
+        state;
     let files = Files {
         urdf: musclesim::compile::TextSource { name: un, text: ut },
         muscles: musclesim::compile::TextSource { name: mn, text: mt },
@@ -108,6 +111,7 @@ pub fn _model_from_state(
         sex,
         height,
         mass,
+        reference_height,
         variant,
         overrides: before,
         overrides_after: after,
@@ -357,6 +361,7 @@ impl PyModel {
                 r.sex.clone(),
                 r.height,
                 r.mass,
+                r.reference_height,
                 r.variant.clone(),
             ),
             (r.overrides.clone(), r.overrides_after.clone()),

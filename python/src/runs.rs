@@ -13,7 +13,7 @@ use musclesim::protocol::{self, Outcome, RunOptions};
 use musclesim::report::output::write_file_set;
 use musclesim::report::tables;
 use musclesim::reproduce::{self, ModelFiles, ReproduceError, ReproduceOptions};
-use musclesim::scale::scale_files;
+use musclesim::scale::{missing_subject, scale_spec};
 use musclesim::spec::{protocols, ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -302,11 +302,6 @@ pub fn scale(
     let mut kw = Kwargs::new("scale", options);
     let req = request(&mut kw)?;
     kw.finish()?;
-    if req.age.is_none() || req.sex.is_none() {
-        return Err(PyValueError::new_err(
-            "scale needs the subject: give both age and sex (for example age=\"old\", sex=\"female\")",
-        ));
-    }
     let opts = req.options(py)?;
     const MUSCLES_FILE: &str = "muscles.xml";
     let urdf_name = urdf
@@ -322,8 +317,23 @@ pub fn scale(
     let sources = Sources::new();
     let u = sources.read(&urdf).map_err(|d| read_error(py, d))?;
     let m = sources.read(&muscles).map_err(|d| read_error(py, d))?;
+    let spec = ModelSpec::parse(u, m).map_err(|d| model_error(py, &d))?;
+    // The library's rule of what a scale must be told (the CLI words it as flags).
+    let missing = missing_subject(&spec.muscles.file, &opts.subject);
+    if !missing.is_empty() {
+        return Err(PyValueError::new_err(format!(
+            "scale needs the subject: give {} ({})",
+            missing.join(" and "),
+            if missing.contains(&"height") {
+                "the model has no age or sex rules: height=H, with reference_height=H0 unless \
+                 the file gives <subjects reference_height>"
+            } else {
+                "for example age=\"old\", sex=\"female\": the model's subject rules define them"
+            }
+        )));
+    }
     let files = py
-        .detach(|| scale_files(&u, &m, &opts, &urdf_name))
+        .detach(|| scale_spec(&spec, &opts, &urdf_name))
         .map_err(|d| model_error(py, &d))?;
     let set = [
         (urdf_name.as_str(), files.urdf_text.as_bytes()),

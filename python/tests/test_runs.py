@@ -2,12 +2,13 @@
 
 import json
 import pathlib
+import pickle
 
 import numpy as np
 import pytest
 
 import musclesim
-from conftest import MUSCLES, PROTOCOLS, URDF, cli
+from conftest import MUSCLES, PROTOCOLS, REPO, URDF, cli
 
 
 def test_run_equals_run_json():
@@ -43,6 +44,27 @@ def test_scale_writes_files_that_load_as_the_subject(tmp_path):
         assert scaled.parameters(m) == pytest.approx(subject.parameters(m), rel=1e-12)
     with pytest.raises(ValueError, match="age and sex"):
         musclesim._musclesim.scale(URDF, MUSCLES, tmp_path / "x")
+
+
+GENERIC = REPO / "tests" / "data" / "generic"
+
+
+def test_scale_to_a_height_on_a_model_without_subject_rules(tmp_path):
+    urdf, muscles = GENERIC / "arm.urdf", GENERIC / "muscles.xml"
+    with pytest.raises(ValueError, match="give height"):
+        musclesim.scale(urdf, muscles, tmp_path / "x")
+    with pytest.raises(musclesim.ModelError) as e:
+        musclesim.scale(urdf, muscles, tmp_path / "y", height=1.9)
+    assert e.value.diagnostics[0].code == "no-reference-height"
+    written = musclesim.scale(urdf, muscles, tmp_path / "out", height=1.9, reference_height=1.75)
+    scaled = musclesim.load(*written)
+    original = musclesim.load(urdf, muscles)
+    for m in original.muscles:
+        assert scaled.parameters(m)["l0"] == pytest.approx(original.parameters(m)["l0"] * 1.9 / 1.75, rel=1e-12)
+    subject = musclesim.load(urdf, muscles, height=1.9, reference_height=1.75)
+    again = pickle.loads(pickle.dumps(subject))
+    for m in original.muscles:
+        assert again.parameters(m) == subject.parameters(m) == pytest.approx(scaled.parameters(m), rel=1e-12)
 
 
 def test_every_public_name_has_a_docstring():

@@ -5,8 +5,9 @@
 use std::path::PathBuf;
 
 use musclesim::report::output::write_file_set;
-use musclesim::scale::scale_spec;
+use musclesim::scale::{missing_subject, scale_spec};
 use musclesim::spec::{ModelSpec, Sources};
+use musclesim::subject::SubjectRequest;
 
 use super::args::{load_options, CliError};
 use super::{ModelArgs, SubjectArgs, UrdfArgs};
@@ -89,33 +90,25 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     Ok(0)
 }
 
-/// The subject must be said, not left to the file's defaults: `--age` when the model has age
-/// groups, `--sex` when it has sexes, and `--height` when it has neither (a model without
-/// `<subjects>` is scaled to a height only).
+/// The subject must be said, not left to the file's defaults ([`missing_subject`]).
 fn needs_subject(spec: &ModelSpec, s: &SubjectArgs) -> Result<(), CliError> {
-    let rules = spec.muscles.file.subjects.as_ref();
-    let ages = rules.is_some_and(|r| !r.ages.is_empty());
-    let sexes = rules.is_some_and(|r| !r.sexes.is_empty());
-    let mut missing = Vec::new();
-    if ages && s.age.is_none() {
-        missing.push("--age");
-    }
-    if sexes && s.sex.is_none() {
-        missing.push("--sex");
-    }
-    // A scaled file (a `<subject>` record) and --age/--sex on a model without rules are the
-    // library's `no-subject-rules` (exit 1).
-    let record = spec.muscles.file.subject.is_some();
-    if !ages && !sexes && !record && s.height.is_none() && s.age.is_none() && s.sex.is_none() {
-        missing.push("--height");
-    }
+    let missing = missing_subject(
+        &spec.muscles.file,
+        &SubjectRequest {
+            age: s.age.clone(),
+            sex: s.sex.clone(),
+            height: s.height,
+            ..Default::default()
+        },
+    );
     if missing.is_empty() {
         return Ok(());
     }
+    let flags: Vec<String> = missing.iter().map(|m| format!("--{m}")).collect();
     Err(CliError::Usage(format!(
         "scale needs the subject: give {} ({})",
-        missing.join(" and "),
-        if ages || sexes {
+        flags.join(" and "),
+        if !missing.contains(&"height") {
             "for example --age old --sex female: the model's subject rules define them"
         } else {
             "the model has no age or sex rules: --height H, with --reference-height H0 unless \
