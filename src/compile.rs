@@ -399,6 +399,7 @@ pub fn compile_urdf_mimic(
         couplings,
         gravity,
         muscles: Vec::new(),
+        muscle_groups: Vec::new(),
         subject: model_subject(&crate::subject::Subject {
             age: None,
             sex: None,
@@ -806,6 +807,22 @@ fn muscle_unit(
     }
 }
 
+/// The file's muscle groups as indices of the compiled muscles (the reader checked every
+/// member name).
+fn muscle_groups(spec: &MuscleFile, units: &[MuscleUnit]) -> Vec<crate::model::MuscleGroup> {
+    spec.groups
+        .iter()
+        .map(|g| crate::model::MuscleGroup {
+            name: g.name.value.clone(),
+            muscles: g
+                .muscles
+                .iter()
+                .filter_map(|m| units.iter().position(|u| u.muscle.name == m.value))
+                .collect(),
+        })
+        .collect()
+}
+
 fn build(
     spec: &MuscleFile,
     (tree, sources): (&Tree, &[CouplingSource]),
@@ -854,6 +871,7 @@ fn build(
         .as_ref()
         .map(|g| Vector3::new(g.value[0], g.value[1], g.value[2]))
         .unwrap_or(Vector3::new(0.0, 0.0, -9.81));
+    let muscle_groups = muscle_groups(spec, &units);
     Some(Model {
         name: spec.name.clone().unwrap_or_else(|| "model".into()),
         tree: tree.clone(),
@@ -862,6 +880,7 @@ fn build(
         couplings,
         gravity,
         muscles: units,
+        muscle_groups,
         subject: model_subject(&resolved.subject),
         variant: resolved.variant,
         sources: vec![

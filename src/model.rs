@@ -85,6 +85,14 @@ impl Subject {
     }
 }
 
+/// A named set of muscles (`<group name muscles>` of the muscle file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MuscleGroup {
+    pub name: String,
+    /// Indices into [`Model::muscles`], in the file's order.
+    pub muscles: Vec<usize>,
+}
+
 #[derive(Clone, Debug)]
 pub struct Model {
     pub name: String,
@@ -99,6 +107,8 @@ pub struct Model {
     /// m/s^2, in the root (world) frame.
     pub gravity: Vector3<f64>,
     pub muscles: Vec<MuscleUnit>,
+    /// The muscle file's `<group>`s: named sets of muscles a protocol's direction may list.
+    pub muscle_groups: Vec<MuscleGroup>,
     pub subject: Subject,
     pub variant: Option<String>,
     pub sources: Vec<SourceFile>,
@@ -164,6 +174,11 @@ impl Model {
             .iter()
             .position(|m| m.muscle.name == name)
             .map(MuscleId)
+    }
+
+    /// The muscle group called `name`, if any.
+    pub fn muscle_group(&self, name: &str) -> Option<&MuscleGroup> {
+        self.muscle_groups.iter().find(|g| g.name == name)
     }
 
     pub fn coordinate_names(&self) -> Vec<&str> {

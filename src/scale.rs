@@ -701,6 +701,15 @@ fn write_muscles(
     for (ms, rm) in spec.muscles.iter().zip(&base.muscles) {
         muscle_xml(&mut out, ms, rm, k);
     }
+    for g in &spec.groups {
+        let members: Vec<&str> = g.muscles.iter().map(|m| m.value.as_str()).collect();
+        let _ = writeln!(
+            out,
+            "  <group name=\"{}\" muscles=\"{}\"/>",
+            attr(&g.name.value),
+            attr(&members.join(" "))
+        );
+    }
     variants_xml(&mut out, spec, kept);
     out.push_str("</musclesim-model>\n");
     out

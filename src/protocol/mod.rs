@@ -8,9 +8,14 @@
 //! from the protocol file.
 //!
 //! Torque is the net moment of all muscles (active and passive) about the tested joint, signed
-//! positive in the tested direction. Agonists are the muscles whose moment arm about the tested
-//! joint has the direction's sign at the reference angle (the test angle, or the middle of the
-//! range); the rest are antagonists, and muscles that do not cross the joint are not excited.
+//! positive in the tested direction. A direction's `agonists="..."` and `antagonists="..."`
+//! (muscles or muscle-file groups) name the roles; muscles in neither list get no excitation
+//! (0: their activation decays from its initial value to the floor, `minimum_activation`, as
+//! every unexcited muscle's does). `agonists` alone makes every other muscle an antagonist.
+//! Without lists, agonists are the muscles whose moment arm about the tested joint has the
+//! direction's sign at the reference angle (the test angle, or the middle of the range); the
+//! rest are antagonists, and muscles that do not cross the joint are not excited ([`roles`];
+//! [`signs`] warns where the rule or a list disagrees with the moment arms).
 
 //!
 //! One file per kind: [`twitch`], [`isometric`] (rapid isometric, and the run both isometric
@@ -31,6 +36,7 @@ pub mod key;
 pub mod measure;
 pub mod power;
 mod prepare;
+mod signs;
 pub mod torque_angle;
 pub mod twitch;
 
@@ -197,12 +203,26 @@ fn test_angle(t: &TestSpec) -> Result<f64, SimError> {
 }
 
 /// Which muscles are agonists (+1), antagonists (-1) or neither (0) in a direction at the
-/// coordinates `q`: the sign of each muscle's moment arm (position stage) times the
-/// direction's. Errors: the position stage's, at t = 0.
+/// coordinates `q`. With the direction's lists: `agonists` +1, `antagonists` -1 and the rest 0
+/// (no excitation); `agonists` alone makes every other muscle -1. Without them (the sign rule):
+/// the sign of each muscle's moment arm (position stage) times the direction's, 0 where the arm
+/// is exactly 0 (a muscle that does not cross the joint). Errors: the position stage's, at
+/// t = 0.
 pub fn roles(model: &Model, dir: &Direction, q: &[f64]) -> Result<Vec<i8>, SimError> {
     if let Some(a) = &dir.agonists {
+        // Listed antagonists: the rest are neither. Without the list: every other muscle.
+        let rest = if dir.antagonists.is_some() { 0 } else { -1 };
+        let an = dir.antagonists.as_deref().unwrap_or(&[]);
         return Ok((0..model.muscles.len())
-            .map(|m| if a.contains(&m) { 1 } else { -1 })
+            .map(|m| {
+                if a.contains(&m) {
+                    1
+                } else if an.contains(&m) {
+                    -1
+                } else {
+                    rest
+                }
+            })
             .collect());
     }
     let mut data = Data::new(model);

@@ -1,10 +1,10 @@
 //! A protocol file checked against a model: every joint and muscle it names resolved, test
 //! angles and ranges outside the URDF limits warned about.
 
-use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
+use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics, Span};
 use crate::model::Model;
-use crate::spec::protocols::{IntegratorSpec, ProtocolFile};
-use crate::spec::reader::one_of;
+use crate::spec::protocols::{DirectionSpec, IntegratorSpec, ProtocolFile};
+use crate::spec::reader::{one_of, Spanned};
 
 /// A tested direction, resolved against a model.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,8 +13,11 @@ pub struct Direction {
     pub label: String,
     pub coordinate: usize,
     pub sign: f64,
-    /// Explicit agonists (muscle indices), when the file names them.
+    /// Explicit agonists (muscle indices, groups expanded), when the file names them.
     pub agonists: Option<Vec<usize>>,
+    /// Explicit antagonists (muscle indices), when the file names them (only with
+    /// `agonists`): then muscles in neither list are not excited.
+    pub antagonists: Option<Vec<usize>>,
 }
 
 /// A protocol file checked against a model.
@@ -43,7 +46,6 @@ impl Study {
 pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics), Diagnostics> {
     let mut d = Diagnostics::new();
     let joints = model.coordinate_names();
-    let muscles = model.muscle_names();
     let find_joint = |name: &crate::spec::reader::Spanned<String>, d: &mut Diagnostics| {
         let r = model.coordinate(&name.value).map(|c| c.0);
         if r.is_none() {
@@ -74,37 +76,27 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
         let Some(c) = find_joint(&dir.joint, &mut d) else {
             continue;
         };
-        let agonists = dir.agonists.as_ref().map(|a| {
-            a.iter()
-                .filter_map(|n| {
-                    let m = model.muscle(&n.value).map(|m| m.0);
-                    if m.is_none() {
-                        let mut diag = Diagnostic::error(
-                            "unknown-muscle",
-                            Some(n.span.clone()),
-                            format!(
-                                "direction `{}` names unknown agonist `{}`",
-                                dir.name.value, n.value
-                            ),
-                        )
-                        .with_expected(one_of(&muscles));
-                        if let Some(h) = did_you_mean(&n.value, muscles.iter().copied()) {
-                            diag = diag.with_hint(h);
-                        }
-                        d.push(diag);
-                    }
-                    m
-                })
-                .collect()
-        });
-        directions.push(Direction {
-            name: dir.name.value.clone(),
-            label: dir.label.clone(),
-            coordinate: c,
-            sign: dir.sign,
-            agonists,
-        });
+        let (agonists, antagonists) = lists(model, dir, &mut d);
+        directions.push((
+            dir,
+            Direction {
+                name: dir.name.value.clone(),
+                label: dir.label.clone(),
+                coordinate: c,
+                sign: dir.sign,
+                agonists,
+                antagonists,
+            },
+        ));
     }
+    if !d.has_errors() {
+        let mut q = model.default_q();
+        for (c, v) in &holds {
+            q[*c] = *v;
+        }
+        super::signs::warnings(model, file, &directions, &q, &mut d);
+    }
+    let directions = directions.into_iter().map(|(_, x)| x).collect();
     limit_warnings(model, file, &mut d);
     if d.has_errors() {
         return Err(d);
@@ -118,6 +110,87 @@ pub fn prepare(model: &Model, file: &ProtocolFile) -> Result<(Study, Diagnostics
         },
         d,
     ))
+}
+
+/// A direction's `agonists` and `antagonists` as muscle indices (groups expanded, each muscle
+/// once): an unknown name is `unknown-muscle` (with a did-you-mean over muscles and groups), a
+/// muscle in both lists `agonist-and-antagonist` at its antagonist entry.
+fn lists(
+    model: &Model,
+    dir: &DirectionSpec,
+    d: &mut Diagnostics,
+) -> (Option<Vec<usize>>, Option<Vec<usize>>) {
+    let ag = dir
+        .agonists
+        .as_ref()
+        .map(|a| resolve(model, &dir.name.value, "agonist", a, d));
+    let an = dir
+        .antagonists
+        .as_ref()
+        .map(|a| resolve(model, &dir.name.value, "antagonist", a, d));
+    if let (Some(ag), Some(an)) = (&ag, &an) {
+        for (m, span) in an {
+            if ag.iter().any(|(x, _)| x == m) {
+                d.push(
+                    Diagnostic::error(
+                        "agonist-and-antagonist",
+                        Some(span.clone()),
+                        format!(
+                            "direction `{}` lists muscle `{}` as an agonist and as an antagonist",
+                            dir.name.value, model.muscles[*m].muscle.name
+                        ),
+                    )
+                    .with_hint("a muscle takes one role: remove it from one list (or its group)"),
+                );
+            }
+        }
+    }
+    let ids = |v: Option<Vec<(usize, Span)>>| v.map(|v| v.into_iter().map(|(m, _)| m).collect());
+    (ids(ag), ids(an))
+}
+
+/// The muscles one list names, each once, with the span of the name that brought it in (a
+/// muscle, or a group of the muscle file).
+fn resolve(
+    model: &Model,
+    dir: &str,
+    role: &str,
+    list: &[Spanned<String>],
+    d: &mut Diagnostics,
+) -> Vec<(usize, Span)> {
+    let mut out: Vec<(usize, Span)> = Vec::new();
+    for n in list {
+        let found: Vec<usize> = match (model.muscle(&n.value), model.muscle_group(&n.value)) {
+            (Some(m), _) => vec![m.0],
+            (None, Some(g)) => g.muscles.clone(),
+            (None, None) => {
+                d.push(unknown_name(model, dir, role, n));
+                continue;
+            }
+        };
+        for m in found {
+            if !out.iter().any(|(x, _)| *x == m) {
+                out.push((m, n.span.clone()));
+            }
+        }
+    }
+    out
+}
+
+/// `unknown-muscle`: a list entry that is neither a muscle nor a group of the model.
+fn unknown_name(model: &Model, dir: &str, role: &str, n: &Spanned<String>) -> Diagnostic {
+    let mut names = model.muscle_names();
+    names.extend(model.muscle_groups.iter().map(|g| g.name.as_str()));
+    let mut diag = Diagnostic::error(
+        "unknown-muscle",
+        Some(n.span.clone()),
+        format!("direction `{dir}` names unknown {role} `{}`", n.value),
+    )
+    .with_expected(one_of(&names));
+    if let Some(h) = did_you_mean(&n.value, names.iter().copied()) {
+        diag = diag.with_hint(h);
+    }
+    diag
 }
 
 /// Test angles and ranges outside the URDF limits: warnings, not errors (OpenSim models

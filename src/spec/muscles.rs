@@ -9,10 +9,12 @@
 use std::collections::BTreeMap;
 
 mod geometry;
+mod group;
 pub use geometry::{
     AxisSpec, MovingSpec, ShapeSpec, SurfaceSpec, WrapMethod, WrapSpec, OBSTACLE_ELEMENTS,
     SURFACE_ELEMENTS,
 };
+pub use group::MuscleGroupSpec;
 
 use super::format::FormatVersions;
 use super::params::{parse_override_name, OverrideTarget, Param, Setting, SettingValue};
@@ -62,6 +64,8 @@ pub struct MuscleFile {
     pub default_variant: Option<Spanned<String>>,
     /// `<coupling>` elements (format 2): dependent joints as functions of coordinates.
     pub couplings: Vec<super::coupling::CouplingSpec>,
+    /// `<group>` elements (format 2): named sets of muscles, in file order.
+    pub groups: Vec<MuscleGroupSpec>,
 }
 
 #[derive(Clone, Debug)]
@@ -244,6 +248,7 @@ const ROOT_CHILDREN: &[&str] = &[
     "subject",
     "variants",
     "coupling",
+    "group",
 ];
 
 fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<MuscleFile> {
@@ -272,6 +277,7 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         variants,
         default_variant,
         couplings,
+        groups,
     } = read_children(root, d);
     geometry::check_wraps(
         root,
@@ -302,7 +308,9 @@ fn read_root(index: &LineIndex, root: &Element, d: &mut Diagnostics) -> Option<M
         variants,
         default_variant,
         couplings,
+        groups,
     };
+    group::check_groups(&file.groups, &file.muscles, file.format, d);
     check_default_variant(&file, d);
     check_subject_kind(&file, &root.name_span, d);
     check_variant_muscles(&file, d);
@@ -330,6 +338,7 @@ struct Children {
     variants: Vec<Variant>,
     default_variant: Option<Spanned<String>>,
     couplings: Vec<super::coupling::CouplingSpec>,
+    groups: Vec<MuscleGroupSpec>,
 }
 
 /// Every child of the root, in document order (a repeated once-only element is reported).
@@ -345,6 +354,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
     let mut default_variant = None;
     let mut seen_variants = false;
     let mut couplings = Vec::new();
+    let mut groups = Vec::new();
 
     for c in &root.children {
         match c.name.as_str() {
@@ -377,6 +387,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
                 default_variant = read_variants(c, &mut variants, d);
             }
             "coupling" => couplings.extend(super::coupling::read_coupling(c, d)),
+            "group" => groups.extend(group::read_group(c, d)),
             _ => {}
         }
     }
@@ -391,6 +402,7 @@ fn read_children(root: &Element, d: &mut Diagnostics) -> Children {
         variants,
         default_variant,
         couplings,
+        groups,
     }
 }
 

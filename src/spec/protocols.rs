@@ -89,8 +89,15 @@ pub struct DirectionSpec {
     pub joint: Spanned<String>,
     /// +1 or -1: the sign of the coordinate's motion in this direction.
     pub sign: f64,
-    /// Explicit agonists (overrides the moment-arm rule), when given, each with its span.
+    /// Explicit agonists (overrides the moment-arm rule), when given: muscle or muscle-group
+    /// names, each with its span.
     pub agonists: Option<Vec<Spanned<String>>>,
+    /// Explicit antagonists (format 2; only with `agonists`), when given: muscle or group
+    /// names. With them, muscles in neither list are not excited; without them, every muscle
+    /// not listed as an agonist is an antagonist.
+    pub antagonists: Option<Vec<Spanned<String>>>,
+    /// The element's start tag (where warnings about the direction point).
+    pub span: Span,
     /// The joint's name in reports (format 2), when given.
     pub joint_label: Option<Spanned<String>>,
 }
@@ -550,20 +557,42 @@ fn read_direction(
     let label = r.string("label");
     let joint = r.required_string("joint", d);
     let sign = r.required_number("sign", d);
-    let agonists = r.string("agonists").map(|s| {
+    let list = |s: Spanned<String>| -> Vec<Spanned<String>> {
         token_spans(&s)
             .into_iter()
             .map(|(span, value)| Spanned { value, span })
             .collect()
-    });
-    // `joint_label` is format 2; in a format 1 file it is an unknown attribute.
-    let joint_label = if format >= 2 {
-        r.string("joint_label")
-    } else {
-        None
     };
-    let attrs = ["name", "label", "joint", "sign", "agonists", "joint_label"];
-    r.finish(&attrs[..if format >= 2 { 6 } else { 5 }], d);
+    let agonists = r.string("agonists").map(list);
+    // `joint_label` and `antagonists` are format 2; in a format 1 file they are unknown
+    // attributes.
+    let (joint_label, antagonists) = if format >= 2 {
+        (r.string("joint_label"), r.string("antagonists"))
+    } else {
+        (None, None)
+    };
+    if let (Some(a), None) = (&antagonists, &agonists) {
+        d.push(
+            err(
+                "antagonists-without-agonists",
+                &a.span,
+                "`antagonists` needs `agonists` on the same direction (the moment-arm sign rule \
+                 picks both lists or neither)",
+            )
+            .with_hint("list the agonists too, or drop `antagonists` to use the sign rule"),
+        );
+    }
+    let antagonists = antagonists.map(list);
+    let attrs = [
+        "name",
+        "label",
+        "joint",
+        "sign",
+        "agonists",
+        "joint_label",
+        "antagonists",
+    ];
+    r.finish(&attrs[..if format >= 2 { 7 } else { 5 }], d);
     check_children(c, &[], d);
     if let Some(s) = &sign {
         if s.value != 1.0 && s.value != -1.0 {
@@ -591,7 +620,9 @@ fn read_direction(
             joint,
             sign: sign.value,
             agonists,
+            antagonists,
             joint_label,
+            span: c.span.clone(),
         });
     }
 }

@@ -396,7 +396,12 @@ fn bad_motion_files_give_the_expected_diagnostics() {
 
 #[test]
 fn bad_protocol_files_give_the_expected_diagnostics() {
-    check_corpus("protocols_bad", &["muscles.xml"], 10, run_protocols);
+    check_corpus(
+        "protocols_bad",
+        &["muscles.xml", "muscles_groups.xml"],
+        10,
+        run_protocols,
+    );
 }
 
 fn shipped() -> PathBuf {

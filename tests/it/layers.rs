@@ -54,6 +54,11 @@ const SAME_LAYER: &[(&str, &str, &str)] = &[
     ("model", "path", "a muscle unit owns its path"),
     ("report", "plot", "reports draw figures"),
     (
+        "protocol",
+        "check",
+        "a direction's moment-arm sign warnings use validate's sign threshold and formatting",
+    ),
+    (
         "osim",
         "spec",
         "the .osim reader reads on the spec layer's positioned XML reader",

@@ -2,6 +2,7 @@ mod arm26;
 mod bad_inputs;
 mod cli;
 mod coupling;
+mod directions;
 mod export;
 mod faults;
 mod formats;

@@ -98,6 +98,7 @@ fn roles_fail_instead_of_exciting_no_muscle() {
         coordinate: ankle,
         sign: 1.0,
         agonists: None,
+        antagonists: None,
     };
     let mut q = vec![0.0; m.nq()];
     let ok = roles(&m, &dir, &q).unwrap();
