@@ -26,6 +26,7 @@
 //! | `large-moment-arm` | the moment arm's magnitude exceeds 0.15 m (revolute coordinates only) |
 //! | `far-path-point` | a path point is more than 0.5 m from its link's origin (as scaled for the subject) |
 //! | `no-equilibrium` | [`crate::muscle::equilibrium`] fails at rest or at full activation |
+//! | `quadrant-jump` | a wrap over a surface with a half-space quadrant switches between two samples and the length jumps by more than 1e-6 m there ([`quadrant`]; at the `<wrap>`) |
 //! | `checks-incomplete` | (once per model, no place) the sweeps beyond [`CHECK_BUDGET`] were skipped |
 //!
 //! One warning per muscle, coordinate and code (per state for the fiber-length and equilibrium
@@ -45,6 +46,8 @@
 //! `tendon-slack` and left out of `fiber-length-range`.
 
 use std::collections::BTreeMap;
+
+mod quadrant;
 
 use crate::diagnostics::{Diagnostic, Diagnostics, Span};
 use crate::model::{fwd_position, Data, Model, MuscleUnit, StageError};
@@ -710,6 +713,7 @@ pub fn semantic_warnings(model: &Model, file: &MuscleFile, ranges: &Ranges) -> D
         };
         warn_far_points(model, unit, spec, &mut em);
         warn_wraps(model, &mut data, m, ranges, spec, &mut em);
+        quadrant::warn_quadrant_jumps(model, &mut data, m, ranges, spec, &mut em);
         let ls = unit.muscle.params().tendon_slack;
         for &c in &unit.coordinates {
             let co = &model.coordinates[c];
@@ -943,10 +947,11 @@ mod comparison_tests {
 
 #[cfg(test)]
 mod acknowledge_tests {
-    /// The codes `acknowledge` accepts are exactly the codes this module warns with.
+    /// The codes `acknowledge` accepts are exactly the codes this module (and its submodule)
+    /// warns with.
     #[test]
     fn acknowledgeable_codes_are_the_warning_codes() {
-        let src = include_str!("check.rs");
+        let src = [include_str!("check.rs"), include_str!("check/quadrant.rs")].concat();
         let mut codes: Vec<&str> = Vec::new();
         let mut lines = src.lines();
         while let Some(l) = lines.next() {

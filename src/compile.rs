@@ -575,6 +575,9 @@ struct PathContext<'a> {
     urdf_name: &'a str,
     link_names: Vec<&'a str>,
     joint_names: Vec<&'a str>,
+    /// Each of `joint_names`' URDF limits (rad or m, as compiled): a moving point's functions
+    /// take their coordinate clamped to them (`path::AxisFunction::range`).
+    joint_limits: Vec<Option<(f64, f64)>>,
     topology: &'a TreeTopology,
     k: f64,
     /// The file's surfaces and each one placed on its link (`None`: unknown link, reported).
@@ -838,11 +841,20 @@ fn build(
     let link_names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
     // Every moving joint, dependent ones too (a conditional point may name one).
     let joint_names: Vec<&str> = tree.coordinate_names().iter().map(|n| n.as_str()).collect();
+    let joint_limits: Vec<Option<(f64, f64)>> = (0..joint_names.len())
+        .map(|j| {
+            bodies
+                .iter()
+                .find(|b| b.coordinate == Some(j))
+                .and_then(|b| b.limits)
+        })
+        .collect();
 
     let mut cx = PathContext {
         urdf_name: &urdf.name,
         link_names,
         joint_names,
+        joint_limits,
         topology: &topology,
         k,
         surfaces: &spec.surfaces,

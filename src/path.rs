@@ -65,11 +65,24 @@ pub struct MovingPoint {
     pub axes: [AxisFunction; 3],
 }
 
-/// One axis of a moving point: `scale * function(q[coordinate])`, m.
+/// One axis of a moving point: `scale * function(clamp(q[coordinate], range))`, m.
+///
+/// OpenSim 4.6's `MovingPathPoint::getLocation` (OpenSim/Simulation/Model/MovingPathPoint.cpp)
+/// evaluates each axis's function at the coordinate clamped to the coordinate's range
+/// (`SimTK::clamp(getRangeMin(), value, getRangeMax())`), so beyond the range the point stays
+/// where it is at the range end; musclesim does the same with the joint's URDF limits (the
+/// importer writes the coordinate's range there). The derivative is then 0 beyond the range, so
+/// the moment arm stays -dL/dq of the length. OpenSim's own `getdPointdQ`, which its
+/// `computeMomentArm` uses, takes the function's slope at the unclamped value instead: beyond
+/// the range its moment arm departs from -dL/dq of its own length (measured on gait2392's
+/// knee extensors in `tests/it/moving_range.rs`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AxisFunction {
     /// The coordinate the function takes; `None` for a constant.
     pub coordinate: Option<usize>,
+    /// The coordinate's range (its URDF limits, rad or m) the value is clamped to; `None`
+    /// when unlimited.
+    pub range: Option<(f64, f64)>,
     /// Position along the axis (m, before `scale`) as a function of the coordinate.
     pub function: Function,
     /// The subject's length scale k (dimensionless).
@@ -84,9 +97,14 @@ impl MovingPoint {
         let mut d = [0.0; 3];
         for (k, a) in self.axes.iter().enumerate() {
             let x = a.coordinate.map_or(0.0, |c| q[c]);
+            let (x, inside) = match a.range {
+                Some((lo, _)) if x < lo => (lo, false),
+                Some((_, hi)) if x > hi => (hi, false),
+                _ => (x, true),
+            };
             let v = a.function.eval(x);
             p[k] = a.scale * v.value;
-            if a.coordinate.is_some() {
+            if a.coordinate.is_some() && inside {
                 d[k] = a.scale * v.d1;
             }
         }
@@ -152,18 +170,29 @@ struct ChainTerm {
     axis: Vector3<f64>,
 }
 
+/// A conditional path point's rule: on the path while its coordinate lies in [min, max],
+/// widened by [`CONDITION_TOLERANCE`] at both ends as OpenSim 4.6 does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Condition {
     pub coordinate: usize,
-    /// rad or m
+    /// rad or m, as written (the tolerance is not folded in).
     pub min: f64,
     pub max: f64,
 }
 
+/// How far beyond its range (rad or m, whatever the coordinate) a conditional point stays on
+/// the path: OpenSim 4.6's `ConditionalPathPoint::isActive`
+/// (OpenSim/Simulation/Model/ConditionalPathPoint.cpp) tests
+/// `range_min - 1e-5 <= q <= range_max + 1e-5`, so that a point at a range end written to
+/// six digits (the gait models' -0.785398 for -45 deg) is on the path at the exact end.
+pub const CONDITION_TOLERANCE: f64 = 1e-5;
+
 impl Condition {
+    /// Whether the point is on the path at `q`: `min - 1e-5 <= q <= max + 1e-5`
+    /// ([`CONDITION_TOLERANCE`], OpenSim 4.6's rule).
     pub fn active(&self, q: &[f64]) -> bool {
         let v = q[self.coordinate];
-        v >= self.min && v <= self.max
+        v >= self.min - CONDITION_TOLERANCE && v <= self.max + CONDITION_TOLERANCE
     }
 }
 

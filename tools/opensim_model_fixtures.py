@@ -10,7 +10,8 @@ Usage:
     python3.11 -m venv /tmp/osim-fix && /tmp/osim-fix/bin/pip install opensim==4.6
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py            # every fixture
     /tmp/osim-fix/bin/python tools/opensim_model_fixtures.py grid knee  # only some (names below)
-Fixture groups: grid (a, with the wrap tangent points), postures (b), knee (c), dynamics (d),
+Fixture groups: grid (a, with the wrap tangent points), postures (b), knee (c), range_ends (c':
+gait2392's knee extensors at and beyond the ends of knee_angle_r's range), dynamics (d),
 swing (e), isometric (f: OpenSim's forward simulations, each experiment also written as a
 musclesim protocol file `<key>_rapid_isometric_protocols.xml`), rules (conditional points at
 their range ends, moving points beyond their coordinate's range), muscles (every Thelen2003Muscle property as OpenSim reads it).
@@ -550,6 +551,46 @@ def fixture_knee(key="gait2392"):
     write_csv(f"{key}_knee_kinematics.csv", head[:2] + pose_head,
               cols + [f"{n}_{a}" for n, _ in moving for a in "xyz"], krows)
     return discrepancy_rows(f"{key}_knee_sweep", ma_all)
+
+
+# ---------------------------------------------------------------------------------------------
+# (c') the knee extensors at and beyond the ends of knee_angle_r's range (MovingPathPoints clamp)
+# ---------------------------------------------------------------------------------------------
+RANGE_END_MUSCLES = ["rect_fem_r", "vas_med_r", "vas_int_r", "vas_lat_r"]
+# rad outward from each end of the range (negative = inside). The exact end (0) and offsets of at
+# least 100 FD steps, so no central-difference stencil but the end's straddles the end.
+RANGE_END_OFFSETS = (-0.1, -0.01, -1e-3, 0.0, 1e-3, 0.01, 0.05, 0.1, 0.2, 0.3)
+
+
+def fixture_range_ends(key="gait2392"):
+    """gait2392's knee extensors (MovingPathPoints of knee_angle_r) at and beyond its range."""
+    model, state = load(key)
+    cs = model.getCoordinateSet()
+    knee = cs.get("knee_angle_r")
+    lo, hi = knee.getRangeMin(), knee.getRangeMax()
+    muscles = [model.getMuscles().get(n) for n in RANGE_END_MUSCLES]
+    spans = {m.getName(): ["knee_angle_r"] for m in muscles}
+    defaults = {c: cs.get(c).getDefaultValue() for c in coord_names(model)}
+    rows = []
+    for end, val in (("min", lo), ("max", hi)):
+        for d in RANGE_END_OFFSETS:
+            q = dict(defaults)
+            q["knee_angle_r"] = val - d if end == "min" else val + d
+            ma = moment_arms(model, state, muscles, spans, q)
+            for m in muscles:
+                os_, fd, fdh = ma[(m.getName(), "knee_angle_r")]
+                rows.append([end, r(d), r(q["knee_angle_r"]), m.getName(), r(m.getLength(state)),
+                             r(os_), r(fd), r(fdh)])
+    head = [
+        f"{MODELS[key]} (right side): every other coordinate at its default value (base as",
+        f"--weld-base). knee_angle_r at and beyond each end of its range (range_min {r(lo)},",
+        f"range_max {r(hi)} rad; clamped=false, so setValue does not clamp it): knee_angle_r =",
+        "the end moved outward by offset_rad (negative = inside the range). Muscles: the knee",
+        "extensors with MovingPathPoints (" + " ".join(RANGE_END_MUSCLES) + ").",
+    ] + MA_CONVENTION[:2] + ["= the muscle shortens as the coordinate grows."]
+    write_csv(f"{key}_knee_range_ends.csv", head,
+              ["end", "offset_rad", "knee_angle_r", "muscle", "length_m", "opensim_m", "fd_m",
+               "fd_half_m"], rows)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1114,7 +1155,8 @@ def scan_arm26(step_deg=2):
               f"(opensim {os_:.6f}, fd {fd:.6f}, |fd - fd_half| {abs(fd - fdh):.1e}; wraps {w})")
 
 
-ALL = ["grid", "postures", "knee", "dynamics", "swing", "isometric", "rules", "muscles"]
+ALL = ["grid", "postures", "knee", "range_ends", "dynamics", "swing", "isometric", "rules",
+       "muscles"]
 
 
 def main():
@@ -1129,6 +1171,8 @@ def main():
     if "knee" in want:
         disc += fixture_knee("gait2392")
         disc += fixture_knee("leg6dof9musc")
+    if "range_ends" in want:
+        fixture_range_ends("gait2392")
     if "dynamics" in want:
         for key in DYN:
             fixture_dynamics(key)

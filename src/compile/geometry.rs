@@ -197,6 +197,7 @@ pub(super) fn moving_point(
             found
         });
         AxisFunction {
+            range: coordinate.and_then(|c| cx.joint_limits[c]),
             coordinate,
             function: a.function.value,
             scale: cx.k,

@@ -30,6 +30,7 @@ use super::urdf::{attr, num, vec3};
 use super::Provenance;
 use crate::osim::function::FunctionSpec;
 use crate::osim::{Muscle, Osim, PathPoint, Shape, WrapObject};
+use crate::path::CONDITION_TOLERANCE;
 
 /// Parameters written on every muscle: (musclesim name, OpenSim property, factor).
 const PARAMS: &[(&str, &str)] = &[
@@ -304,8 +305,10 @@ fn point(out: &mut String, p: &PathPoint, input: &MuscleInput) {
             range,
             ..
         } => match input.fixed.get(coordinate) {
-            // A held coordinate decides once: on the path, or not.
-            Some((v, _)) if *v < range[0] || *v > range[1] => {}
+            // A held coordinate decides once: on the path, or not (OpenSim's rule, with its
+            // tolerance: `path::Condition::active`).
+            Some((v, _))
+                if *v < range[0] - CONDITION_TOLERANCE || *v > range[1] + CONDITION_TOLERANCE => {}
             Some(_) => {
                 let _ = writeln!(
                     out,
@@ -339,10 +342,15 @@ fn point(out: &mut String, p: &PathPoint, input: &MuscleInput) {
                         );
                     }
                     _ => {
+                        // A held coordinate's value, clamped to its range as OpenSim's
+                        // MovingPathPoint clamps it (`path::AxisFunction`).
                         let at = c
                             .as_ref()
-                            .and_then(|c| input.fixed.get(c))
-                            .map(|(v, _)| *v)
+                            .and_then(|c| input.fixed.get(c).map(|(v, _)| (c, *v)))
+                            .map(|(c, v)| {
+                                let range = input.osim.coordinates().find(|x| &x.name == c);
+                                range.map_or(v, |r| v.clamp(r.range[0], r.range[1]))
+                            })
                             .unwrap_or(0.0);
                         let v = f.function.eval(at).value;
                         let _ =

@@ -740,6 +740,7 @@ pub const ACKNOWLEDGEABLE: &[&str] = &[
     "no-equilibrium",
     "inside-surface",
     "wrap-never-engages",
+    "quadrant-jump",
 ];
 
 /// The muscle's tendon slack: its `tendon_slack_ratio` (in `params`) or its `tendon_slack`

@@ -425,12 +425,11 @@ fn exported_ankle_matches_opensim_lengths_and_moment_arms() {
     let postures: std::collections::BTreeSet<&str> = rows.iter().map(|r| r["posture"]).collect();
     assert!(postures.len() >= 20, "{} postures", postures.len());
     // OpenSim keeps a ConditionalPathPoint active up to 1e-5 beyond its range
-    // (`conditional_points_are_active_within_1e5_rad_beyond_their_range` in opensim_fixtures);
-    // musclesim's `path::Condition::active` takes the range exactly. knee_r = -45 deg is
-    // 1.6e-7 rad below the gastrocnemius point's -0.785398: there OpenSim's path has the point
-    // and ours does not. Those rows are a known, measured departure; every other row 1e-6 m.
+    // (`conditional_points_are_active_within_1e5_rad_beyond_their_range` in opensim_fixtures),
+    // and so does `path::Condition::active`: knee_r = -45 deg, 1.6e-7 rad below the
+    // gastrocnemius point's -0.785398, has the point in both. Every row agrees.
     let (mut wl, mut wr): (f64, f64) = (0.0, 0.0);
-    let (mut band_rows, mut band_worst) = (0, 0.0_f64);
+    let mut band_rows = 0;
     for r in &rows {
         let mut q = vec![0.0; model.nq()];
         q[knee] = r["knee_r"].parse().unwrap();
@@ -438,40 +437,28 @@ fn exported_ankle_matches_opensim_lengths_and_moment_arms() {
         fwd_position(&model, &q, &mut data).unwrap();
         let m = model.muscle(r["muscle"]).unwrap().0;
         let f = |c: &str| -> f64 { r[c].parse().unwrap() };
-        let in_band = model.muscles[m].path.points.iter().any(|p| {
+        band_rows += usize::from(model.muscles[m].path.points.iter().any(|p| {
             p.condition.as_ref().is_some_and(|c| {
                 let v = q[c.coordinate];
                 (v < c.min && v >= c.min - 1e-5) || (v > c.max && v <= c.max + 1e-5)
             })
-        });
-        let dl = (data.length(m) - f("length_m")).abs();
-        let dr = (data.arm(m, ank) - f("arm_ankle_r_m"))
-            .abs()
+        }));
+        wl = wl.max((data.length(m) - f("length_m")).abs());
+        wr = wr
+            .max((data.arm(m, ank) - f("arm_ankle_r_m")).abs())
             .max((data.arm(m, knee) - f("arm_knee_r_m")).abs());
-        if in_band {
-            band_rows += 1;
-            band_worst = band_worst.max(dl);
-            assert!(
-                dl > 1e-4,
-                "{}: the point's absence shows ({dl:e} m)",
-                r["posture"]
-            );
-            continue;
-        }
-        wl = wl.max(dl);
-        wr = wr.max(dr);
     }
     eprintln!(
-        "exported ankle vs OpenSim 4.6: length {wl:e} m, moment arm {wr:e} m; {band_rows} rows in \
-         OpenSim's 1e-5 conditional band, length up to {band_worst:e} m"
+        "exported ankle vs OpenSim 4.6 ({} rows, {band_rows} in OpenSim's 1e-5 conditional \
+         band): length {wl:e} m, moment arm {wr:e} m",
+        rows.len()
     );
-    assert!(wl < 1e-6, "length {wl:e} m");
-    assert!(wr < 1e-6, "moment arm {wr:e} m");
     assert_eq!(
         band_rows, 7,
         "gastrocnemius at knee -45 deg, 7 ankle angles"
     );
-    assert!(band_worst < 5e-4, "{band_worst:e} m");
+    assert!(wl < 1e-12, "length {wl:e} m");
+    assert!(wr < 1e-12, "moment arm {wr:e} m");
 }
 
 #[test]

@@ -40,7 +40,7 @@ const NOT_SPANNED_TOL: f64 = 1e-12;
 /// switch inside its stencil: it is no derivative there, and the row is not an arm reference.
 const STENCIL_TOL: f64 = 1e-7;
 
-fn compiled(imported: &Imported, balance_inertia: bool) -> Model {
+pub(super) fn compiled(imported: &Imported, balance_inertia: bool) -> Model {
     let (model, _) = compile(
         &TextSource {
             name: imported.urdf_name.clone(),

@@ -109,7 +109,7 @@ const TEXT_COLUMNS: [&str; 14] = [
 const SHAPE_COLUMNS: [&str; 5] = ["radius", "length", "a", "b", "c"];
 
 /// (file, rows): every fixture the script writes, with its row count.
-const FILES: [(&str, usize); 42] = [
+const FILES: [(&str, usize); 43] = [
     ("leg6dof9musc_knee_sweep.csv", 261 * 5),
     ("leg6dof9musc_knee_kinematics.csv", 261),
     ("arm26_muscles.csv", 6),
@@ -139,6 +139,8 @@ const FILES: [(&str, usize); 42] = [
     ("leg6dof9musc_moment_arms.csv", 480),
     ("gait2392_knee_sweep.csv", 261 * 13),
     ("gait2392_knee_kinematics.csv", 261),
+    // the 4 knee extensors at 10 offsets from each end of knee_angle_r's range
+    ("gait2392_knee_range_ends.csv", 4 * 10 * 2),
     ("arm26_dynamics.csv", 5 * 2),
     ("arm26_mass_matrix.csv", 5 * 4),
     ("leg6dof9musc_dynamics.csv", 5 * (3 + 4)),
