@@ -572,8 +572,17 @@ fn angles_outside_the_urdf_limits_are_warnings() {
     let (model, _) =
         load_files(&dir.join("muscles.xml"), None, &LoadOptions::default()).expect("loads");
     let (_, w) = prepare(&model, &file).expect("prepares: limits are warnings");
+    // A test at 100 deg of dorsiflexion is past where every ankle muscle's moment arm changes
+    // sign (69-81 deg): the sign rule warns at pf's `<direction>` (line 7), once per muscle.
+    let signs: Vec<(u32, u32)> = w
+        .iter()
+        .filter(|d| d.code == "sign-change")
+        .map(|d| d.span.as_ref().map_or((0, 0), |s| (s.line, s.column)))
+        .collect();
+    assert_eq!(signs, [(7, 3); 4], "{w}");
     let got: Vec<(&str, u32, u32)> = w
         .iter()
+        .filter(|d| d.code != "sign-change")
         .map(|d| {
             let s = d.span.as_ref().unwrap();
             (d.code, s.line, s.column)
