@@ -19,6 +19,8 @@ use crate::spec::protocols::{self as protocol_spec, IntegratorSpec, Labels, Torq
 use crate::spec::{ModelSpec, ParsedMuscles, Sources, UrdfSpec};
 use crate::subject::SubjectRequest;
 
+pub mod derived;
+
 /// The shipped model of the paper, embedded in the binary.
 pub mod embedded {
     pub const URDF: &str = include_str!("../models/thelen2003/ankle.urdf");
@@ -27,13 +29,16 @@ pub mod embedded {
     pub const PAPER: &str = include_str!("../models/thelen2003/paper.toml");
 }
 
-/// The four files of a reproducible model.
+/// The files of a reproducible model: a URDF, a muscle file, a protocol file and, optionally,
+/// a reference file (`paper.toml`).
 #[derive(Clone, Debug)]
 pub struct ModelFiles {
     pub urdf: TextSource,
     pub muscles: TextSource,
     pub protocols: TextSource,
-    pub paper: TextSource,
+    /// The reference file, when the folder has one: without it every protocol is run for the
+    /// model's groups and nothing is compared.
+    pub paper: Option<TextSource>,
     /// The URDF and the muscle file parsed, once (see [`ModelFiles::model_spec`]).
     parsed: OnceLock<Result<ModelSpec, Diagnostics>>,
 }
@@ -49,7 +54,7 @@ impl ModelFiles {
             urdf: t("ankle.urdf", embedded::URDF),
             muscles: t("muscles.xml", embedded::MUSCLES),
             protocols: t("protocols.xml", embedded::PROTOCOLS),
-            paper: t("paper.toml", embedded::PAPER),
+            paper: Some(t("paper.toml", embedded::PAPER)),
             parsed: OnceLock::new(),
         }
     }
@@ -63,8 +68,8 @@ impl ModelFiles {
             .map_err(Clone::clone)
     }
 
-    /// A model folder holding `muscles.xml`, `protocols.xml` and `paper.toml` (the URDF is the
-    /// one the muscle file names).
+    /// A model folder holding `muscles.xml`, `protocols.xml` and, optionally, `paper.toml` (the
+    /// URDF is the one the muscle file names).
     pub fn from_dir(dir: &std::path::Path) -> Result<Self, Diagnostic> {
         ModelFiles::from_dir_with(&Sources::new(), dir)
     }
@@ -84,23 +89,31 @@ impl ModelFiles {
         })?;
         let urdf = sources.read(&parsed.urdf_path(&muscles_path))?;
         let spec = ModelSpec::join(UrdfSpec::parse(urdf.clone()), Ok(parsed));
+        let protocols = read("protocols.xml")?;
+        // Optional: a folder without one is run, not compared. A path that exists but cannot
+        // be read is still an error.
+        let paper = match dir.join("paper.toml").try_exists() {
+            Ok(false) => None,
+            _ => Some(read("paper.toml")?),
+        };
         Ok(ModelFiles {
             urdf,
             muscles,
-            protocols: read("protocols.xml")?,
-            paper: read("paper.toml")?,
+            protocols,
+            paper,
             parsed: OnceLock::from(spec),
         })
     }
 
     pub fn sources(&self) -> Vec<SourceFile> {
         [
-            ("urdf", &self.urdf),
-            ("muscles", &self.muscles),
-            ("protocols", &self.protocols),
-            ("paper", &self.paper),
+            ("urdf", Some(&self.urdf)),
+            ("muscles", Some(&self.muscles)),
+            ("protocols", Some(&self.protocols)),
+            ("paper", self.paper.as_ref()),
         ]
         .into_iter()
+        .filter_map(|(role, s)| Some((role, s?)))
         .map(|(role, s)| SourceFile {
             role,
             path: s.name.clone(),
@@ -120,15 +133,28 @@ pub struct PaperSpec {
     /// The format version, [`PAPER_FORMAT`].
     pub format: i64,
     pub title: String,
+    /// Whose values the cells hold (a paper, OpenSim, an experiment), as the report names them
+    /// in its column heads and sentences; `None`: the paper's simulated values.
+    pub source: Option<String>,
     /// A sentence the report's summary adds after its legend (about the groups, for example).
     pub note: Option<String>,
-    /// The paper's tables in report order; every cell names one.
+    /// The reference tables in report order; every cell names one.
+    #[serde(default)]
     pub table: Vec<TableSpec>,
+    #[serde(default = "protocols_xml")]
     pub protocols: String,
+    /// Default 5 (percent of a value cell's reference value).
+    #[serde(default = "five")]
     pub tolerance_percent: f64,
+    /// Default 2 (percentage points of a ratio, loss or prolonged cell).
+    #[serde(default = "two")]
     pub tolerance_points: f64,
+    #[serde(default)]
     pub variants: Vec<String>,
+    /// The groups run; none: the model's ([`derived::model_groups`]).
+    #[serde(default)]
     pub group: Vec<GroupSpec>,
+    #[serde(default)]
     pub cell: Vec<CellSpec>,
     #[serde(default)]
     pub choice: Vec<ChoiceSpec>,
@@ -137,6 +163,39 @@ pub struct PaperSpec {
     /// The paper's qualitative findings, checked on the default variant's cells.
     #[serde(default)]
     pub finding: Vec<FindingSpec>,
+}
+
+fn protocols_xml() -> String {
+    "protocols.xml".into()
+}
+fn five() -> f64 {
+    5.0
+}
+fn two() -> f64 {
+    2.0
+}
+
+impl PaperSpec {
+    /// The spec of a folder without a reference file: the title, and nothing to compare (the
+    /// groups and figures come from the model, see [`derived`]).
+    pub fn without_reference(title: String) -> Self {
+        PaperSpec {
+            format: PAPER_FORMAT,
+            title,
+            source: None,
+            note: None,
+            table: Vec::new(),
+            protocols: protocols_xml(),
+            tolerance_percent: five(),
+            tolerance_points: two(),
+            variants: Vec::new(),
+            group: Vec::new(),
+            cell: Vec::new(),
+            choice: Vec::new(),
+            figure: Vec::new(),
+            finding: Vec::new(),
+        }
+    }
 }
 
 /// One of the paper's tables.
@@ -169,6 +228,8 @@ pub struct Comparison {
     pub complement: bool,
 }
 
+/// A named subject: any set of the muscle file's `<subjects>` rules (an age, a sex, both, or
+/// none: the file's defaults, or the model as written when it has no rules).
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroupSpec {
@@ -176,8 +237,10 @@ pub struct GroupSpec {
     #[serde(deserialize_with = "path_name")]
     pub key: String,
     pub label: String,
-    pub age: String,
-    pub sex: String,
+    #[serde(default)]
+    pub age: Option<String>,
+    #[serde(default)]
+    pub sex: Option<String>,
 }
 
 /// The `kind` of a `[[cell]]` (`value` when it gives none).
@@ -196,7 +259,8 @@ pub enum CellKind {
 pub struct MeasureRef {
     /// An outcome key (read by [`MeasureKey`]`::from_str`: a malformed one is a load error).
     pub measure: MeasureKey,
-    pub group: String,
+    /// A `[[group]]` key (checked at load, `unknown-group`).
+    pub group: toml::Spanned<String>,
 }
 
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
@@ -258,7 +322,7 @@ struct RawCell {
     kind: CellKind,
     unit: Option<String>,
     measure: Option<MeasureKey>,
-    group: Option<String>,
+    group: Option<toml::Spanned<String>>,
     a: Option<MeasureRef>,
     b: Option<MeasureRef>,
     #[serde(default)]
@@ -405,6 +469,9 @@ pub enum FigureSpec {
     Time(TimeFigure),
     /// Isometric and isokinetic torque-angle curves, one panel per direction (Fig. 4).
     TorqueAngle(TorqueAngleFigure),
+    /// Power (torque times angular velocity) over the angle on isokinetic shortening runs,
+    /// one panel per direction.
+    Power(PowerFigure),
     /// Peak torque over velocity, normalised by an isometric peak, one panel per direction
     /// (Fig. 5).
     TorqueVelocity(TorqueVelocityFigure),
@@ -420,6 +487,7 @@ impl FigureSpec {
         match self {
             FigureSpec::Time(f) => &f.file,
             FigureSpec::TorqueAngle(f) => &f.file,
+            FigureSpec::Power(f) => &f.file,
             FigureSpec::TorqueVelocity(f) => &f.file,
             FigureSpec::SeriesXy(f) => &f.file,
             FigureSpec::MomentArms(f) => &f.file,
@@ -430,6 +498,7 @@ impl FigureSpec {
         match self {
             FigureSpec::Time(f) => &f.title,
             FigureSpec::TorqueAngle(f) => &f.title,
+            FigureSpec::Power(f) => &f.title,
             FigureSpec::TorqueVelocity(f) => &f.title,
             FigureSpec::SeriesXy(f) => &f.title,
             FigureSpec::MomentArms(f) => &f.title,
@@ -458,9 +527,25 @@ pub struct TorqueAngleFigure {
     pub title: String,
     pub directions: Vec<String>,
     pub groups: Vec<String>,
-    /// The torque-angle protocol.
-    pub isometric: String,
-    /// The isokinetic protocol, and the speeds (deg/s) of its runs shown.
+    /// The torque-angle protocol, when one is drawn.
+    #[serde(default)]
+    pub isometric: Option<String>,
+    /// The isokinetic protocol, when one is drawn, and the speeds (deg/s) of its runs shown.
+    #[serde(default)]
+    pub isokinetic: Option<String>,
+    #[serde(default)]
+    pub speeds: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PowerFigure {
+    #[serde(deserialize_with = "path_name")]
+    pub file: String,
+    pub title: String,
+    pub directions: Vec<String>,
+    pub groups: Vec<String>,
+    /// The isokinetic protocol, and the speeds (deg/s) of its shortening runs shown.
     pub isokinetic: String,
     pub speeds: Vec<f64>,
 }
@@ -474,8 +559,10 @@ pub struct TorqueVelocityFigure {
     pub directions: Vec<String>,
     pub groups: Vec<String>,
     pub isokinetic: String,
-    /// The protocol whose peak torque of the direction normalises the curve.
-    pub normalise_by: String,
+    /// The protocol whose peak torque of the direction normalises the curve; none: the peak
+    /// torques themselves.
+    #[serde(default)]
+    pub normalise_by: Option<String>,
     /// A note under each chart.
     pub note: Option<String>,
 }
@@ -559,7 +646,81 @@ pub fn parse_paper(src: &TextSource) -> Result<PaperSpec, Diagnostic> {
     }
     let spec = toml::from_str::<PaperSpec>(&src.text).map_err(toml_error)?;
     check_paper(&spec, &at)?;
+    if !spec.group.is_empty() {
+        let keys: Vec<&str> = spec.group.iter().map(|g| g.key.as_str()).collect();
+        check_cell_groups(&spec, &keys, &at)?;
+    }
     Ok(spec)
+}
+
+/// Every measure of every cell names one of `keys` (the file's `[[group]]`s, or the model's
+/// when the file lists none): `unknown-group` at the first that does not.
+fn check_cell_groups(
+    spec: &PaperSpec,
+    keys: &[&str],
+    at: &dyn Fn(std::ops::Range<usize>) -> Option<crate::diagnostics::Span>,
+) -> Result<(), Diagnostic> {
+    for c in &spec.cell {
+        let refs: Vec<&MeasureRef> = match &c.quantity {
+            CellQuantity::Value { measure, .. } => vec![measure],
+            CellQuantity::Ratio { a, b }
+            | CellQuantity::Loss { a, b }
+            | CellQuantity::Prolonged { a, b } => vec![a, b],
+        };
+        for m in refs {
+            let g = m.group.get_ref();
+            if keys.contains(&g.as_str()) {
+                continue;
+            }
+            let mut d = Diagnostic::error(
+                "unknown-group",
+                at(m.group.span()),
+                format!(
+                    "cell `{}` takes group `{g}`, which is not a group of the run",
+                    c.id
+                ),
+            )
+            .with_expected(crate::spec::reader::one_of(keys));
+            if let Some(h) = crate::diagnostics::did_you_mean(g, keys.iter().copied()) {
+                d = d.with_hint(h);
+            }
+            return Err(d);
+        }
+    }
+    Ok(())
+}
+
+/// The reference file of `files` parsed, or the spec of a folder without one; its groups the
+/// model's when it lists none (checked against its cells), its figures the protocols' when it
+/// lists none. Returns the spec, and whether its figures come from the protocols.
+fn reference_spec(
+    files: &ModelFiles,
+    mfile: &crate::spec::muscles::MuscleFile,
+    pfile: &protocol_spec::ProtocolFile,
+) -> Result<(PaperSpec, bool), Diagnostic> {
+    let mut paper = match &files.paper {
+        Some(src) => parse_paper(src)?,
+        None => PaperSpec::without_reference(
+            mfile
+                .name
+                .clone()
+                .unwrap_or_else(|| files.muscles.name.clone()),
+        ),
+    };
+    if paper.group.is_empty() {
+        paper.group = derived::model_groups(mfile);
+        if let Some(src) = &files.paper {
+            let index = crate::diagnostics::LineIndex::new(src.name.as_str(), src.text.as_str());
+            let at = |r: std::ops::Range<usize>| Some(index.span(r.start, r.len()));
+            let keys: Vec<&str> = paper.group.iter().map(|g| g.key.as_str()).collect();
+            check_cell_groups(&paper, &keys, &at)?;
+        }
+    }
+    let from_protocols = paper.figure.is_empty();
+    if from_protocols {
+        paper.figure = derived::protocol_figures(pfile, &paper.group);
+    }
+    Ok((paper, from_protocols))
 }
 
 /// Every cell's table is listed, and every finding compares cells that exist.
@@ -654,6 +815,11 @@ pub struct Reproduction {
     pub protocol_integrators: Vec<(String, IntegratorSpec)>,
     /// The protocol file's words for its directions and joints.
     pub labels: Labels,
+    /// Whether the folder had a reference file (without one nothing is compared).
+    pub reference: bool,
+    /// Whether the figures are built from the protocols (no `[[figure]]` in the reference
+    /// file, or no reference file).
+    pub figures_from_protocols: bool,
 }
 
 impl Reproduction {
@@ -722,7 +888,11 @@ fn load_model(
     balance_inertia: bool,
 ) -> Result<Model, Diagnostics> {
     let opts = LoadOptions {
-        subject: SubjectRequest::new(&group.age, &group.sex),
+        subject: SubjectRequest {
+            age: group.age.clone(),
+            sex: group.sex.clone(),
+            ..Default::default()
+        },
         variant: cfg.variant.clone(),
         balance_inertia,
         ..Default::default()
@@ -803,13 +973,13 @@ pub fn reproduce(
     files: &ModelFiles,
     opts: &ReproduceOptions,
 ) -> Result<Reproduction, ReproduceError> {
-    let paper =
-        parse_paper(&files.paper).map_err(|d| ReproduceError::Load(Diagnostics(vec![d])))?;
     let (pfile, mut warnings) = protocol_spec::parse(&files.protocols.name, &files.protocols.text)
         .map_err(ReproduceError::Load)?;
     // The default variant, from the muscle file.
     let spec = files.model_spec().map_err(ReproduceError::Load)?;
     let mfile = &spec.muscles.file;
+    let (paper, figures_from_protocols) = reference_spec(files, mfile, &pfile)
+        .map_err(|d| ReproduceError::Load(Diagnostics(vec![d])))?;
     warnings.extend(spec.muscles.warnings.clone());
     let default_variant = mfile.default_variant.as_ref().map(|v| v.value.clone());
     let (configs, n_variants) = configurations(&paper, opts, default_variant.clone())?;
@@ -847,6 +1017,8 @@ pub fn reproduce(
             .map(|h| (h.joint.value.clone(), h.value))
             .collect(),
         paper,
+        reference: files.paper.is_some(),
+        figures_from_protocols,
     })
 }
 
@@ -936,8 +1108,8 @@ fn with_overrides(mut i: IntegratorSpec, opts: &ReproduceOptions) -> IntegratorS
 
 fn measure(m: &MeasureRef, outcomes: &BTreeMap<String, Outcome>) -> Result<f64, String> {
     outcomes
-        .get(&m.group)
-        .ok_or_else(|| format!("no group `{}`", m.group))?
+        .get(m.group.get_ref())
+        .ok_or_else(|| format!("no group `{}`", m.group.get_ref()))?
         .values
         .get(&m.measure)
         .copied()

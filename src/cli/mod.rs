@@ -106,8 +106,9 @@ pub enum Command {
     /// Check a URDF, a muscle file and optionally a protocol file; print every diagnostic
     /// as `file:line:column: code: message`.
     Validate(ValidateArgs),
-    /// Regenerate the paper's tables and figures (Tables 3-5, Figs. 2-5) on the embedded
-    /// model, side by side with the paper's values.
+    /// Regenerate the paper's tables and figures on the embedded model, side by side with the
+    /// paper's values; with --model DIR, run every protocol of any model folder (compared with
+    /// its reference file when it has one).
     Reproduce(ReproduceArgs),
     /// Run one or all protocols of a protocol file on one subject; write the time series and
     /// the outcome table.
@@ -179,8 +180,8 @@ pub struct ValidateArgs {
 /// The arguments of `musclesim reproduce`.
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Use the model folder on disk (muscles.xml, protocols.xml, paper.toml) instead of the
-    /// embedded one.
+    /// Use the model folder on disk (muscles.xml and protocols.xml; paper.toml, the reference
+    /// values, optional) instead of the embedded one.
     #[arg(long)]
     model: Option<PathBuf>,
     /// Results folder (replaced whole).

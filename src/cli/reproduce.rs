@@ -47,8 +47,13 @@ pub fn run(sources: &Sources, o: Options) -> Result<i32, CliError> {
     let progress = !o.json && !o.quiet;
     if progress {
         eprintln!(
-            "musclesim {}: reproducing the paper on {} ...",
+            "musclesim {}: {} on {} ...",
             tables::VERSION,
+            if files.paper.is_some() {
+                "reproducing the reference file"
+            } else {
+                "running every protocol (no reference file)"
+            },
             o.model
                 .as_ref()
                 .map(|d| d.display().to_string())
@@ -124,13 +129,23 @@ fn reproduce_options(o: &Options, files: &ModelFiles) -> ReproduceOptions {
 /// The closing lines on stdout: the cells within tolerance, the report's place, the work done.
 fn print_summary(rep: &Reproduction, o: &Options, start: Instant, files: usize) {
     let (w, n) = rep.within_count();
-    println!(
-        "\n{w} of {n} scored cells within {} % / {} points of the paper (variant `{}`); report: {}",
-        rep.paper.tolerance_percent,
-        rep.paper.tolerance_points,
-        rep.default_result().config.name,
-        o.out.join("report.md").display()
-    );
+    if rep.reference {
+        println!(
+            "\n{w} of {n} scored cells within {} % / {} points of {} (variant `{}`); report: {}",
+            rep.paper.tolerance_percent,
+            rep.paper.tolerance_points,
+            rep.paper.source.as_deref().unwrap_or("the paper"),
+            rep.default_result().config.name,
+            o.out.join("report.md").display()
+        );
+    } else {
+        println!(
+            "\nno reference file: every protocol run for {} group(s), nothing compared (variant `{}`); report: {}",
+            rep.paper.group.len(),
+            rep.default_result().config.name,
+            o.out.join("report.md").display()
+        );
+    }
     let s = &rep.stats;
     println!(
         "wall time {:.3} s; {} simulations ({:.1} simulated s), {} steady-state solves, {} integrator steps, {} derivative evaluations; {} files",

@@ -1,4 +1,6 @@
-//! The paper's figures (Figs. 2-5) and two more (passive torque-angle, moment arms) as
+//! The figures of the reference file, or those built from the protocols
+//! ([`crate::reproduce::derived`]): torque over time, torque over the angle, peak torque over
+//! velocity, power over the angle, one series' columns, moment arms; as
 //! [`crate::plot::Figure`]s, with the CSV of the curves behind each.
 
 use std::fmt::Write as _;
@@ -8,8 +10,8 @@ use super::csv;
 use crate::plot::{palette, Chart, Figure, Series};
 use crate::protocol::{Outcome, Quantity, Series as DataSeries, SeriesKey, Sweep};
 use crate::reproduce::{
-    FigureSpec, MomentArmsFigure, Reproduction, SeriesXyFigure, TimeFigure, TorqueAngleFigure,
-    TorqueVelocityFigure,
+    FigureSpec, MomentArmsFigure, PowerFigure, Reproduction, SeriesXyFigure, TimeFigure,
+    TorqueAngleFigure, TorqueVelocityFigure,
 };
 use crate::spec::protocols::Mode;
 
@@ -99,6 +101,7 @@ fn figure(rep: &Reproduction, f: &FigureSpec, header: &[String]) -> Result<Drawn
     let (charts, x, y) = match f {
         FigureSpec::Time(t) => time_charts(rep, t),
         FigureSpec::TorqueAngle(t) => torque_angle_charts(rep, t),
+        FigureSpec::Power(p) => power_charts(rep, p),
         FigureSpec::TorqueVelocity(t) => torque_velocity_charts(rep, t),
         FigureSpec::SeriesXy(s) => series_xy_chart(rep, s),
         FigureSpec::MomentArms(m) => moment_arm_chart(rep, m)?,
@@ -184,7 +187,8 @@ fn torque_angle_charts(rep: &Reproduction, f: &TorqueAngleFigure) -> Charts {
             let mut k = 0;
             for g in &f.groups {
                 let Some(o) = outcome(rep, g) else { continue };
-                if let Some(s) = o.series.get(&SeriesKey::new(&f.isometric, d, None)) {
+                let isometric = f.isometric.as_ref().map(|p| SeriesKey::new(p, d, None));
+                if let Some(s) = isometric.and_then(|k| o.series.get(&k)) {
                     c.series.push(Series::line(
                         format!("{}: isometric", group_label(rep, g)),
                         xy(s, "angle_deg", "torque_nm"),
@@ -192,13 +196,16 @@ fn torque_angle_charts(rep: &Reproduction, f: &TorqueAngleFigure) -> Charts {
                     ));
                     k += 1;
                 }
+                let Some(isokinetic) = &f.isokinetic else {
+                    continue;
+                };
                 for sp in &f.speeds {
                     for mode in [Mode::Shortening, Mode::Lengthening] {
                         let sweep = Sweep {
                             mode,
                             speed: sp.to_radians(),
                         };
-                        let Some(s) = o.series.get(&SeriesKey::new(&f.isokinetic, d, Some(sweep)))
+                        let Some(s) = o.series.get(&SeriesKey::new(isokinetic, d, Some(sweep)))
                         else {
                             continue;
                         };
@@ -219,7 +226,8 @@ fn torque_angle_charts(rep: &Reproduction, f: &TorqueAngleFigure) -> Charts {
 }
 
 /// One panel per direction: each group's isokinetic peak torques over the signed speed,
-/// divided by the normalising protocol's peak torque.
+/// divided by the normalising protocol's peak torque (the isometric point at speed 0), or the
+/// peak torques themselves without one.
 fn torque_velocity_charts(rep: &Reproduction, f: &TorqueVelocityFigure) -> Charts {
     let charts = f
         .directions
@@ -229,20 +237,24 @@ fn torque_velocity_charts(rep: &Reproduction, f: &TorqueVelocityFigure) -> Chart
             let mut c = Chart::new(
                 rep.labels.direction(d).to_string(),
                 format!("{joint} velocity (deg/s, + = lengthening, - = shortening)"),
-                format!(
-                    "peak torque / {} peak torque",
-                    f.normalise_by.replace('_', "-")
-                ),
+                match &f.normalise_by {
+                    Some(n) => format!("peak torque / {} peak torque", n.replace('_', "-")),
+                    None => "peak torque (N m)".to_string(),
+                },
             );
             c.note = f.note.clone();
             for (k, g) in f.groups.iter().enumerate() {
                 let Some(o) = outcome(rep, g) else { continue };
-                let iso_key =
-                    SeriesKey::new(&f.normalise_by, d, None).measure(Quantity::PeakTorque);
-                let Some(iso) = o.values.get(&iso_key) else {
-                    continue;
+                let (iso, mut pts) = match &f.normalise_by {
+                    Some(n) => {
+                        let key = SeriesKey::new(n, d, None).measure(Quantity::PeakTorque);
+                        let Some(iso) = o.values.get(&key) else {
+                            continue;
+                        };
+                        (*iso, vec![(0.0, 1.0)])
+                    }
+                    None => (1.0, Vec::new()),
                 };
-                let mut pts = vec![(0.0, 1.0)];
                 for (key, v) in &o.values {
                     let s = key.series();
                     let Some(sweep) = s.sweep() else { continue };
@@ -266,7 +278,54 @@ fn torque_velocity_charts(rep: &Reproduction, f: &TorqueVelocityFigure) -> Chart
             c
         })
         .collect();
-    (charts, "velocity_deg_s", "normalised_peak_torque")
+    let y = match f.normalise_by {
+        Some(_) => "normalised_peak_torque",
+        None => "peak_torque_nm",
+    };
+    (charts, "velocity_deg_s", y)
+}
+
+/// One panel per direction: the power P = tau omega (W; the torque in the direction times the
+/// joint's angular speed, the mechanical power of a rotation, positive when the agonists do
+/// work: the "joint power" of Winter, Biomechanics and Motor Control of Human Movement, chapter
+/// "Mechanical work, energy, and power") over the angle of each isokinetic shortening run
+/// (which moves the joint in the tested direction, so omega is the run's speed), for each
+/// group.
+fn power_charts(rep: &Reproduction, f: &PowerFigure) -> Charts {
+    let charts = f
+        .directions
+        .iter()
+        .map(|d| {
+            let mut c = Chart::new(
+                rep.labels.direction(d).to_string(),
+                rep.labels.angle_axis(joint_of(rep, d)),
+                "power (W)",
+            );
+            let mut k = 0;
+            for g in &f.groups {
+                let Some(o) = outcome(rep, g) else { continue };
+                for sp in &f.speeds {
+                    let sweep = Sweep {
+                        mode: Mode::Shortening,
+                        speed: sp.to_radians(),
+                    };
+                    let key = SeriesKey::new(&f.isokinetic, d, Some(sweep));
+                    let Some(s) = o.series.get(&key) else {
+                        continue;
+                    };
+                    let pts = xy(s, "angle_deg", "torque_nm")
+                        .into_iter()
+                        .map(|(a, tau)| (a, tau * sweep.speed))
+                        .collect();
+                    let label = format!("{}: {sp} deg/s", group_label(rep, g));
+                    c.series.push(Series::line(label, pts, palette(k)));
+                    k += 1;
+                }
+            }
+            c
+        })
+        .collect();
+    (charts, "angle_deg", "power_w")
 }
 
 /// One series' columns `x` and `y`, a curve per group.

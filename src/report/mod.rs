@@ -75,6 +75,10 @@ pub fn write_results(
         let csv = tables::table_csv(rep, &t.name);
         put(&mut w, format!("{}.csv", t.file), csv.as_bytes())?;
     }
+    if !rep.reference {
+        let csv = tables::outcomes_csv(rep);
+        put(&mut w, "outcomes.csv".into(), csv.as_bytes())?;
+    }
     let json =
         serde_json::to_string_pretty(&tables::reproduction_json(rep, f64::NAN)).map_err(|e| {
             OutputError {

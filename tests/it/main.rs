@@ -31,6 +31,7 @@ mod prescribe;
 mod properties;
 mod reference;
 mod report_labels;
+mod reproduce_any;
 mod robots;
 mod scale;
 mod simulator;

@@ -110,7 +110,7 @@ fn a_model_whose_joint_is_not_an_ankle_gets_no_ankle_words() {
         ("elbow.urdf", &shipped.urdf),
         ("muscles.xml", &shipped.muscles),
         ("protocols.xml", &shipped.protocols),
-        ("paper.toml", &shipped.paper),
+        ("paper.toml", shipped.paper.as_ref().unwrap()),
     ] {
         std::fs::write(model.join(name), renamed(&s.text)).unwrap();
     }
