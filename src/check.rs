@@ -445,7 +445,7 @@ fn warn_far_points(model: &Model, unit: &MuscleUnit, spec: Option<&MuscleSpec>, 
 }
 
 /// How deep `p` (world, m) is inside wrap `w`'s surface at the current poses (m, > 0 inside),
-/// `None` when outside or for a surface without a depth rule here (ellipsoid, torus).
+/// `None` when outside or for a surface without a depth rule here (torus; an ellipsoid's depth is measured along the ray from its centre).
 fn depth_inside(data: &Data, w: &crate::path::LinkWrap, p: &nalgebra::Vector3<f64>) -> Option<f64> {
     use crate::geometry::wrap::Surface;
     let f = &data.kinematics().world[w.body];
@@ -457,6 +457,11 @@ fn depth_inside(data: &Data, w: &crate::path::LinkWrap, p: &nalgebra::Vector3<f6
     let depth = match w.surface {
         Surface::Cylinder(c) if x.z.abs() <= c.length / 2.0 => c.radius - x.xy().norm(),
         Surface::Sphere(s) => s.radius - x.norm(),
+        Surface::Ellipsoid(e) if x.component_div(&e.radii).norm() < 1.0 => {
+            // Along the ray from the centre: the scale to the surface (an upper bound of the
+            // distance to it, exact on a sphere).
+            x.norm() * (1.0 / x.component_div(&e.radii).norm() - 1.0)
+        }
         _ => return None,
     };
     (depth > 0.0).then_some(depth)

@@ -810,7 +810,23 @@ fn surface_outlines(
                 curves.push(circle(s.radius, 0.0, (1, 2)).collect());
                 curves.push(circle(s.radius, 0.0, (0, 2)).collect());
             }
-            Surface::Ellipsoid { .. } | Surface::Torus { .. } => {}
+            Surface::Ellipsoid(e) => {
+                // The three principal sections.
+                for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+                    curves.push(
+                        (0..=48)
+                            .map(|k| {
+                                let a = std::f64::consts::TAU * k as f64 / 48.0;
+                                let mut p = Vector3::zeros();
+                                p[i] = e.radii[i] * a.cos();
+                                p[j] = e.radii[j] * a.sin();
+                                p
+                            })
+                            .collect(),
+                    );
+                }
+            }
+            Surface::Torus { .. } => {}
         }
         for c in curves {
             outline.extend(c.into_iter().map(|p| {

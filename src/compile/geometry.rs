@@ -9,16 +9,17 @@
 //!
 //! Errors, each positioned: `unknown-link` (a surface on a link the URDF does not have, at the
 //! surface's `link`), `unknown-joint` (a moving point's `coordinate`), `unimplemented-surface`
-//! (a muscle wraps over a surface kind or ellipsoid method not implemented yet, at the
-//! `<wrap>`, naming the surface).
+//! (a muscle wraps over a surface kind not implemented yet, a torus, at the `<wrap>`, naming
+//! the surface).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use super::PathContext;
 use crate::diagnostics::{did_you_mean, Diagnostic, Diagnostics};
+use crate::geometry::wrap::ellipsoid::{Ellipsoid, Method};
 use crate::geometry::wrap::{cylinder::Cylinder, sphere::Sphere, Quadrant, Surface};
 use crate::path::{AxisFunction, LinkWrap, MovingPoint};
-use crate::spec::muscles::{MovingSpec, MuscleSpec, ShapeSpec, SurfaceSpec, WrapSpec};
+use crate::spec::muscles::{MovingSpec, MuscleSpec, ShapeSpec, SurfaceSpec, WrapMethod, WrapSpec};
 
 /// A surface of the file resolved against the URDF, or `None` when its link is unknown (the
 /// error is pushed once, here).
@@ -76,7 +77,10 @@ fn place_surface(s: &SurfaceSpec, cx: &PathContext, d: &mut Diagnostics) -> Opti
         ShapeSpec::Sphere { radius } => {
             Sphere::new(radius.value * k, quadrant).map(Surface::Sphere)
         }
-        ShapeSpec::Ellipsoid { .. } => return Some(unimplemented(body, xyz, rpy, k, "ellipsoid")),
+        ShapeSpec::Ellipsoid { radii } => {
+            Ellipsoid::new(Vector3::from(radii.value) * k, quadrant, Method::Hybrid)
+                .map(Surface::Ellipsoid)
+        }
         ShapeSpec::Torus { .. } => return Some(unimplemented(body, xyz, rpy, k, "torus")),
     };
     match surface {
@@ -139,13 +143,23 @@ fn link_wrap(
     let i = specs.iter().position(|s| s.name.value == w.surface.value)?;
     let p = placed[i].as_ref()?;
     match p.surface {
-        Ok(surface) => Some(LinkWrap {
-            name: w.surface.value.clone(),
-            body: p.body,
-            pose: p.pose,
-            surface,
-            range: w.range.as_ref().map(|r| r.value),
-        }),
+        Ok(mut surface) => {
+            // The method belongs to the path wrap (OpenSim's `PathWrap`), the surface keeps it.
+            if let (Surface::Ellipsoid(e), Some(m)) = (&mut surface, &w.method) {
+                e.method = match m.value {
+                    WrapMethod::Hybrid => Method::Hybrid,
+                    WrapMethod::Midpoint => Method::Midpoint,
+                    WrapMethod::Axial => Method::Axial,
+                };
+            }
+            Some(LinkWrap {
+                name: w.surface.value.clone(),
+                body: p.body,
+                pose: p.pose,
+                surface,
+                range: w.range.as_ref().map(|r| r.value),
+            })
+        }
         Err(kind) => {
             d.push(
                 Diagnostic::error(
@@ -156,8 +170,8 @@ fn link_wrap(
                         ms.name.value, w.surface.value, specs[i].span.line
                     ),
                 )
-                .with_expected("a cylinder or sphere surface")
-                .with_hint("remove the `<wrap>` to run the path without it, or approximate the surface by a cylinder or sphere"),
+                .with_expected("a cylinder, sphere or ellipsoid surface")
+                .with_hint("remove the `<wrap>` to run the path without it, or approximate the surface by a cylinder, sphere or ellipsoid"),
             );
             None
         }

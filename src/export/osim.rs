@@ -14,6 +14,7 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use super::Provenance;
 use crate::dynamics::{Body, JointKind};
 use crate::geometry::function::Function;
+use crate::geometry::wrap::ellipsoid::Method;
 use crate::geometry::wrap::{Quadrant, Surface};
 use crate::model::Model;
 use crate::muscle::TendonModel;
@@ -277,10 +278,10 @@ fn wrap_object(out: &mut String, depth: usize, w: &LinkWrap) {
             vec![format!("<radius>{}</radius>", num(s.radius))],
             s.quadrant,
         ),
-        Surface::Ellipsoid { radii, quadrant } => (
+        Surface::Ellipsoid(e) => (
             "WrapEllipsoid",
-            vec![format!("<dimensions>{}</dimensions>", vec3(radii))],
-            *quadrant,
+            vec![format!("<dimensions>{}</dimensions>", vec3(&e.radii))],
+            e.quadrant,
         ),
         Surface::Torus {
             inner_radius,
@@ -650,7 +651,15 @@ fn muscle(out: &mut String, model: &Model, u: &crate::model::MuscleUnit) {
                 9,
                 &format!("<wrap_object>{}</wrap_object>", esc(&w.name)),
             );
-            line(out, 9, "<method>hybrid</method>");
+            let method = match &w.surface {
+                Surface::Ellipsoid(e) => match e.method {
+                    Method::Hybrid => "hybrid",
+                    Method::Midpoint => "midpoint",
+                    Method::Axial => "axial",
+                },
+                _ => "hybrid",
+            };
+            line(out, 9, &format!("<method>{method}</method>"));
             line(out, 9, &format!("<range>{a} {b}</range>"));
             line(out, 8, "</PathWrap>");
         }

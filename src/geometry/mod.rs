@@ -10,8 +10,9 @@
 //! - [`function`]: Constant, Linear, PiecewiseLinear, SimmSpline, NaturalCubicSpline,
 //!   Polynomial, Multiplier, as OpenSim 4.6 evaluates them.
 //! - [`wrap`]: cylinder and sphere wraps (OpenSim's `WrapCylinder`, `WrapSphere`) with their
-//!   active quadrants, as geodesics with the length's gradient; ellipsoid and torus are
-//!   representable and return [`wrap::WrapError::Unimplemented`].
+//!   active quadrants, as geodesics with the length's gradient; ellipsoid wraps by OpenSim's
+//!   `WrapEllipsoid` plane construction with the gradient of that length; the torus is
+//!   representable and returns [`wrap::WrapError::Unimplemented`].
 //! - [`path`]: the path points with every path wrap applied in OpenSim's order, the length, and
 //!   its gradient with respect to every point and surface pose.
 

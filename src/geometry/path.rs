@@ -19,7 +19,10 @@
 //! (dL/dP = sum of unit vectors from its neighbours to P), and a surface the pull at its
 //! tangent points as if they were fixed to it (dL/dc = sum of the pulls, dL/dtheta = sum of
 //! (T - c) x pull, for a translation c and a small rotation theta about the surface origin, in
-//! the common frame). This is exact (envelope theorem) when each wrapped segment runs between
+//! the common frame). For an ellipsoid, whose wrap (OpenSim's plane construction) is not
+//! stationary in its tangent points, the wrap's own dL/dP and dL/dS replace the tangent lines'
+//! pulls on the segment's ends and the surface takes the opposite of moving those ends in its
+//! frame. This is exact (envelope theorem) when each wrapped segment runs between
 //! path points, as in every path whose wraps do not share a segment; when a surface wraps a
 //! segment that ends at another surface's tangent point it is exact only where OpenSim's
 //! iteration has converged. Cost: O(wraps x segments in range x sweeps), no allocation once
@@ -373,16 +376,57 @@ fn fill_output(
         }
         let u = d / len;
         // dL/dq = +u, dL/dp = -u.
-        for (nd, at, g) in [(pair[0], p, -u), (pair[1], q, u)] {
-            match nd {
-                Node::Point(i) => out.d_points[i] += g,
-                Node::Tangent { wrap, .. } => {
-                    let c = wraps[wrap].pose.translation.vector;
-                    out.d_poses[wrap].translation += g;
-                    out.d_poses[wrap].rotation += (at - c).cross(&g);
-                }
-            }
+        pull(out, wraps, pair[0], p, -u);
+        pull(out, wraps, pair[1], q, u);
+    }
+    correct_planar_wraps(wraps, ws, out);
+}
+
+/// Adds `g` (a pull at `at`, common frame) to the node's point or, for a tangent point, to its
+/// surface's pose gradient as if the point were fixed to the surface.
+fn pull(out: &mut WrappedPath, wraps: &[PathWrap], nd: Node, at: Vector3<f64>, g: Vector3<f64>) {
+    match nd {
+        Node::Point(i) => out.d_points[i] += g,
+        Node::Tangent { wrap, .. } => {
+            let c = wraps[wrap].pose.translation.vector;
+            out.d_poses[wrap].translation += g;
+            out.d_poses[wrap].rotation += (at - c).cross(&g);
         }
+    }
+}
+
+/// The pulls above are the gradient of a wrap whose length is stationary in its tangent points
+/// (cylinder, sphere: the envelope theorem). An ellipsoid's wrap (OpenSim's plane construction,
+/// `wrap::ellipsoid`) is not: its `grad_p`, `grad_s` differ from the tangent lines' directions.
+/// For each, the difference pulls on the segment's ends A and B, and the surface takes the
+/// opposite of moving A and B in its frame (dL/dc = -(g_A + g_B), dL/dtheta =
+/// -((A - c) x g_A + (B - c) x g_B)).
+fn correct_planar_wraps(wraps: &[PathWrap], ws: &PathWorkspace, out: &mut WrappedPath) {
+    for (w, r) in ws.results.iter().enumerate() {
+        let (Some(r), Surface::Ellipsoid(_)) = (r, &wraps[w].surface) else {
+            continue;
+        };
+        let first = Node::Tangent {
+            wrap: w,
+            second: false,
+        };
+        let Some(k) = ws.nodes.iter().position(|nd| *nd == first) else {
+            continue;
+        };
+        if k == 0 || k + 2 >= ws.nodes.len() {
+            continue;
+        }
+        let (pa, pb) = (out.points[k - 1], out.points[k + 2]);
+        let (t1, t2) = (out.points[k], out.points[k + 1]);
+        let unit = |v: Vector3<f64>| v.try_normalize(0.0).unwrap_or_else(Vector3::zeros);
+        let rot = wraps[w].pose.rotation;
+        let ca = rot * r.grad_p - unit(pa - t1);
+        let cb = rot * r.grad_s - unit(pb - t2);
+        pull(out, wraps, ws.nodes[k - 1], pa, ca);
+        pull(out, wraps, ws.nodes[k + 2], pb, cb);
+        let c = wraps[w].pose.translation.vector;
+        out.d_poses[w].translation -= ca + cb;
+        out.d_poses[w].rotation -= (pa - c).cross(&ca) + (pb - c).cross(&cb);
     }
 }
 
@@ -536,5 +580,75 @@ mod tests {
         let out = eval(&pts, &[cylinder_at(Isometry3::identity(), None)]);
         assert_eq!(out.points.len(), 2);
         assert!((out.length - 0.07).abs() < 1e-15);
+    }
+
+    #[test]
+    fn ellipsoid_gradient_matches_central_differences() {
+        // OpenSim's plane construction is not length-stationary in its tangent points: the
+        // path takes the wrap's own gradient (and the surface the opposite pull).
+        use crate::geometry::wrap::ellipsoid::{Ellipsoid, Method};
+        let pts = [
+            Vector3::new(0.006, 0.05, -0.012),
+            Vector3::new(0.012, -0.045, 0.02),
+            Vector3::new(0.05, -0.08, 0.03),
+        ];
+        let e = Ellipsoid::new(
+            Vector3::new(0.035, 0.02, 0.02),
+            Quadrant::parse("z").unwrap(),
+            Method::Hybrid,
+        )
+        .unwrap();
+        let wraps = [PathWrap {
+            surface: Surface::Ellipsoid(e),
+            pose: tilted(),
+            range: None,
+        }];
+        let out = eval(&pts, &wraps);
+        assert_eq!(out.points.len(), 5, "{:?}", out.wrap_of);
+        let h = 1e-5;
+        let length = |pts: &[Vector3<f64>], wraps: &[PathWrap]| eval(pts, wraps).length;
+        for i in 0..3 {
+            for k in 0..3 {
+                let (mut a, mut b) = (pts, pts);
+                a[i][k] += h;
+                b[i][k] -= h;
+                let fd = (length(&a, &wraps) - length(&b, &wraps)) / (2.0 * h);
+                assert!(
+                    (fd - out.d_points[i][k]).abs() < 1e-7,
+                    "point {i}[{k}]: {fd} vs {}",
+                    out.d_points[i][k]
+                );
+            }
+        }
+        for k in 0..3 {
+            let e = Vector3::ith(k, h);
+            let moved = |sign: f64, rotate: bool| {
+                let mut ws = wraps;
+                let pose = ws[0].pose;
+                ws[0].pose = if rotate {
+                    let r = UnitQuaternion::from_scaled_axis(e * sign);
+                    Isometry3::from_parts(pose.translation, r * pose.rotation)
+                } else {
+                    Isometry3::from_parts(
+                        Translation3::from(pose.translation.vector + e * sign),
+                        pose.rotation,
+                    )
+                };
+                length(&pts, &ws)
+            };
+            let ft = (moved(1.0, false) - moved(-1.0, false)) / (2.0 * h);
+            let fr = (moved(1.0, true) - moved(-1.0, true)) / (2.0 * h);
+            let g = out.d_poses[0];
+            assert!(
+                (ft - g.translation[k]).abs() < 1e-7,
+                "translation[{k}]: {ft} vs {}",
+                g.translation[k]
+            );
+            assert!(
+                (fr - g.rotation[k]).abs() < 1e-7,
+                "rotation[{k}]: {fr} vs {}",
+                g.rotation[k]
+            );
+        }
     }
 }

@@ -236,3 +236,131 @@ fn gradient_is_continuous_through_engagement() {
         );
     }
 }
+
+mod ellipsoid_fixtures {
+    use super::data;
+    use musclesim::geometry::wrap::ellipsoid::{Ellipsoid, Method};
+    use musclesim::geometry::wrap::{Quadrant, WrapError, WrapResult};
+    use nalgebra::{Rotation3, Vector3};
+    use std::collections::BTreeMap;
+
+    /// One row of opensim_ellipsoid_fixtures.csv in the ellipsoid's frame.
+    pub struct Sample {
+        pub key: String,
+        pub surface: Ellipsoid,
+        pub p: Vector3<f64>,
+        pub s: Vector3<f64>,
+        pub opensim_length: f64,
+        pub opensim_wrapped: bool,
+        /// OpenSim's tangent points (ellipsoid frame; NaN when straight).
+        pub t1: Vector3<f64>,
+        pub t2: Vector3<f64>,
+    }
+
+    pub fn samples() -> Vec<Sample> {
+        let text = data("opensim_ellipsoid_fixtures.csv");
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        lines
+            .map(|line| {
+                let c: Vec<&str> = line.split(',').collect();
+                let f = |name: &str| c[col(name)].parse::<f64>().unwrap();
+                let v = |a: &str, b: &str, d: &str| Vector3::new(f(a), f(b), f(d));
+                let method = match c[col("method")] {
+                    "hybrid" => Method::Hybrid,
+                    "midpoint" => Method::Midpoint,
+                    "axial" => Method::Axial,
+                    other => panic!("{other}"),
+                };
+                let quadrant = Quadrant::parse(c[col("quadrant")]).unwrap();
+                let surface = Ellipsoid::new(v("ax", "ay", "az"), quadrant, method).unwrap();
+                let rot = Rotation3::from_axis_angle(&Vector3::x_axis(), f("rx"))
+                    * Rotation3::from_axis_angle(&Vector3::y_axis(), f("ry"))
+                    * Rotation3::from_axis_angle(&Vector3::z_axis(), f("rz"));
+                let origin = v("tx", "ty", "tz");
+                let local = |g: Vector3<f64>| rot.inverse() * (g - origin);
+                Sample {
+                    key: format!(
+                        "{}x{}x{} mm {} {} {} {}",
+                        f("ax") * 1e3,
+                        f("ay") * 1e3,
+                        f("az") * 1e3,
+                        c[col("method")],
+                        c[col("quadrant")],
+                        c[col("pose")],
+                        c[col("sweep")]
+                    ),
+                    surface,
+                    p: local(v("px", "py", "pz")),
+                    s: local(v("sx", "sy", "sz")),
+                    opensim_length: f("opensim_length"),
+                    opensim_wrapped: f("points") == 4.0,
+                    t1: local(v("t1x", "t1y", "t1z")),
+                    t2: local(v("t2x", "t2y", "t2z")),
+                }
+            })
+            .collect()
+    }
+
+    pub fn length_of(
+        r: Result<Option<WrapResult>, WrapError>,
+        p: &Vector3<f64>,
+        s: &Vector3<f64>,
+    ) -> (f64, bool) {
+        match r {
+            Ok(Some(w)) => (w.length, true),
+            Ok(None) | Err(WrapError::Inside { .. }) => ((p - s).norm(), false),
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Every synthetic ellipsoid case against OpenSim 4.6 (tools/opensim_wrap_fixtures.py):
+    /// ours (OpenSim's plane construction, its arc integrated exactly) within the issue's
+    /// 1e-4 m in length with the same engagement, except the one measured miss below; and the
+    /// geodesic from the same start, measured to show why it is not used (up to 4.2e-3 m off
+    /// where a quadrant forces the side).
+    #[test]
+    fn ellipsoid_wraps_agree_with_opensim() {
+        let mut worst: BTreeMap<String, (f64, f64, usize)> = BTreeMap::new();
+        let (mut misses, mut n) = (Vec::new(), 0);
+        for x in samples() {
+            let (ours, wrapped) = length_of(x.surface.wrap(&x.p, &x.s), &x.p, &x.s);
+            let (geo, _) = length_of(x.surface.wrap_geodesic(&x.p, &x.s), &x.p, &x.s);
+            let e = worst.entry(x.key.clone()).or_default();
+            let d = (ours - x.opensim_length).abs();
+            e.0 = e.0.max(d);
+            e.1 = e.1.max((geo - x.opensim_length).abs());
+            e.2 += 1;
+            n += 1;
+            if d > 1e-4 || wrapped != x.opensim_wrapped {
+                misses.push(format!(
+                    "{}: P {:?} S {:?}: {ours} vs OpenSim {}",
+                    x.key,
+                    x.p.as_slice(),
+                    x.s.as_slice(),
+                    x.opensim_length
+                ));
+            }
+        }
+        for (k, (o, g, n)) in &worst {
+            eprintln!("{k}: {n} samples, |L - L_OpenSim| ours {o:.2e} m, geodesic {g:.2e} m");
+        }
+        assert_eq!(n, 1201);
+        // Measured miss: the sphere-shaped ellipsoid, quadrant -y, one insertion of the oblique
+        // sweep (in both poses). OpenSim's tangent-point iteration, started from the mirrored
+        // c1, converges to the tangent point on the far side of P's two; ours takes the pair
+        // that wraps one way round the side of c1, or the nearer to the start; OpenSim's is
+        // 23.5 mm shorter there.
+        for m in &misses {
+            eprintln!("miss: {m}");
+        }
+        assert!(misses.len() <= 2, "{misses:#?}");
+        assert!(
+            misses
+                .iter()
+                .all(|m| m.starts_with("25x25x25 mm hybrid -y")),
+            "{misses:#?}"
+        );
+    }
+}

@@ -87,8 +87,8 @@ fn path_agreement(model: &Model, key: &str, reference: &str) -> BTreeMap<String,
         let q: Vec<f64> = names.iter().map(|n| posture[*n]).collect();
         fwd_position(model, &q, &mut data).unwrap();
         let k = k.to_string();
-        // Muscles the model does not have are skipped (arm26's two ellipsoid muscles); the
-        // callers count the muscles compared.
+        // Muscles the model does not have are skipped (a `--muscles` selection); the callers
+        // count the muscles compared.
         for row in lengths.iter().filter(|r| r["posture"] == k) {
             let Some(m) = model.muscle(&row["muscle"]) else {
                 continue;
@@ -182,32 +182,48 @@ fn leg6dof9musc_lengths_and_moment_arms_match_opensim() {
     assert_within_tolerances("leg6dof9musc", &got, 9);
 }
 
-/// arm26 imported whole does not load: two of its muscles wrap over ellipsoids, which are not
-/// implemented; the loader names both surfaces (not a silent straight line).
+/// arm26 imported whole, with no option (all six muscles, the cylinders TRI and TRIlongglen and
+/// the ellipsoids TRIlonghh and BIClonghh), over the 40 random postures: BIClong over its
+/// ellipsoid within the geometry issue's 1e-4 m in length and max(1e-3 m, 2 % of the peak) in
+/// moment arm; TRIlong within the miss measured on the 14 x 13 grid (`tests/it/arm26.rs`,
+/// `TRILONG_LENGTH_MISS`: where TRIlongglen and TRIlonghh engage together OpenSim's `getLength`
+/// departs from the sum of its own drawn path); the others as in the test below.
 #[test]
-fn arm26_whole_is_refused_naming_its_two_ellipsoids() {
+fn arm26_whole_lengths_and_moment_arms_match_opensim() {
     let imported = import_model("arm26.osim", &options(Selection::All, false));
-    let result = compile(
-        &TextSource {
-            name: imported.urdf_name.clone(),
-            text: imported.urdf.clone(),
-        },
-        &TextSource {
-            name: "muscles.xml".into(),
-            text: imported.muscles.clone(),
-        },
-        &LoadOptions::default(),
-    );
-    let Err(d) = result else {
-        panic!("arm26 with its ellipsoid wraps loaded");
-    };
-    let e = d.to_string();
-    assert!(e.contains("unimplemented-surface"), "{e}");
-    assert!(
-        e.contains("`TRIlonghh`") && e.contains("`BIClonghh`"),
-        "{e}"
-    );
+    let model = compiled(&imported, false);
+    let got = path_agreement(&model, "arm26", "fd_m");
+    assert_eq!(got.len(), 6);
+    for (name, w) in &got {
+        let (lb, ab) = match name.as_str() {
+            "BIClong" => (ELLIPSOID_LENGTH_TOL, ELLIPSOID_ARM_FLOOR),
+            "TRIlong" => (TRILONG_LENGTH_MISS, TRILONG_ARM_MISS),
+            "TRIlat" | "TRImed" => (TRI_LENGTH_MISS, TRI_ARM_MISS),
+            "BRA" => (BRA_LENGTH_MISS, BRA_ARM_MISS),
+            _ => (LENGTH_TOL, ARM_TOL),
+        };
+        assert_eq!(w.lengths, 40, "{name}");
+        assert!(w.arms >= 40, "{name}: {} moment arms", w.arms);
+        assert!(w.length < lb, "arm26 {name}: length {:e} m", w.length);
+        assert!(w.arm < ab, "arm26 {name}: moment arm {:e} m", w.arm);
+        assert!(
+            w.not_spanned < NOT_SPANNED_TOL,
+            "arm26 {name}: {:e}",
+            w.not_spanned
+        );
+    }
 }
+
+/// The geometry issue's ellipsoid agreement: 1e-4 m in length, max(1e-3 m, 2 % of the peak) in
+/// moment arm (BIClong's peak, 0.049 m, makes the floor the bound).
+const ELLIPSOID_LENGTH_TOL: f64 = 1e-4;
+const ELLIPSOID_ARM_FLOOR: f64 = 1e-3;
+/// TRIlong's measured miss over these 40 postures (the shoulder over its whole range, wider
+/// than the grid's -30..90 deg): 4.33e-3 m in length and 2.52e-2 m in moment arm against
+/// -dL/dq of OpenSim's lengths, where TRIlongglen and TRIlonghh engage together (see
+/// `tests/it/arm26.rs`; not resolved). Bounds: the measurements rounded up.
+const TRILONG_LENGTH_MISS: f64 = 5e-3;
+const TRILONG_ARM_MISS: f64 = 3e-2;
 
 /// Measured misses on arm26's TRI cylinder over the 40 random postures (shoulder over its whole
 /// range): OpenSim's WrapCylinder is not the geodesic (it slides the tangent points along the
@@ -221,8 +237,7 @@ const TRI_ARM_MISS: f64 = 5e-6;
 const BRA_LENGTH_MISS: f64 = 3e-5;
 const BRA_ARM_MISS: f64 = 7e-5;
 
-/// arm26's four muscles without an ellipsoid wrap (TRIlonghh on TRIlong and BIClonghh on
-/// BIClong are refused, above): the wrap-free BICshort within the tolerances, TRIlat,
+/// arm26's four muscles without an ellipsoid wrap, imported by name: the wrap-free BICshort within the tolerances, TRIlat,
 /// TRImed and BRA over the TRI cylinder within their measured misses. Moment arms against -dL/dq
 /// of OpenSim's lengths (`fd_m`; see the module docs).
 #[test]

@@ -2,7 +2,9 @@
 //!
 //! Inputs are in the **surface frame** (the frame OpenSim's `WrapObject` places with its
 //! `translation` and `xyz_body_rotation`): the cylinder's axis is z, centred on the origin; the
-//! sphere is centred on the origin. Outputs are in the same frame, in metres.
+//! sphere and the ellipsoid are centred on the origin. The ellipsoid ([`ellipsoid`]) follows
+//! OpenSim's plane construction, not a geodesic, and gives the gradient of that length; what
+//! follows is about the cylinder and the sphere. Outputs are in the same frame, in metres.
 //!
 //! Each surface follows OpenSim 4.6's `wrapLine` for *when* a segment engages and on *which
 //! side* it wraps (`OpenSim/Simulation/Wrap/WrapObject.cpp`, `WrapCylinder.cpp`,
@@ -37,6 +39,7 @@
 //! quadrant decides, the length can jump as a point crosses the quadrant's plane.
 
 pub mod cylinder;
+pub mod ellipsoid;
 pub mod sphere;
 
 use nalgebra::Vector3;
@@ -114,6 +117,32 @@ pub enum Arc {
         /// rad, positive.
         angle: f64,
     },
+    /// An arc of the ellipse `centre + cos(a) u + sin(a) v` (u ⟂ v, m): angle
+    /// `start + sweep t` (rad), t in \[0, 1\] (OpenSim's plane curve on an ellipsoid).
+    Ellipse {
+        /// m.
+        centre: Vector3<f64>,
+        /// m.
+        u: Vector3<f64>,
+        /// m.
+        v: Vector3<f64>,
+        /// rad.
+        start: f64,
+        /// Signed, rad.
+        sweep: f64,
+    },
+    /// A geodesic on the ellipsoid with `radii` about the origin, from `start` along the unit
+    /// tangent `direction` for `length t` (m), t in \[0, 1\].
+    Geodesic {
+        /// m.
+        radii: Vector3<f64>,
+        /// The first tangent point, m.
+        start: Vector3<f64>,
+        /// Unit tangent at `start`.
+        direction: Vector3<f64>,
+        /// m.
+        length: f64,
+    },
 }
 
 /// A wrapped segment P-S, in the surface frame.
@@ -160,6 +189,26 @@ impl WrapResult {
                 let a = angle * t;
                 start * a.cos() + axis.cross(&start) * a.sin()
             }
+            Arc::Ellipse {
+                centre,
+                u,
+                v,
+                start,
+                sweep,
+            } => {
+                let a = start + sweep * t;
+                centre + u * a.cos() + v * a.sin()
+            }
+            Arc::Geodesic {
+                radii,
+                start,
+                direction,
+                length,
+            } => {
+                let s = length * t;
+                let steps = ellipsoid::geodesic_steps(&radii, s);
+                ellipsoid::geodesic(&radii, &start, &direction, s, steps).0
+            }
         }
     }
 }
@@ -200,14 +249,8 @@ pub enum Surface {
     Cylinder(cylinder::Cylinder),
     /// OpenSim's `WrapSphere`.
     Sphere(sphere::Sphere),
-    /// OpenSim's `WrapEllipsoid` (radii along x, y, z; m): not implemented yet, every wrap on
-    /// it returns [`WrapError::Unimplemented`].
-    Ellipsoid {
-        /// m.
-        radii: Vector3<f64>,
-        /// Active part.
-        quadrant: Quadrant,
-    },
+    /// OpenSim's `WrapEllipsoid` with the wrap's method.
+    Ellipsoid(ellipsoid::Ellipsoid),
     /// OpenSim's `WrapTorus` (inner and outer radius, m): not implemented yet.
     Torus {
         /// m.
@@ -230,7 +273,7 @@ impl Surface {
         match self {
             Surface::Cylinder(c) => c.wrap(p, s),
             Surface::Sphere(b) => b.wrap(p, s),
-            Surface::Ellipsoid { .. } => Err(WrapError::Unimplemented("ellipsoid")),
+            Surface::Ellipsoid(e) => e.wrap(p, s),
             Surface::Torus { .. } => Err(WrapError::Unimplemented("torus")),
         }
     }
