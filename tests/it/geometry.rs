@@ -252,9 +252,6 @@ mod ellipsoid_fixtures {
         pub s: Vector3<f64>,
         pub opensim_length: f64,
         pub opensim_wrapped: bool,
-        /// OpenSim's tangent points (ellipsoid frame; NaN when straight).
-        pub t1: Vector3<f64>,
-        pub t2: Vector3<f64>,
     }
 
     pub fn samples() -> Vec<Sample> {
@@ -296,8 +293,6 @@ mod ellipsoid_fixtures {
                     s: local(v("sx", "sy", "sz")),
                     opensim_length: f("opensim_length"),
                     opensim_wrapped: f("points") == 4.0,
-                    t1: local(v("t1x", "t1y", "t1z")),
-                    t2: local(v("t2x", "t2y", "t2z")),
                 }
             })
             .collect()

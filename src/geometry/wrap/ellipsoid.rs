@@ -418,6 +418,9 @@ pub(crate) fn geodesic_steps(a: &Vector3<f64>, s: f64) -> usize {
     ((s.abs() * 48.0 / a.min()).ceil() as usize).clamp(8, 4000)
 }
 
+/// Where the straight segment enters and leaves the ellipsoid (OpenSim's r1, r2).
+type Chord = (Vector3<f64>, Vector3<f64>);
+
 /// OpenSim's plane solution: tangent points, on-surface arc and its drawing.
 struct Planar {
     t1: Vector3<f64>,
@@ -442,11 +445,7 @@ impl Ellipsoid {
     }
 
     /// OpenSim's engagement tests; `Ok(None)`: straight. Else the chord's entry and exit.
-    fn engage(
-        &self,
-        p: &Vector3<f64>,
-        s: &Vector3<f64>,
-    ) -> Result<Option<(Vector3<f64>, Vector3<f64>)>, WrapError> {
+    fn engage(&self, p: &Vector3<f64>, s: &Vector3<f64>) -> Result<Option<Chord>, WrapError> {
         check_points(p, s)?;
         let a = &self.radii;
         for (which, x) in [(Endpoint::First, p), (Endpoint::Second, s)] {
