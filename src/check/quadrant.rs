@@ -110,11 +110,5 @@ pub(super) fn warn_quadrant_jumps(
 }
 
 fn quadrant_is_all(s: &crate::geometry::wrap::Surface) -> bool {
-    use crate::geometry::wrap::{Quadrant, Surface};
-    let q = match s {
-        Surface::Cylinder(c) => c.quadrant,
-        Surface::Sphere(b) => b.quadrant,
-        Surface::Ellipsoid { quadrant, .. } | Surface::Torus { quadrant, .. } => *quadrant,
-    };
-    q == Quadrant::All
+    s.quadrant() == crate::geometry::wrap::Quadrant::All
 }

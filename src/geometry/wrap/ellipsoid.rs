@@ -139,6 +139,11 @@ impl Section {
             0.222_381_034_453_374_5,
             0.101_228_536_290_376_3,
         ];
+        // A sweep is an angle of one turn at most; a non-finite one (never expected: the inputs
+        // are checked finite) must not size the loop.
+        if !(sweep.is_finite() && sweep.abs() <= 4.0 * PI) {
+            return f64::NAN;
+        }
         let panels = ((sweep.abs() / (PI / 16.0)).ceil() as usize).max(1);
         let h = sweep / panels as f64;
         let mut sum = 0.0;

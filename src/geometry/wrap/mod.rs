@@ -277,6 +277,16 @@ impl Surface {
             Surface::Torus { .. } => Err(WrapError::Unimplemented("torus")),
         }
     }
+
+    /// The active part.
+    pub fn quadrant(&self) -> Quadrant {
+        match self {
+            Surface::Cylinder(c) => c.quadrant,
+            Surface::Sphere(b) => b.quadrant,
+            Surface::Ellipsoid(e) => e.quadrant,
+            Surface::Torus { quadrant, .. } => *quadrant,
+        }
+    }
 }
 
 fn finite(v: &Vector3<f64>) -> bool {
