@@ -20,6 +20,7 @@ use musclesim::spec::ModelSpec;
 use musclesim::subject::SubjectRequest;
 
 use super::cli::{run, text};
+use super::import::csv_rows;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -275,19 +276,7 @@ fn arm26_with_cylinders_round_trips() {
 
 #[test]
 fn imported_gait2392_leg_round_trips_with_couplings_and_moving_points() {
-    let dir = std::env::temp_dir().join(format!("musclesim-export-gait-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let o = run(&[
-        "import",
-        "tests/data/opensim_models/gait2392_thelen2003muscle.osim",
-        "--side",
-        "r",
-        "--weld-base",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let spec = spec_of(&dir.join("3DGaitModel2392.urdf"), &dir.join("muscles.xml"));
+    let spec = imported_gait2392_leg("round-trip");
     let (a, _, _) = round_trip(&spec, &LoadOptions::default());
     assert!(
         !a.couplings.is_empty(),
@@ -302,7 +291,26 @@ fn imported_gait2392_leg_round_trips_with_couplings_and_moving_points() {
         .iter()
         .any(|u| u.path.points.iter().any(|p| p.condition.is_some())));
     assert_same(&spec, &LoadOptions::default(), 300, "gait2392 leg");
+}
+
+/// gait2392's right leg as `musclesim import --side r --weld-base` writes it (the command line,
+/// into a temporary folder named by `tag`, removed again), parsed.
+fn imported_gait2392_leg(tag: &str) -> ModelSpec {
+    let dir = std::env::temp_dir().join(format!("musclesim-export-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
+    let o = run(&[
+        "import",
+        "tests/data/opensim_models/gait2392_thelen2003muscle.osim",
+        "--side",
+        "r",
+        "--weld-base",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let spec = spec_of(&dir.join("3DGaitModel2392.urdf"), &dir.join("muscles.xml"));
+    let _ = std::fs::remove_dir_all(&dir);
+    spec
 }
 
 #[test]
@@ -636,26 +644,6 @@ fn exported_ankle_rapid_isometric_plantarflexion_matches_opensims_forward_simula
     assert!(worst < 1e-4, "{:.4} % of the peak", 100.0 * worst);
 }
 
-/// Rows of a fixture CSV (`#` lines are comments) as column -> text.
-fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let cols: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    lines
-        .map(|l| {
-            cols.iter()
-                .cloned()
-                .zip(l.split(',').map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
 /// OpenSim 4.6 on the export of the imported gait2392 right leg (couplings as
 /// CoordinateCouplerConstraints, moving and conditional points; tools/opensim_export_fixtures.py)
 /// against musclesim on the imported leg itself: every muscle's length and its moment arms about
@@ -663,20 +651,7 @@ fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
 /// 1e-5 m (no wraps on this leg).
 #[test]
 fn exported_gait2392_leg_matches_opensim_lengths_and_moment_arms() {
-    let dir = std::env::temp_dir().join(format!("musclesim-export-leg-os-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let o = run(&[
-        "import",
-        "tests/data/opensim_models/gait2392_thelen2003muscle.osim",
-        "--side",
-        "r",
-        "--weld-base",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let spec = spec_of(&dir.join("3DGaitModel2392.urdf"), &dir.join("muscles.xml"));
-    let _ = std::fs::remove_dir_all(&dir);
+    let spec = imported_gait2392_leg("opensim");
     let (model, _) = compile_spec(&spec, &LoadOptions::default()).unwrap();
     let fixtures = root().join("tests/data/opensim/export");
     let postures = csv_rows(&fixtures.join("gait2392_leg_opensim_postures.csv"));

@@ -44,10 +44,14 @@ fn tree_of(imported: &Imported) -> Tree {
     from_urdf(&robot, &UrdfOptions::default()).unwrap_or_else(|e| panic!("{e:?}"))
 }
 
-/// A fixture CSV as rows of named fields (after the `#` header).
+/// A fixture CSV of tests/data/opensim/models as rows of named fields (after the `#` header).
 pub(super) fn fixture(name: &str) -> Vec<BTreeMap<String, String>> {
-    let text =
-        std::fs::read_to_string(root().join("tests/data/opensim/models").join(name)).unwrap();
+    csv_rows(&root().join("tests/data/opensim/models").join(name))
+}
+
+/// A CSV file as rows of named fields (`#` lines are comments, then the header).
+pub(super) fn csv_rows(path: &std::path::Path) -> Vec<BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let cols: Vec<String> = lines
         .next()
