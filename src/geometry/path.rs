@@ -457,6 +457,63 @@ mod tests {
         out
     }
 
+    /// The path's gradient (`d_points`, `d_poses`) against central differences of its length,
+    /// step `h`, every point and every wrap's translation and rotation within `tol` (m).
+    fn assert_gradients_match_central_differences(
+        pts: &[Vector3<f64>],
+        wraps: &[PathWrap],
+        h: f64,
+        tol: f64,
+    ) {
+        let out = eval(pts, wraps);
+        let length = |pts: &[Vector3<f64>], wraps: &[PathWrap]| eval(pts, wraps).length;
+        for i in 0..pts.len() {
+            for k in 0..3 {
+                let (mut a, mut b) = (pts.to_vec(), pts.to_vec());
+                a[i][k] += h;
+                b[i][k] -= h;
+                let fd = (length(&a, wraps) - length(&b, wraps)) / (2.0 * h);
+                assert!(
+                    (fd - out.d_points[i][k]).abs() < tol,
+                    "point {i}[{k}]: {fd} vs {}",
+                    out.d_points[i][k]
+                );
+            }
+        }
+        for w in 0..wraps.len() {
+            for k in 0..3 {
+                let e = Vector3::ith(k, h);
+                let moved = |sign: f64, rotate: bool| {
+                    let mut ws = wraps.to_vec();
+                    let pose = ws[w].pose;
+                    ws[w].pose = if rotate {
+                        let r = UnitQuaternion::from_scaled_axis(e * sign);
+                        Isometry3::from_parts(pose.translation, r * pose.rotation)
+                    } else {
+                        Isometry3::from_parts(
+                            Translation3::from(pose.translation.vector + e * sign),
+                            pose.rotation,
+                        )
+                    };
+                    length(pts, &ws)
+                };
+                let ft = (moved(1.0, false) - moved(-1.0, false)) / (2.0 * h);
+                let fr = (moved(1.0, true) - moved(-1.0, true)) / (2.0 * h);
+                let g = out.d_poses[w];
+                assert!(
+                    (ft - g.translation[k]).abs() < tol,
+                    "wrap {w} translation[{k}]: {ft} vs {}",
+                    g.translation[k]
+                );
+                assert!(
+                    (fr - g.rotation[k]).abs() < tol,
+                    "wrap {w} rotation[{k}]: {fr} vs {}",
+                    g.rotation[k]
+                );
+            }
+        }
+    }
+
     #[test]
     fn one_wrap_inserts_its_tangent_points() {
         let pose = tilted();
@@ -525,53 +582,7 @@ mod tests {
             "both surfaces engage: {:?}",
             out.wrap_of
         );
-        let h = 1e-6;
-        let length = |pts: &[Vector3<f64>], wraps: &[PathWrap]| eval(pts, wraps).length;
-        for i in 0..3 {
-            for k in 0..3 {
-                let (mut a, mut b) = (pts, pts);
-                a[i][k] += h;
-                b[i][k] -= h;
-                let fd = (length(&a, &wraps) - length(&b, &wraps)) / (2.0 * h);
-                assert!(
-                    (fd - out.d_points[i][k]).abs() < 1e-8,
-                    "point {i}[{k}]: {fd} vs {}",
-                    out.d_points[i][k]
-                );
-            }
-        }
-        for w in 0..2 {
-            for k in 0..3 {
-                let e = Vector3::ith(k, h);
-                let moved = |sign: f64, rotate: bool| {
-                    let mut ws = wraps;
-                    let pose = ws[w].pose;
-                    ws[w].pose = if rotate {
-                        let r = UnitQuaternion::from_scaled_axis(e * sign);
-                        Isometry3::from_parts(pose.translation, r * pose.rotation)
-                    } else {
-                        Isometry3::from_parts(
-                            Translation3::from(pose.translation.vector + e * sign),
-                            pose.rotation,
-                        )
-                    };
-                    length(&pts, &ws)
-                };
-                let ft = (moved(1.0, false) - moved(-1.0, false)) / (2.0 * h);
-                let fr = (moved(1.0, true) - moved(-1.0, true)) / (2.0 * h);
-                let g = out.d_poses[w];
-                assert!(
-                    (ft - g.translation[k]).abs() < 1e-8,
-                    "wrap {w} translation[{k}]: {ft} vs {}",
-                    g.translation[k]
-                );
-                assert!(
-                    (fr - g.rotation[k]).abs() < 1e-8,
-                    "wrap {w} rotation[{k}]: {fr} vs {}",
-                    g.rotation[k]
-                );
-            }
-        }
+        assert_gradients_match_central_differences(&pts, &wraps, 1e-6, 1e-8);
     }
 
     #[test]
@@ -605,50 +616,6 @@ mod tests {
         }];
         let out = eval(&pts, &wraps);
         assert_eq!(out.points.len(), 5, "{:?}", out.wrap_of);
-        let h = 1e-5;
-        let length = |pts: &[Vector3<f64>], wraps: &[PathWrap]| eval(pts, wraps).length;
-        for i in 0..3 {
-            for k in 0..3 {
-                let (mut a, mut b) = (pts, pts);
-                a[i][k] += h;
-                b[i][k] -= h;
-                let fd = (length(&a, &wraps) - length(&b, &wraps)) / (2.0 * h);
-                assert!(
-                    (fd - out.d_points[i][k]).abs() < 1e-7,
-                    "point {i}[{k}]: {fd} vs {}",
-                    out.d_points[i][k]
-                );
-            }
-        }
-        for k in 0..3 {
-            let e = Vector3::ith(k, h);
-            let moved = |sign: f64, rotate: bool| {
-                let mut ws = wraps;
-                let pose = ws[0].pose;
-                ws[0].pose = if rotate {
-                    let r = UnitQuaternion::from_scaled_axis(e * sign);
-                    Isometry3::from_parts(pose.translation, r * pose.rotation)
-                } else {
-                    Isometry3::from_parts(
-                        Translation3::from(pose.translation.vector + e * sign),
-                        pose.rotation,
-                    )
-                };
-                length(&pts, &ws)
-            };
-            let ft = (moved(1.0, false) - moved(-1.0, false)) / (2.0 * h);
-            let fr = (moved(1.0, true) - moved(-1.0, true)) / (2.0 * h);
-            let g = out.d_poses[0];
-            assert!(
-                (ft - g.translation[k]).abs() < 1e-7,
-                "translation[{k}]: {ft} vs {}",
-                g.translation[k]
-            );
-            assert!(
-                (fr - g.rotation[k]).abs() < 1e-7,
-                "rotation[{k}]: {fr} vs {}",
-                g.rotation[k]
-            );
-        }
+        assert_gradients_match_central_differences(&pts, &wraps, 1e-5, 1e-7);
     }
 }
